@@ -40,9 +40,11 @@ add_library(modelseg_options INTERFACE)
 target_compile_options(modelseg_options INTERFACE -Wall -Wextra -Wno-unused-parameter
                        $<$<CONFIG:Release>:-O2>)
 target_include_directories(modelseg_options INTERFACE ${CMAKE_SOURCE_DIR}/src)
-target_compile_definitions(modelseg_options INTERFACE
-  MODELSEG_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  MODELSEG_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(modelseg_options INTERFACE MODELSEG_VERSION="${PROJECT_VERSION}")
+# The checkout's path reaches one file only (core/source_dir.cpp), so every other object is the
+# same in any checkout and ccache shares them between work trees (export CCACHE_BASEDIR).
+set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/source_dir.cpp PROPERTIES
+  COMPILE_DEFINITIONS MODELSEG_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # modelseg_area(NAME DEPS ...): static library modelseg_NAME from src/NAME/*.cpp.
 function(modelseg_area name)

@@ -6,6 +6,7 @@
 //   MODELSEG_BENCH_SCENES=simple_01,dense_02 build/bench_recognition
 //   MODELSEG_BENCH_CONFIG=my.json build/bench_recognition   ("library", "point_based" sections)
 #include <benchmark/benchmark.h>
+#include "core/source_dir.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -42,7 +43,7 @@ Setup& setup() {
     Setup s;
     const char* cfg = std::getenv("MODELSEG_BENCH_CONFIG");
     s.config = load_bench_config(cfg ? cfg : "");
-    s.catalog = load_catalog(fs::path(MODELSEG_SOURCE_DIR) / "models" / "models.json");
+    s.catalog = load_catalog(fs::path(modelseg::source_dir()) / "models" / "models.json");
     s.library = build_model_library(s.catalog, {}, s.config.library);  // cached after the first run
     return s;
   }();
@@ -99,7 +100,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  const Dataset dataset = load_dataset(MODELSEG_SOURCE_DIR, setup().catalog);
+  const Dataset dataset = load_dataset(modelseg::source_dir(), setup().catalog);
   const std::vector<std::string> only = wanted_scenes();
   for (const auto& scene : dataset.scenes) {
     if (!only.empty() && std::find(only.begin(), only.end(), scene.name) == only.end()) continue;

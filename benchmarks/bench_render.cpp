@@ -2,6 +2,7 @@
 //   build/bench_render [--benchmark_filter=...]
 // Renders the committed specifications scenes/specs/<category>_01.json on one thread.
 #include <benchmark/benchmark.h>
+#include "core/source_dir.hpp"
 #include <omp.h>
 
 #include <filesystem>
@@ -19,7 +20,7 @@ const SceneModels& models() {
 }
 
 SceneSpec spec(const std::string& category) {
-  return read_scene_spec(fs::path(MODELSEG_SOURCE_DIR) / "scenes" / "specs" / (category + "_01.json"));
+  return read_scene_spec(fs::path(modelseg::source_dir()) / "scenes" / "specs" / (category + "_01.json"));
 }
 
 // render_spec alone: ray casting, sensor model, colour, visibility counts.

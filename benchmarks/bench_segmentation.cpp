@@ -2,6 +2,7 @@
 // ($MODELSEG_REALDATA/mosd/test55.pcd, the most cluttered one) or, without it, on a bundled scene.
 //   build/bench_segmentation [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
+#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -20,7 +21,7 @@ std::shared_ptr<modelseg::SceneCloud> frame() {
   std::vector<fs::path> candidates;
   if (const char* r = std::getenv("MODELSEG_REALDATA"))
     candidates.push_back(fs::path(r) / "mosd" / "test55.pcd");
-  candidates.push_back(fs::path(MODELSEG_SOURCE_DIR) / ".." / "shared" / "realdata" / "mosd" /
+  candidates.push_back(fs::path(modelseg::source_dir()) / ".." / "shared" / "realdata" / "mosd" /
                        "test55.pcd");
   for (const auto& p : candidates) {
     auto cloud = std::make_shared<modelseg::SceneCloud>();

@@ -35,6 +35,8 @@ if [[ "${SKIP_APT:-0}" != 1 ]]; then
 fi
 
 jobs="${JOBS:-$(nproc)}"
+# ccache: paths relative to the checkout, so work trees and clones share compiled objects.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 cmake -S "$here" -B "$here/build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$here/build" -j "$jobs"
 echo "setup: built $here/build/modelseg" >&2

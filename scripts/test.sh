@@ -4,6 +4,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 jobs="${JOBS:-$(nproc)}"
+# ccache: paths relative to the checkout, so work trees and clones share compiled objects.
+export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 # Real Kinect data for tests: the shared folder beside the checkout, unless set already.
 if [[ -z "${MODELSEG_REALDATA:-}" && -d "$here/../shared/realdata" ]]; then
   export MODELSEG_REALDATA="$(cd "$here/../shared/realdata" && pwd)"

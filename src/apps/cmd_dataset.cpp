@@ -1,6 +1,7 @@
 // `modelseg dataset list|check`: list a dataset folder by category, or check it (every scene
 // has ground truth and vice versa, model names known, camera given; --deep reads every file).
 #include <iomanip>
+#include "core/source_dir.hpp"
 #include <iostream>
 #include <memory>
 
@@ -13,7 +14,7 @@ namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct DatasetArgs {
-  std::string dataset = MODELSEG_SOURCE_DIR;
+  std::string dataset = source_dir();
   std::string models = default_catalog_path().string();
   bool deep = false;
 };

@@ -1,6 +1,7 @@
 // `modelseg models build|list`: regenerate the seven part meshes and models.json, or print a
 // model catalogue.
 #include <iomanip>
+#include "core/source_dir.hpp"
 #include <iostream>
 #include <memory>
 
@@ -12,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ModelsArgs {
-  std::string out = (fs::path(MODELSEG_SOURCE_DIR) / "models").string();
+  std::string out = (fs::path(source_dir()) / "models").string();
   std::string models = modelseg::default_catalog_path().string();
 };
 

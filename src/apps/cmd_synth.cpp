@@ -2,6 +2,7 @@
 // truth JSON, label PNG), optionally with previews; `modelseg synth generate`: write the
 // specifications of the 24 scenes (a separate, slower step; its output is committed).
 #include <omp.h>
+#include "core/source_dir.hpp"
 
 #include <algorithm>
 #include <iostream>
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct SynthArgs {
-  std::string root = MODELSEG_SOURCE_DIR;
+  std::string root = source_dir();
   std::string specs;  // default: <root>/scenes/specs
   std::vector<std::string> spec_files;
   std::string models = default_catalog_path().string();

@@ -1,5 +1,6 @@
 // plan_bench: every check of a benchmark run's inputs, before any work starts.
 #include <algorithm>
+#include "core/source_dir.hpp"
 #include <set>
 
 #include "bench/run_info.hpp"
@@ -70,7 +71,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   plan.config = to_json(config);
 
   // Dataset: the folders, the catalogue, every scene with its ground truth.
-  plan.dataset_root = config.dataset.empty() ? fs::path(MODELSEG_SOURCE_DIR) : fs::path(config.dataset);
+  plan.dataset_root = config.dataset.empty() ? fs::path(source_dir()) : fs::path(config.dataset);
   if (!fs::is_directory(plan.dataset_root))
     throw InputError(plan.dataset_root, "dataset folder not found");
   const fs::path catalog_file = plan.dataset_root / "models" / "models.json";
@@ -120,7 +121,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   if (resume) check_resumable(plan);
 
   plan.run = {{"version", MODELSEG_VERSION},
-              {"git_commit", git_commit(MODELSEG_SOURCE_DIR)},
+              {"git_commit", git_commit(source_dir())},
               {"date", utc_now()},
               {"machine", {{"hostname", hostname()}, {"cores", cpu_cores()}}},
               {"threads", config.threads > 0 ? config.threads : cpu_cores()},

@@ -1,4 +1,5 @@
 #include "bench/runner.hpp"
+#include "core/source_dir.hpp"
 
 #include <omp.h>
 
@@ -275,7 +276,7 @@ namespace {
 
 /// figure6.png through scripts/plot_figure6.py (python3-matplotlib). "" on success, else why not.
 std::string plot_figure6(const fs::path& csv, const fs::path& png) {
-  const fs::path script = fs::path(MODELSEG_SOURCE_DIR) / "scripts" / "plot_figure6.py";
+  const fs::path script = fs::path(source_dir()) / "scripts" / "plot_figure6.py";
   const char* python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
   if (!fs::exists(script)) return script.string() + " not found";
   std::string error;

@@ -1,4 +1,5 @@
 #include "models/catalog.hpp"
+#include "core/source_dir.hpp"
 
 #include <cmath>
 #include <set>
@@ -34,7 +35,7 @@ bool Catalog::contains(const std::string& name) const {
   return false;
 }
 
-fs::path default_catalog_path() { return fs::path(MODELSEG_SOURCE_DIR) / "models" / "models.json"; }
+fs::path default_catalog_path() { return fs::path(source_dir()) / "models" / "models.json"; }
 
 namespace {
 

@@ -1,5 +1,6 @@
 // The model library (paper section 3.1, Figure 2, offline part): see model_library.hpp.
 #include "recognition/model_library.hpp"
+#include "core/source_dir.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ const detail::LibraryModel& ModelLibrary::model(int i) const { return *models_.a
 fs::path model_cache_dir(const ModelLibraryConfig& config) {
   if (!config.cache_dir.empty()) return config.cache_dir;
   if (const char* env = std::getenv("MODELSEG_CACHE_DIR"); env && *env) return env;
-  return fs::path(MODELSEG_SOURCE_DIR) / ".cache" / "modelseg";
+  return fs::path(source_dir()) / ".cache" / "modelseg";
 }
 
 namespace detail {

@@ -1,4 +1,5 @@
 #include "report/paper.hpp"
+#include "core/source_dir.hpp"
 
 #include <cstdlib>
 
@@ -13,7 +14,7 @@ using nlohmann::json;
 
 fs::path default_paper_results_path() {
   if (const char* env = std::getenv("MODELSEG_PAPER_RESULTS"); env && *env) return env;
-  return fs::path(MODELSEG_SOURCE_DIR).parent_path() / "shared" / "paper" / "paper_results.json";
+  return fs::path(source_dir()).parent_path() / "shared" / "paper" / "paper_results.json";
 }
 
 PaperResults load_paper_results(const fs::path& file) {

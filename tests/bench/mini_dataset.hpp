@@ -4,6 +4,7 @@
 // the right, plus a fake pipeline whose "methods" place their hypotheses at the true poses.
 
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -71,7 +72,7 @@ inline fs::path make_mini_dataset(const std::string& tag) {
       fs::temp_directory_path() / ("modelseg_bench_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root / "models");
-  for (const auto& e : fs::directory_iterator(fs::path(MODELSEG_SOURCE_DIR) / "models"))
+  for (const auto& e : fs::directory_iterator(fs::path(modelseg::source_dir()) / "models"))
     fs::copy_file(e.path(), root / "models" / e.path().filename());
   write_scene(root, "simple", "simple_a");
   write_scene(root, "simple", "simple_b");

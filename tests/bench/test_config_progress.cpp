@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <filesystem>
 #include <sstream>
@@ -69,7 +70,7 @@ TEST(BenchConfig, FileOverridesAndErrors) {
 
 TEST(BenchConfig, TheCommittedConfigsLoad) {
   for (const char* name : {"benchmarks/ci.json", "benchmarks/paper.json"}) {
-    const fs::path file = fs::path(MODELSEG_SOURCE_DIR) / name;
+    const fs::path file = fs::path(modelseg::source_dir()) / name;
     ASSERT_TRUE(fs::exists(file)) << file;
     EXPECT_NO_THROW(load_bench_config(file.string())) << file;
   }
@@ -114,6 +115,6 @@ TEST(RunInfo, DatasetChecksumFollowsTheFilesAndTheirNames) {
   EXPECT_NE(dataset_checksum(root), a);
   fs::remove_all(root);
   EXPECT_EQ(utc_now().size(), 20u);
-  EXPECT_NE(git_commit(MODELSEG_SOURCE_DIR), "");
+  EXPECT_NE(git_commit(modelseg::source_dir()), "");
   EXPECT_EQ(git_commit(fs::temp_directory_path()), "unknown");
 }

@@ -3,6 +3,7 @@
 // and fails against a deliberately worse copy; --resume reuses every record; one scene run with
 // one thread gives the same records as the run with all threads; bad input fails before work.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,7 +22,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kSource = MODELSEG_SOURCE_DIR;
+const fs::path kSource = modelseg::source_dir();
 
 struct Result {
   int code = -1;

@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -22,7 +23,7 @@ BenchConfig mini_config(const fs::path& root) {
   BenchConfig c;
   c.dataset = root.string();
   c.figures = false;  // the panels are tested on their own; keeps the test fast
-  c.paper_results = (fs::path(MODELSEG_SOURCE_DIR) / "tests" / "bench" / "paper_results.json").string();
+  c.paper_results = (fs::path(modelseg::source_dir()) / "tests" / "bench" / "paper_results.json").string();
   return c;
 }
 

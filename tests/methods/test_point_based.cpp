@@ -1,6 +1,7 @@
 // The point-based baseline (paper section 3.3) on the bundled synthetic scene simple_01 (seven
 // Cranfield parts, two instances each): recognised parts, labels, timings, determinism.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -24,7 +25,7 @@ namespace fs = std::filesystem;
 class PointBasedSimple : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path root = MODELSEG_SOURCE_DIR;
+    const fs::path root = modelseg::source_dir();
     catalog_ = new Catalog(load_catalog(root / "models" / "models.json"));
     library_ = new ModelLibraryPtr(build_model_library(*catalog_, {}, ModelLibraryConfig{}));
     truth_ = new GroundTruth(read_groundtruth(root / "groundtruth" / "simple_01.json"));
@@ -132,7 +133,7 @@ TEST_F(PointBasedSimple, SameResultTwice) {
 }
 
 TEST(PointBased, EmptySceneGivesAnEmptyResultWithAWarning) {
-  const Catalog catalog = load_catalog(fs::path(MODELSEG_SOURCE_DIR) / "models" / "models.json");
+  const Catalog catalog = load_catalog(fs::path(modelseg::source_dir()) / "models" / "models.json");
   const ModelLibraryPtr library = build_model_library(catalog, {"shaft"}, ModelLibraryConfig{});
   auto cloud = std::make_shared<SceneCloud>(640, 480);
   for (auto& p : *cloud) p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();

@@ -1,6 +1,7 @@
 // `modelseg recognize` end to end: PCL's milk scene with the carton given as a point file, and
 // bad input.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -76,7 +77,7 @@ TEST_F(RecognizeCli, BadInputIsAClearErrorAndWritesNothing) {
   const fs::path out = dir_ / "out.json";
   std::string err;
   EXPECT_EQ(run("recognize --scene " + (dir_ / "missing.pcd").string() + " --models " +
-                    (fs::path(MODELSEG_SOURCE_DIR) / "models").string() + " --out " + out.string(),
+                    (fs::path(modelseg::source_dir()) / "models").string() + " --out " + out.string(),
                 &err),
             2);
   EXPECT_NE(err.find("missing.pcd"), std::string::npos) << err;
@@ -88,7 +89,7 @@ TEST_F(RecognizeCli, BadInputIsAClearErrorAndWritesNothing) {
   }
   pcl::io::savePCDFileBinary((dir_ / "mm.pcd").string(), mm);
   EXPECT_EQ(run("recognize --scene " + (dir_ / "mm.pcd").string() + " --models " +
-                    (fs::path(MODELSEG_SOURCE_DIR) / "models").string() + " --out " + out.string(),
+                    (fs::path(modelseg::source_dir()) / "models").string() + " --out " + out.string(),
                 &err),
             2);
   EXPECT_NE(err.find("mm.pcd"), std::string::npos) << err;

@@ -2,6 +2,7 @@
 // Cranfield parts, two instances of each, spread over a table): its output invariants, and that
 // it recognises parts of the scene.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -25,7 +26,7 @@ namespace fs = std::filesystem;
 class SimpleScene : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    const fs::path root = MODELSEG_SOURCE_DIR;
+    const fs::path root = modelseg::source_dir();
     const Catalog catalog = load_catalog(root / "models" / "models.json");
     library_ = new ModelLibraryPtr(build_model_library(catalog, {}, ModelLibraryConfig{}));
     truth_ = new GroundTruth(read_groundtruth(root / "groundtruth" / "simple_01.json"));

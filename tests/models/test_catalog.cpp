@@ -1,5 +1,6 @@
 // models/models.json: reading, reproducing it with `models build`, and its error cases.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -58,7 +59,7 @@ TEST(Catalog, BuildReproducesTheCommittedModelsByteForByte) {
   const fs::path out = temp_dir("build");
   const auto written = build_models(out);
   EXPECT_EQ(written.size(), 8u);
-  const fs::path committed = fs::path(MODELSEG_SOURCE_DIR) / "models";
+  const fs::path committed = fs::path(modelseg::source_dir()) / "models";
   std::size_t n = 0;
   for (const auto& entry : fs::directory_iterator(committed)) {
     if (!entry.is_regular_file()) continue;
@@ -78,7 +79,7 @@ TEST(Catalog, CliBuildReproducesTheCommittedModels) {
   const std::string cmd = std::string(bin) + " models build --out " + out.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   EXPECT_EQ(read_text_file(out / "models.json"), read_text_file(default_catalog_path()));
-  EXPECT_EQ(sha256_file(out / "bolt_sensor.ply"), sha256_file(fs::path(MODELSEG_SOURCE_DIR) / "models/bolt_sensor.ply"));
+  EXPECT_EQ(sha256_file(out / "bolt_sensor.ply"), sha256_file(fs::path(modelseg::source_dir()) / "models/bolt_sensor.ply"));
 }
 
 // A valid one-model catalogue beside a copy of the shaft mesh, to break in one place.
@@ -86,7 +87,7 @@ struct Fixture {
   fs::path dir;
   nlohmann::json j;
   explicit Fixture(const std::string& name) : dir(temp_dir(name)) {
-    fs::copy_file(fs::path(MODELSEG_SOURCE_DIR) / "models/shaft.ply", dir / "shaft.ply");
+    fs::copy_file(fs::path(modelseg::source_dir()) / "models/shaft.ply", dir / "shaft.ply");
     j = read_json(default_catalog_path());
     j["models"] = nlohmann::json::array({j["models"][3]});
   }

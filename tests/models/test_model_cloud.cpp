@@ -1,6 +1,7 @@
 // Loading models as clouds: meshes (sampled) and point-cloud models (a scanned model), and
 // the bad-input cases of both.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -26,7 +27,7 @@ namespace {
 
 using namespace modelseg_test;
 
-fs::path committed(const std::string& file) { return fs::path(MODELSEG_SOURCE_DIR) / "models" / file; }
+fs::path committed(const std::string& file) { return fs::path(modelseg::source_dir()) / "models" / file; }
 
 // An ASCII PLY mesh.
 fs::path write_ply(const fs::path& path, const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {

@@ -3,6 +3,7 @@
 // the committed catalogue placed on the table at known poses.
 
 #include <filesystem>
+#include "core/source_dir.hpp"
 #include <string>
 #include <vector>
 
@@ -15,7 +16,7 @@
 
 namespace modelseg::test {
 
-inline Catalog repo_catalog() { return load_catalog(std::filesystem::path(MODELSEG_SOURCE_DIR) / "models" / "models.json"); }
+inline Catalog repo_catalog() { return load_catalog(std::filesystem::path(modelseg::source_dir()) / "models" / "models.json"); }
 
 /// A cache folder for the tests' model libraries (shared between runs; keyed, so always valid).
 inline std::filesystem::path test_cache_dir() {

@@ -1,5 +1,6 @@
 // Bad input to the synthesis: a clear error naming the file and the problem, and no files.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,7 +21,7 @@ using namespace modelseg;
 
 namespace {
 
-const fs::path root = MODELSEG_SOURCE_DIR;
+const fs::path root = modelseg::source_dir();
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("modelseg_synth_bad_" + name + "_" + std::to_string(::getpid()));

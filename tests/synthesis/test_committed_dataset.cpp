@@ -2,6 +2,7 @@
 // its specifications byte for byte, physically plausible, and its labels consistent with
 // its poses.
 #include <gtest/gtest.h>
+#include "core/source_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,7 +26,7 @@ using namespace modelseg;
 
 namespace {
 
-const fs::path root = MODELSEG_SOURCE_DIR;
+const fs::path root = modelseg::source_dir();
 
 const SceneModels& models() {
   static const SceneModels m = load_scene_models(load_catalog(default_catalog_path()));
