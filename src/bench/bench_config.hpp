@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "evaluation/attribution.hpp"
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
 #include "methods/point_based.hpp"
@@ -35,6 +36,7 @@ struct EvaluationConfig {
   /// 0 = all. ADD-S costs a nearest-neighbour query per point, so tens of thousands of points
   /// per model would make scoring a large share of a run.
   int model_points = 1000;
+  AttributionConfig attribution;  ///< failure attribution (evaluation/attribution.hpp)
 
   template <class V>
   void visit(V& v) {
@@ -44,6 +46,7 @@ struct EvaluationConfig {
             0, 10000000);
     v.section("matching", matching, "hypothesis to ground-truth matching");
     v.section("segmentation", segmentation, "segmentation scores");
+    v.section("attribution", attribution, "failure attribution (diagnostics only)");
   }
 };
 

@@ -56,6 +56,7 @@ void fail(SceneRecord& r, const std::string& what, const LoadedScene* scene) {
   r.hypotheses.clear();
   r.segmentation.clear();
   r.instance_iou.clear();
+  r.attribution.clear();
   if (scene && r.method != kModelFreeMethod)
     record_missed_instances(scene->truth, r);
   else

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/timer.hpp"
+#include "recognition/diagnostics.hpp"
 #include "recognition/hypothesis.hpp"
 
 namespace modelseg {
@@ -19,6 +20,8 @@ struct MethodResult {
   std::vector<std::uint32_t> input_segments;
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
+  /// What the method did, for the benchmark's failure attribution only (recognition/diagnostics.hpp).
+  RecognitionDiagnostics diagnostics;
 };
 
 }  // namespace modelseg

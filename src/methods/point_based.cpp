@@ -6,6 +6,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "methods/method_diagnostics.hpp"
+
 namespace modelseg {
 
 MethodResult run_point_based(const SceneInput& input, const ModelLibrary& library,
@@ -19,6 +21,7 @@ MethodResult run_point_based(const SceneInput& input, const ModelLibrary& librar
   result.labels.assign(input.cloud->size(), 0);
 
   GenerationStats stats;
+  stats.record = true;  // diagnostics (failure attribution): matches, all generated poses
   const std::vector<Hypothesis> hypotheses = generate_hypotheses(
       *features, library, nullptr, config.grouping_threshold, config.generator, &stats);
   result.timings.insert(result.timings.end(), stats.timings.begin(), stats.timings.end());
@@ -28,6 +31,7 @@ MethodResult run_point_based(const SceneInput& input, const ModelLibrary& librar
       verify_hypotheses(*features, input.camera, hypotheses, library, config.verification);
   result.timings.push_back(timer.lap("verification"));
   result.hypotheses = std::move(verified.accepted);
+  result.diagnostics = point_based_diagnostics(stats, verified, *features, library);
 
   result.labels = label_points_knn(*features, result.hypotheses, library, config.labeling);
   result.timings.push_back(timer.lap("labeling"));

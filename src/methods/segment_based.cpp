@@ -13,6 +13,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "methods/method_diagnostics.hpp"
 #include "methods/segment_patches.hpp"
 #include "recognition/descriptor_matching.hpp"
 #include "recognition/icp_refinement.hpp"
@@ -87,7 +88,7 @@ class IcpMemo {
 std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& features,
                                          const ModelLibrary& library, int threshold,
                                          const HypothesisGeneratorConfig& config, IcpMemo& memo,
-                                         Timings& timings) {
+                                         Timings& timings, std::vector<Pose>& initial) {
   HypothesisGeneratorConfig raw = config;
   raw.icp.enabled = false;
   GenerationStats stats;
@@ -99,6 +100,7 @@ std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const Scen
   std::vector<Hypothesis> out;
   for (Hypothesis& h : hyps) {
     const int m = library.find(h.model);
+    const Pose before_icp = h.pose;
     h.pose = memo.refine(features, library, m, h.pose, config.icp);
     bool duplicate = false;
     for (const auto& o : out)
@@ -107,7 +109,10 @@ std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const Scen
                    (o.pose.translation() - h.pose.translation()).norm() <
                        config.duplicate_translation &&
                    rotation_angle(o.pose.linear(), h.pose.linear()) < config.duplicate_rotation);
-    if (!duplicate) out.push_back(h);
+    if (!duplicate) {
+      out.push_back(h);
+      initial.push_back(before_icp);
+    }
   }
   timings.add(timer.lap("icp"));
   return out;
@@ -119,7 +124,8 @@ std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const Scen
 VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatures& features,
                                    const CameraIntrinsics& camera, const ModelLibrary& library,
                                    const std::vector<int>& subset, const SegmentBasedConfig& config,
-                                   IcpMemo& memo, Timings& timings) {
+                                   IcpMemo& memo, Timings& timings,
+                                   PatchDiagnosticsRecorder& diagnostics) {
   std::size_t most = 0;
   for (const auto& m : matches.per_model) most = std::max(most, m.size());
   VerificationConfig verification = config.verification;
@@ -130,12 +136,14 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   const int start = std::min<int>(config.max_grouping_threshold, int(most));
   std::vector<Hypothesis> previous;
   for (int t = start; t >= config.min_grouping_threshold; t -= config.grouping_threshold_step) {
+    std::vector<Pose> initial;
     std::vector<Hypothesis> hyps =
-        patch_hypotheses(matches, features, library, t, config.generator, memo, timings);
+        patch_hypotheses(matches, features, library, t, config.generator, memo, timings, initial);
     if (hyps.empty() || same_hypotheses(hyps, previous)) continue;  // same input, same verdict
     StageTimer timer;
     VerificationResult v = verify_hypotheses(features, camera, hyps, library, verification, &subset);
     timings.add(timer.lap("verification"));
+    diagnostics.verified(hyps, initial, v);
     if (!v.accepted.empty()) return v;
     previous = std::move(hyps);
   }
@@ -250,6 +258,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   const SceneMatches all_matches =
       match_scene(*features, library, nullptr, config.generator.matching);
   timings.add(timer.lap("matching"));
+  PatchDiagnosticsRecorder diagnostics(library, all_matches, *features);
 
   std::vector<float> depth(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -327,10 +336,12 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
         subset.push_back(int(i));
       }
     const SceneMatches matches = restrict_matches(all_matches, *features, in_patch);
+    diagnostics.begin_patch(seed, subset);
     timings.add(timer.lap("patches"));
 
     const VerificationResult verified =
-        recognise_patch(matches, *features, input.camera, library, subset, config, icp, timings);
+        recognise_patch(matches, *features, input.camera, library, subset, config, icp, timings,
+                        diagnostics);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
     bool explained_any = false;
@@ -357,7 +368,10 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
         if (pieces.piece[i] && whole.count(pieces.piece[i])) take[i] = 1;
         count += take[i];
       }
-      if (count < config.min_explained_points) continue;
+      if (count < config.min_explained_points) {
+        diagnostics.dropped(h);
+        continue;
+      }
       Hypothesis accepted = h;
       accepted.accepted = true;
       result.hypotheses.push_back(accepted);
@@ -372,12 +386,14 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       explained_any = true;
     }
     if (!explained_any) unrecognizable.insert(seed);
+    diagnostics.end_patch(explained_any);
     timings.add(timer.lap("coverage"));
   }
   if (iterations >= config.max_iterations)
     result.warnings.push_back("segment-based: stopped after max_iterations (" +
                               std::to_string(config.max_iterations) + ") patch attempts");
   result.timings = timings.list;
+  result.diagnostics = diagnostics.take();
   return result;
 }
 

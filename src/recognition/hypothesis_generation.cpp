@@ -42,6 +42,10 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
                                         matches.per_model[m], grouping_threshold, config.grouping);
     n_groups += static_cast<int>(groups.size());
     const int keep = std::min<int>(config.max_hypotheses_per_model, static_cast<int>(groups.size()));
+    if (stats && stats->record)  // diagnostics: the groups not refined
+      for (std::size_t g = keep; g < groups.size(); ++g)
+        stats->generated.push_back({m, groups[g].pose, groups[g].pose,
+                                    static_cast<int>(groups[g].inliers.size()), -2, -1});
     for (int g = 0; g < keep; ++g) {
       Hypothesis h;
       h.model = library.name(m);
@@ -54,6 +58,10 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
 
   // ICP, in parallel over hypotheses (each writes its own slot).
   const int n = static_cast<int>(cands.size());
+  std::vector<Pose> initial;
+  if (stats && stats->record)
+    for (const auto& c : cands) initial.push_back(c.h.pose);
+  const std::size_t first_returned = stats ? stats->returned.size() : 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i)
     cands[i].h.pose = refine_pose_icp(scene, library, cands[i].model, cands[i].h.pose, config.icp);
@@ -62,12 +70,19 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
   // Merge near-identical poses of one model (several groups converging to one place).
   std::vector<Hypothesis> out;
   std::vector<int> out_model;
-  for (const auto& c : cands) {
+  for (std::size_t i = 0; i < cands.size(); ++i) {
+    const auto& c = cands[i];
     bool dup = false;
-    for (std::size_t j = 0; j < out.size() && !dup; ++j)
+    std::size_t j = 0;
+    for (; j < out.size() && !dup; ++j)
       dup = out_model[j] == c.model &&
             (out[j].pose.translation() - c.h.pose.translation()).norm() < config.duplicate_translation &&
             rotation_angle(out[j].pose.linear(), c.h.pose.linear()) < config.duplicate_rotation;
+    if (stats && stats->record) {  // diagnostics: poses before and after ICP, and the merge
+      const int kept_as = dup ? stats->returned[first_returned + j - 1] : -1;
+      stats->generated.push_back({c.model, initial[i], c.h.pose, c.h.correspondences, kept_as, -1});
+      if (!dup) stats->returned.push_back(static_cast<int>(stats->generated.size()) - 1);
+    }
     if (!dup) {
       out.push_back(c.h);
       out_model.push_back(c.model);
@@ -85,12 +100,14 @@ std::vector<Hypothesis> generate_hypotheses(const SceneFeatures& scene, const Mo
                                             int grouping_threshold, const HypothesisGeneratorConfig& config,
                                             GenerationStats* stats) {
   StageTimer timer;
-  const SceneMatches matches = match_scene(scene, library, scene_point_subset, config.matching);
+  SceneMatches matches = match_scene(scene, library, scene_point_subset, config.matching);
   if (stats) {
     stats->timings.push_back(timer.lap("matching"));
     for (const auto& m : matches.per_model) stats->correspondences += static_cast<int>(m.size());
   }
-  return hypotheses_from_matches(matches, scene, library, grouping_threshold, config, stats);
+  auto out = hypotheses_from_matches(matches, scene, library, grouping_threshold, config, stats);
+  if (stats && stats->record) stats->matches = std::move(matches);
+  return out;
 }
 
 }  // namespace modelseg

@@ -8,6 +8,7 @@
 
 #include "core/timer.hpp"
 #include "recognition/correspondence_grouping.hpp"
+#include "recognition/diagnostics.hpp"
 #include "recognition/descriptor_matching.hpp"
 #include "recognition/hypothesis.hpp"
 #include "recognition/icp_refinement.hpp"
@@ -46,6 +47,14 @@ struct GenerationStats {
   int correspondences = 0;           ///< over all models
   int groups = 0;                    ///< correspondence groups with a pose, over all models
   int hypotheses = 0;                ///< returned
+  /// Diagnostics for the benchmark's failure attribution, kept when `record` is set: the
+  /// matches (generate_hypotheses only) and every hypothesis grouping made, with its pose
+  /// before and after ICP and its fate (model = library index); returned hypothesis k is
+  /// generated[returned[k]].
+  bool record = false;
+  SceneMatches matches;
+  std::vector<GeneratedHypothesis> generated;
+  std::vector<int> returned;
 };
 
 /// Hypotheses (model, pose, correspondences; not yet verified) from already matched features.

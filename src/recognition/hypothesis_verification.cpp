@@ -161,6 +161,8 @@ class Selection {
   }
 
   bool selected(int i) const { return in_[i] != 0; }
+  /// Whether candidate i overlaps the selection beyond max_conflict_fraction.
+  bool blocked(int i) const { return !feasible(i); }
   int conflicts(int i) const {
     int k = 0;
     for (int p : c_[i]->explained) k += count_[p] >= 2;
@@ -304,6 +306,13 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
     h.score = double(h.explained) - ev[i].penalty - config.clutter_weight * h.clutter;
     h.conflicts = 0;
     h.accepted = false;
+    const Evaluation& e = ev[i];
+    const bool low_fraction =
+        double(e.supported) < config.min_inlier_fraction * double(e.visible);
+    out.verdicts.push_back(e.supported < config.min_supported ? VerificationVerdict::supported
+                           : low_fraction                     ? VerificationVerdict::inlier_fraction
+                           : !e.candidate                     ? VerificationVerdict::explained
+                                                              : VerificationVerdict::score);
   }
   std::vector<int> accepted;
   for (std::size_t c = 0; c < cand.size(); ++c)
@@ -312,6 +321,9 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
       h.accepted = true;
       h.conflicts = sel.conflicts(static_cast<int>(c));
       accepted.push_back(cand_index[c]);
+      out.verdicts[cand_index[c]] = VerificationVerdict::accepted;
+    } else if (sel.blocked(static_cast<int>(c))) {
+      out.verdicts[cand_index[c]] = VerificationVerdict::conflict;
     }
   std::stable_sort(accepted.begin(), accepted.end(), [&](int a, int b) {
     return out.evaluated[a].score > out.evaluated[b].score;

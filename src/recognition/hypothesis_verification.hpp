@@ -35,6 +35,7 @@
 #include "recognition/hypothesis.hpp"
 #include "recognition/model_library.hpp"
 #include "recognition/scene_features.hpp"
+#include "recognition/verification_verdict.hpp"
 
 namespace modelseg {
 
@@ -90,6 +91,7 @@ struct VerificationConfig {
 struct VerificationResult {
   std::vector<Hypothesis> accepted;   ///< best score first
   std::vector<Hypothesis> evaluated;  ///< every input hypothesis, in input order, counts filled
+  std::vector<VerificationVerdict> verdicts;  ///< per evaluated hypothesis: why (not) accepted
   /// Scene point indices explained by accepted[i].
   std::vector<std::vector<int>> explained;
 };

@@ -121,6 +121,7 @@ Aggregates aggregate(const std::vector<SceneRecord>& records,
     scoring_wall += a.timing[method].scoring_sum;
   }
   a.scoring_share = all_wall > 0.0 ? scoring_wall / all_wall : 0.0;
+  a.attribution = attribution_counts(records);
   return a;
 }
 
@@ -173,6 +174,8 @@ json to_json(const Aggregates& a) {
           {"confusion", conf},
           {"segmentation", seg},
           {"timing", tim},
+          {"attribution", attribution_json(a.attribution)},
+          {"attribution_criteria", attribution_criteria_json(a.attribution)},
           {"scoring_share", a.scoring_share},
           {"errors", errors}};
 }

@@ -22,6 +22,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "evaluation/recognition_rate.hpp"
+#include "report/attribution_table.hpp"
 #include "report/records.hpp"
 
 namespace modelseg {
@@ -55,6 +56,7 @@ struct Aggregates {
   ByMethod<Table2> segmentation;        ///< [method][category][metric]
   ByMethod<MethodTiming> timing;
   std::vector<RunError> errors;
+  AttributionCounts attribution;  ///< why instances were missed (report/attribution_table.hpp)
   double scoring_share = 0.0;  ///< scoring wall / (methods + segmentation + scoring wall)
 };
 

@@ -414,6 +414,8 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     }
   }
 
+  md << attribution_markdown(a.attribution, methods, a.categories);
+
   // Errors.
   md << "## Errors\n\n";
   if (a.errors.empty()) {

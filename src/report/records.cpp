@@ -236,6 +236,33 @@ Hypothesis hypothesis_from(const Fields& h) {
   return out;
 }
 
+json attribution_json(const std::map<int, InstanceAttribution>& m) {
+  json j = json::object();
+  for (const auto& [id, a] : m)
+    j[std::to_string(id)] = {{"stage", a.stage},
+                             {"criterion", a.criterion},
+                             {"correct_correspondences", a.correct_correspondences}};
+  return j;
+}
+
+std::map<int, InstanceAttribution> attribution_from(const Fields& f) {
+  if (!f.j.is_object()) throw InputError(f.source, f.where + " must be an object keyed by instance id");
+  std::map<int, InstanceAttribution> out;
+  for (auto it = f.j.begin(); it != f.j.end(); ++it) {
+    const Fields a = f.sub(*it, it.key());
+    int id = 0;
+    try {
+      std::size_t used = 0;
+      id = std::stoi(it.key(), &used);
+      if (used != it.key().size()) throw std::invalid_argument(it.key());
+    } catch (const std::exception&) {
+      throw InputError(f.source, f.where + " must be keyed by instance id, not \"" + it.key() + "\"");
+    }
+    out[id] = {a.str("stage"), a.str("criterion"), a.integer("correct_correspondences")};
+  }
+  return out;
+}
+
 }  // namespace
 
 json to_json(const SceneRecord& r) {
@@ -255,6 +282,7 @@ json to_json(const SceneRecord& r) {
           {"visible_fraction", id_map_json(r.visible_fraction)},
           {"segmentation", r.segmentation},
           {"instance_iou", id_map_json(r.instance_iou)},
+          {"attribution", attribution_json(r.attribution)},
           {"timings", timings},
           {"scoring", timing_json(r.scoring)}};
 }
@@ -274,6 +302,7 @@ SceneRecord scene_record_from_json(const json& j, const std::string& source) {
   r.visible_fraction = id_map_from(f, "visible_fraction");
   r.segmentation = f.numbers("segmentation");
   r.instance_iou = id_map_from(f, "instance_iou");
+  if (f.has("attribution")) r.attribution = attribution_from(f.sub(f.at("attribution"), "attribution"));
   r.timings = list_from<StageTiming>(f, "timings", timing_from);
   r.scoring = timing_from(f.sub(f.at("scoring"), "scoring"));
   return r;

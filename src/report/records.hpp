@@ -17,6 +17,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include "core/timer.hpp"
+#include "evaluation/attribution.hpp"
 #include "evaluation/matching.hpp"
 #include "recognition/hypothesis.hpp"
 
@@ -38,6 +39,9 @@ struct SceneRecord {
   std::map<int, double> visible_fraction;  ///< ground-truth instance id -> visible fraction
   std::map<std::string, double> segmentation;  ///< segmentation metric -> value (this scene)
   std::map<int, double> instance_iou;      ///< ground-truth instance id -> IoU with the method
+  /// Ground-truth instance id -> the stage where the method lost it (evaluation/attribution.hpp);
+  /// empty for the model-free segmentation, a failed scene, or a record written before it existed.
+  std::map<int, InstanceAttribution> attribution;
   std::vector<StageTiming> timings;        ///< the method's own stages
   StageTiming scoring{"scoring", 0.0, 0.0};  ///< time the harness spent scoring it
 

@@ -51,13 +51,17 @@ std::string segmentation_unit(const std::string& metric) {
 }
 
 std::string instances_csv(const std::vector<SceneRecord>& records) {
-  CsvTable t({"method", "category", "scene", "instance", "model", "metric", "value", "unit"});
+  CsvTable t({"method", "category", "scene", "instance", "model", "metric", "value", "unit",
+              "stage", "criterion"});
   for_each_record(records, [&](const SceneRecord& r) {
     if (r.method == kModelFreeMethod) return;
     for (const auto& inst : r.matching.instances) {
+      const auto at = r.attribution.find(inst.id);
+      const std::string stage = at == r.attribution.end() ? "" : at->second.stage;
+      const std::string criterion = at == r.attribution.end() ? "" : at->second.criterion;
       auto row = [&](const std::string& metric, const std::string& value, const std::string& unit) {
         t.add({r.method, r.category, r.scene, std::to_string(inst.id), inst.model, metric, value,
-               unit});
+               unit, stage, criterion});
       };
       if (auto v = r.visible_fraction.find(inst.id); v != r.visible_fraction.end())
         row("visible_fraction", num(v->second), "");
@@ -65,6 +69,8 @@ std::string instances_csv(const std::vector<SceneRecord>& records) {
       row("matched", m ? "1" : "0", "");
       if (auto iou = r.instance_iou.find(inst.id); iou != r.instance_iou.end())
         row("iou", num(iou->second), "");
+      if (at != r.attribution.end())
+        row("correct_correspondences", num(at->second.correct_correspondences), "keypoints");
       if (m)
         for (const auto& e : pose_error_values(m->errors)) row(e.name, num(e.value), e.unit);
     }

@@ -2,9 +2,11 @@
 // The tidy CSV files of a benchmark run, one row per observation (the columns say which
 // method, model, category, scene, instance; `metric`, `value` and `unit` say what was measured):
 //
-//   instances.csv          method,category,scene,instance,model,metric,value,unit
+//   instances.csv          method,category,scene,instance,model,metric,value,unit,stage,criterion
 //                          per ground-truth instance: visible_fraction, matched (1/0), iou,
-//                          and for matched ones the pose errors te, re, add, adds, mssd
+//                          correct_correspondences, and for matched ones the pose errors te, re,
+//                          add, adds, mssd; stage and criterion (repeated on each of its rows)
+//                          are where the method lost it (evaluation/attribution.hpp)
 //   hypotheses.csv         method,category,scene,hypothesis,model,metric,value,unit
 //                          per accepted hypothesis: score, support counts, matched_instance
 //                          (0 = false positive), confused_with_instance, the matched errors

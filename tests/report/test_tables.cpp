@@ -59,19 +59,32 @@ PaperResults paper() {
 TEST(Tables, InstancesCsvHasOneRowPerObservation) {
   const std::string csv = instances_csv(records());
   const auto ls = lines(csv);
-  EXPECT_EQ(ls[0], "method,category,scene,instance,model,metric,value,unit");
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,matched,1,"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,matched,0,"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,mssd,0.004,m"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,re,0.01,rad"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,iou,0,"));
-  EXPECT_TRUE(has_line(csv, "segment-based,simple,simple_01,2,bolt sensor,visible_fraction,0.5,"));
+  EXPECT_EQ(ls[0], "method,category,scene,instance,model,metric,value,unit,stage,criterion");
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,matched,1,,,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,matched,0,,,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,mssd,0.004,m,,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,re,0.01,rad,,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,iou,0,,,"));
+  EXPECT_TRUE(has_line(csv, "segment-based,simple,simple_01,2,bolt sensor,visible_fraction,0.5,,,"));
   // The missed instance has no pose errors; the model-free pseudo-method has no instances.
-  EXPECT_FALSE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,mssd,0.004,m"));
+  EXPECT_FALSE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,mssd,0.004,m,,"));
   EXPECT_EQ(csv.find("model-free"), std::string::npos);
   // 2 methods x 2 instances x (visible, matched, iou) + 3 matched x 5 errors, + header.
   EXPECT_EQ(ls.size(), 1u + 12u + 15u);
 }
+
+TEST(Tables, InstancesCsvCarriesTheStageOnEveryRowOfAnInstance) {
+  auto rs = records();
+  rs[0].attribution[1] = {"found", "", 12};
+  rs[0].attribution[2] = {"rejected", "inlier_fraction", 4};
+  const std::string csv = instances_csv(rs);
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,matched,1,,found,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,mssd,0.004,m,found,"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,matched,0,,rejected,inlier_fraction"));
+  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,correct_correspondences,4,keypoints,rejected,inlier_fraction"));
+}
+
+
 
 TEST(Tables, HypothesesRecognitionDetectionConfusionCsv) {
   const auto rs = records();

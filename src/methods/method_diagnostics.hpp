@@ -1,0 +1,45 @@
+#pragma once
+// The methods' diagnostics for the benchmark's failure attribution (recognition/diagnostics.hpp):
+// what each method records, gathered here so that the methods themselves only call it.
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "recognition/diagnostics.hpp"
+#include "recognition/hypothesis_generation.hpp"
+#include "recognition/hypothesis_verification.hpp"
+
+namespace modelseg {
+
+/// The point-based baseline's diagnostics: the recorded matches and generated hypotheses of
+/// `stats` (GenerationStats::record set) and verification's verdict on each returned one.
+RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
+                                               const VerificationResult& verified,
+                                               const SceneFeatures& features,
+                                               const ModelLibrary& library);
+
+/// The segment-based method's diagnostics, recorded as it goes: the scene's matches, then per
+/// surface patch its points, each verification's hypotheses (poses before and after ICP; one
+/// entry per distinct initial pose of a model) and verdicts, dropped hypotheses and the outcome.
+class PatchDiagnosticsRecorder {
+ public:
+  PatchDiagnosticsRecorder(const ModelLibrary& library, const SceneMatches& matches,
+                           const SceneFeatures& features);
+  void begin_patch(std::uint32_t seed, const std::vector<int>& points);
+  /// One verification in the current patch: `hypotheses` (refined poses), their poses before ICP
+  /// (same order) and the result.
+  void verified(const std::vector<Hypothesis>& hypotheses, const std::vector<Pose>& initial,
+                const VerificationResult& result);
+  /// An accepted hypothesis of the current patch that explained too few unexplained points.
+  void dropped(const Hypothesis& accepted);
+  void end_patch(bool recognised);
+  RecognitionDiagnostics take() { return std::move(d_); }
+
+ private:
+  const ModelLibrary& library_;
+  RecognitionDiagnostics d_;
+  std::map<std::vector<double>, int> index_;  // (model, initial pose) -> hypothesis
+};
+
+}  // namespace modelseg

@@ -1,0 +1,111 @@
+// The failure attribution of a run: see attribution_table.hpp.
+#include "report/attribution_table.hpp"
+
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "evaluation/attribution.hpp"
+#include "report/aggregate.hpp"
+#include "report/csv.hpp"
+
+namespace modelseg {
+using nlohmann::json;
+
+namespace {
+const char* kAll = kAllCategories;  // "all", for models and categories alike
+
+std::string row_of(const std::vector<std::string>& cells) {
+  std::string s = "|";
+  for (const auto& c : cells) s += " " + c + " |";
+  return s + "\n";
+}
+}
+
+AttributionCounts attribution_counts(const std::vector<SceneRecord>& records) {
+  AttributionCounts a;
+  for (const auto& r : records) {
+    if (r.method == kModelFreeMethod || !r.ok) continue;
+    for (const auto& inst : r.matching.instances) {
+      auto it = r.attribution.find(inst.id);
+      if (it == r.attribution.end() || it->second.stage.empty()) continue;
+      const std::string& stage = it->second.stage;
+      for (const std::string& model : {inst.model, std::string(kAll)})
+        for (const std::string& cat : {r.category, std::string(kAll)})
+          ++a.counts[r.method][model][cat][stage];
+      if (stage == "rejected")
+        for (const std::string& cat : {r.category, std::string(kAll)})
+          ++a.criteria[r.method][cat][it->second.criterion];
+    }
+  }
+  return a;
+}
+
+json attribution_json(const AttributionCounts& a) {
+  json j = json::object();
+  for (const auto& [method, byModel] : a.counts) j[method] = byModel;
+  return j;
+}
+
+json attribution_criteria_json(const AttributionCounts& a) {
+  json j = json::object();
+  for (const auto& [method, byCat] : a.criteria) j[method] = byCat;
+  return j;
+}
+
+std::string attribution_markdown(const AttributionCounts& a, const std::vector<std::string>& methods,
+                                 const std::vector<std::string>& categories) {
+  std::ostringstream md;
+  md << "## Why instances were missed\n\n"
+     << "Per method, the stage where each ground-truth instance was lost (instances; "
+        "evaluation/attribution.hpp, README \"Evaluation\"), decided from the method's "
+        "diagnostics with the ground truth.\n\n";
+  std::vector<std::string> cats = categories;
+  cats.push_back(kAll);
+  for (const auto& method : methods) {
+    auto m = a.counts.find(method);
+    if (m == a.counts.end()) continue;
+    const auto& all = m->second.at(kAll);
+    md << "### " << method << "\n\n";
+    std::vector<std::string> header{"stage"};
+    header.insert(header.end(), cats.begin(), cats.end());
+    md << row_of(header) << "| --- |";
+    for (std::size_t i = 0; i < cats.size(); ++i) md << " ---: |";
+    md << "\n";
+    auto count = [&](const std::map<std::string, std::map<std::string, int>>& byCat,
+                     const std::string& cat, const std::string& key) {
+      auto c = byCat.find(cat);
+      if (c == byCat.end()) return 0;
+      auto s = c->second.find(key);
+      return s == c->second.end() ? 0 : s->second;
+    };
+    std::map<std::string, int> totals;
+    for (const auto& stage : attribution_stages()) {
+      if (count(all, kAll, stage) == 0) continue;
+      std::vector<std::string> row{stage};
+      for (const auto& cat : cats) row.push_back(std::to_string(count(all, cat, stage)));
+      md << row_of(row);
+    }
+    std::vector<std::string> row{"**instances**"};
+    for (const auto& cat : cats) {
+      int n = 0;
+      if (auto c = all.find(cat); c != all.end())
+        for (const auto& [stage, k] : c->second) n += k;
+      row.push_back(std::to_string(n));
+    }
+    md << row_of(row) << "\n";
+    auto crit = a.criteria.find(method);
+    if (crit != a.criteria.end()) {
+      md << "Rejected, by the criterion that failed: ";
+      bool first = true;
+      for (const auto& [c, n] : crit->second.at(kAll)) {
+        md << (first ? "" : ", ") << (c.empty() ? "?" : c) << " " << n;
+        first = false;
+      }
+      md << ".\n\n";
+    }
+  }
+  return md.str();
+}
+
+}  // namespace modelseg
