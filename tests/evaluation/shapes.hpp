@@ -8,6 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "core/pose.hpp"
+#include "evaluation/scoring_model.hpp"
 
 namespace modelseg::test {
 
@@ -40,6 +41,27 @@ inline Pose make_pose(const Eigen::Vector3d& axis, double angle, const Eigen::Ve
   p.linear() = Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix();
   p.translation() = t;
   return p;
+}
+
+/// Two scoring models: a plate "pendulum" (diameter 0.206 m, threshold 0.1 d = 0.0206 m) and a
+/// "shaft" (diameter 0.102 m, continuous symmetry about z).
+inline ScoringModels pendulum_and_shaft() {
+  ModelInfo plate;
+  plate.name = "pendulum";
+  plate.diameter = std::sqrt(0.2 * 0.2 + 0.05 * 0.05);
+  ModelInfo shaft;
+  shaft.name = "shaft";
+  shaft.diameter = std::sqrt(0.1 * 0.1 + 0.02 * 0.02);
+  shaft.symmetries_continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
+  ScoringModels m;
+  m.emplace("pendulum", make_scoring_model(plate, plate_points()));
+  m.emplace("shaft", make_scoring_model(shaft, shaft_points()));
+  return m;
+}
+
+/// A pure translation.
+inline Pose translation(double x, double y, double z) {
+  return make_pose(Eigen::Vector3d::UnitZ(), 0.0, {x, y, z});
 }
 
 }  // namespace modelseg::test

@@ -14,22 +14,10 @@ namespace {
 
 constexpr int kW = 20, kH = 10;
 
-Pose at(double x, double y, double z) { return make_pose(Eigen::Vector3d::UnitZ(), 0.0, {x, y, z}); }
+Pose at(double x, double y, double z) { return test::translation(x, y, z); }
 
 // Pendulum-like plate (diameter 0.206 m, threshold 0.0206 m) and a shaft (continuous symmetry).
-ScoringModels models() {
-  ModelInfo plate;
-  plate.name = "pendulum";
-  plate.diameter = std::sqrt(0.2 * 0.2 + 0.05 * 0.05);
-  ModelInfo shaft;
-  shaft.name = "shaft";
-  shaft.diameter = std::sqrt(0.1 * 0.1 + 0.02 * 0.02);
-  shaft.symmetries_continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
-  ScoringModels m;
-  m.emplace("pendulum", make_scoring_model(plate, test::plate_points()));
-  m.emplace("shaft", make_scoring_model(shaft, test::shaft_points()));
-  return m;
-}
+ScoringModels models() { return test::pendulum_and_shaft(); }
 
 // Instance 1 (pendulum) on the left half of a 20 x 10 label image, instance 2 (pendulum) on the
 // right half but only its columns 10..13, instance 3 (shaft) columns 14..19.

@@ -12,23 +12,9 @@ namespace {
 
 // Two models: a plate "pendulum" (diameter 0.206 m, threshold 0.1 d = 0.0206 m) and a "shaft"
 // (diameter 0.102 m).
-ScoringModels two_models() {
-  ModelInfo plate;
-  plate.name = "pendulum";
-  plate.diameter = std::sqrt(0.2 * 0.2 + 0.05 * 0.05);
-  ModelInfo shaft;
-  shaft.name = "shaft";
-  shaft.diameter = std::sqrt(0.1 * 0.1 + 0.02 * 0.02);
-  shaft.symmetries_continuous.push_back({Eigen::Vector3d::UnitZ(), Eigen::Vector3d::Zero()});
-  ScoringModels m;
-  m.emplace("pendulum", make_scoring_model(plate, test::plate_points()));
-  m.emplace("shaft", make_scoring_model(shaft, test::shaft_points()));
-  return m;
-}
+ScoringModels two_models() { return test::pendulum_and_shaft(); }
 
-Pose at(double x, double y, double z) {
-  return make_pose(Eigen::Vector3d::UnitZ(), 0.0, {x, y, z});
-}
+Pose at(double x, double y, double z) { return test::translation(x, y, z); }
 
 Hypothesis hyp(const std::string& model, const Pose& pose, double score) {
   Hypothesis h;
