@@ -76,7 +76,7 @@ modelseg_area(recognition DEPS modelseg_models ${PCL_FEATURES_LIBRARIES} ${PCL_K
               ${PCL_RECOGNITION_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
               ${PCL_SEARCH_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(methods DEPS modelseg_recognition modelseg_segmentation modelseg_dataset)
-modelseg_area(evaluation DEPS modelseg_dataset ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
+modelseg_area(evaluation DEPS modelseg_dataset modelseg_synthesis ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(report DEPS modelseg_evaluation PNG::PNG)
 modelseg_area(bench DEPS modelseg_methods modelseg_evaluation modelseg_report modelseg_synthesis)
 

@@ -9,12 +9,16 @@
 #include "dataset/dataset.hpp"
 #include "models/catalog.hpp"
 
+namespace modelseg {
+void add_dataset_bop_commands(CLI::App& dataset);  // cmd_bop.cpp
+}
+
 namespace {
 namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct DatasetArgs {
-  std::string dataset = source_dir();
+  std::string dataset = modelseg::source_dir();
   std::string models = default_catalog_path().string();
   bool deep = false;
 };
@@ -57,5 +61,6 @@ const bool registered = register_command(
          std::cout << a->dataset << ": " << ds.scenes.size() << " scenes in " << ds.categories().size()
                    << " categories, no problems" << (a->deep ? " (deep check)" : "") << "\n";
        });
+       add_dataset_bop_commands(sub);
      }});
 }  // namespace

@@ -8,10 +8,12 @@
 #include <map>
 #include <sstream>
 
+#include "bench/bop_scoring.hpp"
 #include "bench/scoring.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
+#include "report/bop_results.hpp"
 #include "report/csv.hpp"
 #include "report/panels.hpp"
 #include "report/paper_tables.hpp"
@@ -343,11 +345,15 @@ std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig&
     }
   }
   figures.insert(figures.end(), run.figures.begin(), run.figures.end());
+  const double bop_t0 = wall_seconds();
+  const json bop = bop_run_scores(plan, config, run.records, run.warnings);  // BOP19 AR (issue 14)
+  plan.run["bop_wall_s"] = wall_seconds() - bop_t0;
   plan.run["warnings"] = run.warnings;
-  text("report.md", report_markdown(a, paper, plan.run, figures));
+  text("report.md", report_markdown(a, paper, plan.run, figures) + bop_report_section(bop));
 
   json results = to_json(a);
   results["run"] = plan.run;
+  results["bop"] = bop;
   json scenes = json::array();
   for (const auto& r : run.records) scenes.push_back(to_json(r));
   results["scenes"] = scenes;

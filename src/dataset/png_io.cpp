@@ -165,6 +165,13 @@ void write_png_gray16(const fs::path& path, int width, int height, const std::ve
             reinterpret_cast<const std::uint8_t*>(values.data()), static_cast<std::size_t>(width) * 2);
 }
 
+void write_png_gray8(const fs::path& path, int width, int height, const std::vector<std::uint8_t>& values) {
+  if (width <= 0 || height <= 0 || values.size() != static_cast<std::size_t>(width) * height)
+    throw std::invalid_argument("write_png_gray8: buffer size does not match " + std::to_string(width) +
+                                " x " + std::to_string(height));
+  write_png(path, width, height, 8, PNG_COLOR_TYPE_GRAY, values.data(), static_cast<std::size_t>(width));
+}
+
 Gray16Image read_png_gray16(const fs::path& path) {
   ReadPng p = read_png(path, false);
   if (p.channels != 1) throw InputError(path, "expected a single-channel (grey) PNG, found " +

@@ -17,6 +17,10 @@ void write_png_rgb8(const std::filesystem::path& path, int width, int height,
 void write_png_gray16(const std::filesystem::path& path, int width, int height,
                       const std::vector<std::uint16_t>& values);
 
+/// Writes a width x height 8-bit grey image (row-major), e.g. BOP's mask_visib.
+void write_png_gray8(const std::filesystem::path& path, int width, int height,
+                     const std::vector<std::uint8_t>& values);
+
 /// A 16-bit grey image read back; width, height and pixels.
 struct Gray16Image {
   int width = 0;

@@ -1,0 +1,213 @@
+// BOP import and export of datasets (issue 14): the bundled dataset exported to BOP and imported
+// back gives the same clouds (within the depth quantisation), ground truth and labels; bad BOP
+// folders are clear errors naming the file, exit 2 from the CLI.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/source_dir.hpp"
+#include "dataset/bop_export.hpp"
+#include "dataset/bop_import.hpp"
+#include "dataset/dataset.hpp"
+#include "dataset/png_io.hpp"
+#include "dataset/scene_cloud.hpp"
+#include "models/catalog.hpp"
+
+namespace modelseg {
+namespace {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::vector<std::string> kScenes{"simple_01", "dense_01", "clutter_01", "assembled_01"};
+
+fs::path temp(const std::string& tag) {
+  const fs::path d = fs::temp_directory_path() / ("modelseg_bop_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+/// The four scenes exported once (shared by the tests; each test copies what it corrupts).
+const fs::path& exported() {
+  static const fs::path out = [] {
+    const fs::path d = temp("export");
+    const Catalog catalog = load_catalog(default_catalog_path());
+    BopExportOptions o;
+    o.scenes = kScenes;
+    EXPECT_EQ(export_bop_dataset(load_dataset(source_dir(), catalog), catalog, d, o), 4);
+    return d;
+  }();
+  return out;
+}
+
+TEST(BopExport, WritesTheBopLayout) {
+  const fs::path& d = exported();
+  for (const char* f : {"camera.json", "models/models_info.json", "models/obj_000001.ply", "models/obj_000007.ply",
+                        "test/000001/scene_camera.json", "test/000001/scene_gt.json", "test/000001/scene_gt_info.json",
+                        "test/000001/depth/000001.png", "test/000001/rgb/000001.png",
+                        "test/000001/mask_visib/000001_000000.png", "test/000004/scene_gt.json",
+                        "test_targets_bop19.json", "bop.json"})
+    EXPECT_TRUE(fs::exists(d / f)) << f;
+  EXPECT_FALSE(fs::exists(d / "test" / "000005"));
+  const json info = read_json(d / "models" / "models_info.json");
+  // The shaft (obj 4) has a continuous symmetry about z; diameters are in mm.
+  EXPECT_NEAR(info["4"]["diameter"].get<double>(), 65.80, 0.01);
+  ASSERT_TRUE(info["4"].contains("symmetries_continuous"));
+  EXPECT_EQ(info["4"]["symmetries_continuous"][0]["axis"], json({0.0, 0.0, 1.0}));
+  const json gt = read_json(d / "test" / "000001" / "scene_gt.json");
+  const GroundTruth truth = read_groundtruth(fs::path(source_dir()) / "groundtruth" / "simple_01.json");
+  ASSERT_EQ(gt["1"].size(), truth.instances.size());
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(gt["1"][0]["cam_t_m2c"][k].get<double>(), 1000.0 * truth.instances[0].pose.translation()[k], 1e-6);
+  const json cam = read_json(d / "test" / "000001" / "scene_camera.json");
+  EXPECT_EQ(cam["1"]["cam_K"][0].get<double>(), truth.camera.fx);
+  EXPECT_EQ(cam["1"]["depth_scale"].get<double>(), 0.1);
+}
+
+TEST(BopRoundTrip, SameCloudsGroundTruthAndLabels) {
+  const fs::path back = temp("back");
+  BopImportOptions o;
+  o.bop = exported();
+  const BopImportSummary s = import_bop_dataset(o, back);
+  EXPECT_EQ(s.images, 4);
+  EXPECT_EQ(s.scenes, 4);
+  EXPECT_EQ(s.models, 7);
+  const Catalog catalog = load_catalog(back / "models" / "models.json");
+  const Catalog original = load_catalog(default_catalog_path());
+  ASSERT_EQ(catalog.models.size(), original.models.size());
+  for (std::size_t m = 0; m < catalog.models.size(); ++m) {
+    EXPECT_EQ(catalog.models[m].name, original.models[m].name);
+    EXPECT_NEAR(catalog.models[m].diameter, original.models[m].diameter, 1e-9);
+    EXPECT_EQ(catalog.models[m].symmetries_continuous.size(), original.models[m].symmetries_continuous.size());
+    EXPECT_EQ(catalog.models[m].symmetries_discrete.size(), original.models[m].symmetries_discrete.size());
+  }
+  const Dataset ds = load_dataset(back, catalog);
+  ASSERT_EQ(ds.scenes.size(), 4u);
+  for (const auto& name : kScenes) {
+    const DatasetScene& a = ds.at(name);
+    const GroundTruth ga = read_groundtruth(a.groundtruth_file);
+    const GroundTruth gb = read_groundtruth(fs::path(source_dir()) / "groundtruth" / (name + ".json"));
+    EXPECT_EQ(ga.category, gb.category);
+    EXPECT_EQ(a.category, gb.category);
+    EXPECT_EQ(ga.camera.fx, gb.camera.fx);
+    EXPECT_EQ(ga.camera.cy, gb.camera.cy);
+    EXPECT_TRUE(ga.camera_to_world.isApprox(gb.camera_to_world, 1e-9));
+    ASSERT_EQ(ga.instances.size(), gb.instances.size());
+    for (std::size_t k = 0; k < ga.instances.size(); ++k) {
+      EXPECT_EQ(ga.instances[k].id, gb.instances[k].id);
+      EXPECT_EQ(ga.instances[k].model, gb.instances[k].model);
+      EXPECT_LT((ga.instances[k].pose.matrix() - gb.instances[k].pose.matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_DOUBLE_EQ(ga.instances[k].visible_fraction, gb.instances[k].visible_fraction);
+    }
+    EXPECT_EQ(read_labels(ga.labels_file, ga.camera), read_labels(gb.labels_file, gb.camera)) << name;
+    const SceneCloudPtr ca = load_scene_cloud(a.cloud_file);
+    const SceneCloudPtr cb = load_scene_cloud(fs::path(source_dir()) / "scenes" / gb.category / (name + ".pcd"));
+    ASSERT_EQ(ca->size(), cb->size());
+    double dz = 0, dxy = 0;
+    std::size_t finite = 0, colour = 0;
+    for (std::size_t i = 0; i < ca->size(); ++i) {
+      const auto &p = ca->points[i], &q = cb->points[i];
+      ASSERT_EQ(std::isfinite(p.z), std::isfinite(q.z)) << name << " pixel " << i;
+      colour += p.r != q.r || p.g != q.g || p.b != q.b;
+      if (!std::isfinite(p.z)) continue;
+      ++finite;
+      dz = std::max(dz, double(std::abs(p.z - q.z)));
+      dxy = std::max(dxy, double(std::max(std::abs(p.x - q.x), std::abs(p.y - q.y))));
+    }
+    EXPECT_GT(finite, 100000u);
+    EXPECT_EQ(colour, 0u) << name;
+    EXPECT_LE(dz, 0.05e-3 + 1e-6) << name << ": depth quantisation is 0.1 mm";
+    EXPECT_LE(dxy, 0.1e-3) << name << ": x, y follow from depth and the pixel ray";
+  }
+}
+
+// ---- bad input -------------------------------------------------------------------------------
+
+fs::path copy_of_export(const std::string& tag) {
+  const fs::path d = temp(tag);
+  fs::copy(exported(), d, fs::copy_options::recursive);
+  return d;
+}
+
+std::string import_error(const fs::path& bop, const fs::path& out) {
+  BopImportOptions o;
+  o.bop = bop;
+  try {
+    import_bop_dataset(o, out);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+int run_cli(const std::string& args, std::string& err) {
+  const char* bin = std::getenv("MODELSEG_BINARY");
+  const fs::path errfile = fs::temp_directory_path() / ("modelseg_bop_cli_" + std::to_string(::getpid()) + ".err");
+  const int rc = std::system((std::string(bin) + " " + args + " > /dev/null 2> " + errfile.string()).c_str());
+  err = read_text_file(errfile);
+  fs::remove(errfile);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/// The library's error names the file; the CLI exits 2 with it; nothing is written.
+void expect_bad(const fs::path& bop, const std::string& file, const std::string& problem) {
+  const fs::path out = temp("out");
+  const std::string e = import_error(bop, out);
+  EXPECT_NE(e.find(file), std::string::npos) << e;
+  EXPECT_NE(e.find(problem), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(out));
+  fs::path tmp = out;
+  EXPECT_FALSE(fs::exists(tmp += ".tmp"));
+  const char* bin = std::getenv("MODELSEG_BINARY");
+  if (!bin || !fs::exists(bin)) return;  // the CLI half needs the built program (ctest sets it)
+  std::string err;
+  EXPECT_EQ(run_cli("dataset import-bop --bop " + bop.string() + " --out " + out.string(), err), 2) << err;
+  EXPECT_NE(err.find(file), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(BopBadInput, MissingSceneCamera) {
+  const fs::path d = copy_of_export("nocam");
+  fs::remove(d / "test" / "000002" / "scene_camera.json");
+  expect_bad(d, "000002/scene_camera.json", "missing");
+}
+
+TEST(BopBadInput, MissingModel) {
+  const fs::path d = copy_of_export("nomodel");
+  fs::remove(d / "models" / "obj_000003.ply");
+  expect_bad(d, "models/obj_000003.ply", "missing");
+}
+
+TEST(BopBadInput, PoseWithANonRotation) {
+  const fs::path d = copy_of_export("badR");
+  const fs::path f = d / "test" / "000003" / "scene_gt.json";
+  json gt = read_json(f);
+  gt["1"][2]["cam_R_m2c"] = json{1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0};
+  write_json_atomic(f, gt);
+  expect_bad(d, "000003/scene_gt.json", "image 1, instance 2: R is not a rotation matrix");
+}
+
+TEST(BopBadInput, DepthOfTheWrongSize) {
+  const fs::path d = copy_of_export("size");
+  write_png_gray16(d / "test" / "000004" / "depth" / "000001.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 9000));
+  expect_bad(d, "000004/depth/000001.png", "image is 320 x 240, expected 640 x 480");
+}
+
+TEST(BopBadInput, OutputFolderInUse) {
+  const fs::path out = temp("busy");
+  fs::create_directories(out);
+  write_text_atomic(out / "keep.txt", "x");
+  EXPECT_NE(import_error(exported(), out).find("not empty"), std::string::npos);
+  EXPECT_TRUE(fs::exists(out / "keep.txt"));
+}
+
+}  // namespace
+}  // namespace modelseg
