@@ -210,8 +210,12 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
     const GroundTruth g = read_groundtruth(data / "groundtruth" / ("00000" + std::to_string(scene_id) + "_000000.json"));
     const Pose& truth = g.instances[std::size_t(obj_id - 1)].pose;
     EXPECT_NEAR(tv[1], truth.translation().y() * 1000.0, 1e-5) << "t in millimetres";
-    if (obj_id == 2)  // the lying shaft: R row-major, R(1, 2) = -sin(90 deg) rotated about z
-      EXPECT_NEAR(rv[5], (truth.linear() * Eigen::AngleAxisd(37 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix())(1, 2), 1e-8);
+    if (obj_id == 2) {  // the shaft as segment-based turned it: R row-major, element (1, 2)
+      const Eigen::Matrix3d turned =
+          truth.linear() * Eigen::AngleAxisd(37 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      EXPECT_NEAR(rv[5], turned(1, 2), 1e-8);
+      EXPECT_NEAR(rv[3], turned(1, 0), 1e-8);
+    }
     ++rows;
   }
   EXPECT_EQ(rows, 4);
