@@ -105,6 +105,7 @@ struct ImageSize {
 
 BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& out) {
   BopImportSummary summary;
+  check_output_folder(out);
   const fs::path split_dir = o.bop / o.split;
   if (!fs::is_directory(o.bop)) throw InputError(o.bop, "BOP dataset folder not found");
   if (!fs::is_directory(split_dir)) throw InputError(split_dir, "split folder not found");

@@ -50,9 +50,13 @@ Pose pose_from_bop(const json& R, const json& t, const fs::path& file, const std
   return p;
 }
 
-int write_bop_folder(const fs::path& out, const std::function<int(const fs::path&)>& write) {
+void check_output_folder(const fs::path& out) {
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)))
     throw InputError(out, "output folder exists and is not empty");
+}
+
+int write_bop_folder(const fs::path& out, const std::function<int(const fs::path&)>& write) {
+  check_output_folder(out);
   fs::path tmp = out;
   tmp += ".tmp";
   fs::remove_all(tmp);

@@ -23,6 +23,9 @@ nlohmann::json translation_to_bop(const Pose& pose);
 Pose pose_from_bop(const nlohmann::json& R, const nlohmann::json& t, const std::filesystem::path& file,
                    const std::string& where);
 
+/// InputError unless `out` does not exist or is an empty folder.
+void check_output_folder(const std::filesystem::path& out);
+
 /// Writes a folder at once: `write(tmp)` fills `out` + ".tmp", which then replaces `out`.
 /// `out` must not exist or be an empty folder (InputError otherwise); on an exception the
 /// temporary folder is removed. Returns what `write` returns.

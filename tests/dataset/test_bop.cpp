@@ -35,21 +35,19 @@ fs::path temp(const std::string& tag) {
   return d;
 }
 
-/// The four scenes exported once (shared by the tests; each test copies what it corrupts).
-const fs::path& exported() {
-  static const fs::path out = [] {
-    const fs::path d = temp("export");
-    const Catalog catalog = load_catalog(default_catalog_path());
-    BopExportOptions o;
-    o.scenes = kScenes;
-    EXPECT_EQ(export_bop_dataset(load_dataset(source_dir(), catalog), catalog, d, o), 4);
-    return d;
-  }();
-  return out;
+/// `scenes` of the bundled dataset exported to a fresh folder.
+fs::path export_scenes(const std::string& tag, const std::vector<std::string>& scenes) {
+  const fs::path d = temp(tag);
+  const Catalog catalog = load_catalog(default_catalog_path());
+  BopExportOptions o;
+  o.scenes = scenes;
+  EXPECT_EQ(export_bop_dataset(load_dataset(source_dir(), catalog), catalog, d, o), int(scenes.size()));
+  return d;
 }
 
-TEST(BopExport, WritesTheBopLayout) {
-  const fs::path& d = exported();
+/// One scene per category exported to BOP, checked, imported back and compared.
+TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTruthAndLabels) {
+  const fs::path d = export_scenes("export", kScenes);
   for (const char* f : {"camera.json", "models/models_info.json", "models/obj_000001.ply", "models/obj_000007.ply",
                         "test/000001/scene_camera.json", "test/000001/scene_gt.json", "test/000001/scene_gt_info.json",
                         "test/000001/depth/000001.png", "test/000001/rgb/000001.png",
@@ -70,12 +68,10 @@ TEST(BopExport, WritesTheBopLayout) {
   const json cam = read_json(d / "test" / "000001" / "scene_camera.json");
   EXPECT_EQ(cam["1"]["cam_K"][0].get<double>(), truth.camera.fx);
   EXPECT_EQ(cam["1"]["depth_scale"].get<double>(), 0.1);
-}
 
-TEST(BopRoundTrip, SameCloudsGroundTruthAndLabels) {
   const fs::path back = temp("back");
   BopImportOptions o;
-  o.bop = exported();
+  o.bop = d;
   const BopImportSummary s = import_bop_dataset(o, back);
   EXPECT_EQ(s.images, 4);
   EXPECT_EQ(s.scenes, 4);
@@ -131,11 +127,8 @@ TEST(BopRoundTrip, SameCloudsGroundTruthAndLabels) {
 
 // ---- bad input -------------------------------------------------------------------------------
 
-fs::path copy_of_export(const std::string& tag) {
-  const fs::path d = temp(tag);
-  fs::copy(exported(), d, fs::copy_options::recursive);
-  return d;
-}
+/// simple_01 alone as a BOP folder (scene 1, image 1) for a test to break.
+fs::path copy_of_export(const std::string& tag) { return export_scenes(tag, {"simple_01"}); }
 
 std::string import_error(const fs::path& bop, const fs::path& out) {
   BopImportOptions o;
@@ -176,8 +169,8 @@ void expect_bad(const fs::path& bop, const std::string& file, const std::string&
 
 TEST(BopBadInput, MissingSceneCamera) {
   const fs::path d = copy_of_export("nocam");
-  fs::remove(d / "test" / "000002" / "scene_camera.json");
-  expect_bad(d, "000002/scene_camera.json", "missing");
+  fs::remove(d / "test" / "000001" / "scene_camera.json");
+  expect_bad(d, "000001/scene_camera.json", "missing");
 }
 
 TEST(BopBadInput, MissingModel) {
@@ -188,24 +181,32 @@ TEST(BopBadInput, MissingModel) {
 
 TEST(BopBadInput, PoseWithANonRotation) {
   const fs::path d = copy_of_export("badR");
-  const fs::path f = d / "test" / "000003" / "scene_gt.json";
+  const fs::path f = d / "test" / "000001" / "scene_gt.json";
   json gt = read_json(f);
   gt["1"][2]["cam_R_m2c"] = json{1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 1.0};
   write_json_atomic(f, gt);
-  expect_bad(d, "000003/scene_gt.json", "image 1, instance 2: R is not a rotation matrix");
+  expect_bad(d, "000001/scene_gt.json", "image 1, instance 2: R is not a rotation matrix");
 }
 
 TEST(BopBadInput, DepthOfTheWrongSize) {
   const fs::path d = copy_of_export("size");
-  write_png_gray16(d / "test" / "000004" / "depth" / "000001.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 9000));
-  expect_bad(d, "000004/depth/000001.png", "image is 320 x 240, expected 640 x 480");
+  write_png_gray16(d / "test" / "000001" / "depth" / "000001.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 9000));
+  expect_bad(d, "000001/depth/000001.png", "image is 320 x 240, expected 640 x 480");
 }
 
 TEST(BopBadInput, OutputFolderInUse) {
   const fs::path out = temp("busy");
   fs::create_directories(out);
   write_text_atomic(out / "keep.txt", "x");
-  EXPECT_NE(import_error(exported(), out).find("not empty"), std::string::npos);
+  BopImportOptions o;
+  o.bop = fs::path(source_dir());  // never read: the output folder is checked first
+  try {
+    import_bop_dataset(o, out);
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(out.string() + ": output folder exists and is not empty"), std::string::npos)
+        << e.what();
+  }
   EXPECT_TRUE(fs::exists(out / "keep.txt"));
 }
 
