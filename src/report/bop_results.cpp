@@ -80,11 +80,15 @@ std::string bop_report_section(const json& bop) {
        "diameter) and AR_MSPD (5..50 px x width/640); instances at least 10 % visible; per image "
        "and model the best-scored N hypotheses (N = its instances). Recall pooled over the images of "
        "the category (`all`: of every scene). Percent.\n\n";
-  std::set<std::string> seen;
+  // The paper's categories in their order, then any others (alphabetical, as JSON keeps them).
   std::vector<std::string> categories;
+  std::set<std::string> others;
   for (const auto& [m, per] : bop.items())
-    for (const auto& [c, v] : per.items())
-      if (c != "all" && seen.insert(c).second) categories.push_back(c);
+    for (const auto& [c, v] : per.items()) others.insert(c);
+  for (const auto& c : standard_categories())
+    if (others.erase(c)) categories.push_back(c);
+  others.erase("all");
+  categories.insert(categories.end(), others.begin(), others.end());
   categories.push_back("all");
   auto pct = [](const json& v, const char* k) {
     if (!v.contains(k) || v[k].is_null()) return std::string("n/a");
