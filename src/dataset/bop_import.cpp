@@ -173,6 +173,7 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
       if (fs::exists(info_json)) infos = read_json(info_json);
       else summary.warnings.push_back(info_json.string() + ": missing; visible fractions set to 1");
       ++summary.scenes;
+      bool warned_colour = false;
       for (const auto& [im_id, gt_list] : by_image(gts, gt_json)) {
         const std::string where = "image " + std::to_string(im_id);
         const std::string key = std::to_string(im_id);
@@ -218,6 +219,9 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
           Rgb8Image c = read_png_rgb8(rgb_png);
           check_size(rgb_png, c.width, c.height, size.width, size.height);
           rgb = std::move(c.rgb);
+        } else if (!warned_colour) {
+          summary.warnings.push_back(dir.string() + ": no rgb/<im_id>.png (JPEG and TIFF are not read): grey points");
+          warned_colour = true;
         }
         const float nan = std::numeric_limits<float>::quiet_NaN();
         for (int v = 0; v < in.height; ++v)

@@ -147,6 +147,8 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
   const BopImportSummary s = import_bop_dataset(o, data);
   EXPECT_EQ(s.images, 2);
   EXPECT_EQ(s.models, 2);
+  ASSERT_EQ(s.warnings.size(), 2u) << "one per scene: no RGB images";
+  EXPECT_NE(s.warnings[0].find("grey points"), std::string::npos) << s.warnings[0];
   EXPECT_TRUE(fs::exists(data / "scenes" / "scene_000001" / "000001_000000.pcd"));
   const GroundTruth gt = read_groundtruth(data / "groundtruth" / "000002_000000.json");
   ASSERT_EQ(gt.instances.size(), 2u);
