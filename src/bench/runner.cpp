@@ -345,9 +345,10 @@ std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig&
     }
   }
   figures.insert(figures.end(), run.figures.begin(), run.figures.end());
-  const double bop_t0 = wall_seconds();
+  const double bop_t0 = wall_seconds(), bop_c0 = process_cpu_seconds();
   const json bop = bop_run_scores(plan, config, run.records, run.warnings);  // BOP19 AR (issue 14)
   plan.run["bop_wall_s"] = wall_seconds() - bop_t0;
+  plan.run["bop_cpu_s"] = process_cpu_seconds() - bop_c0;
   plan.run["warnings"] = run.warnings;
   text("report.md", report_markdown(a, paper, plan.run, figures) + bop_report_section(bop));
 
