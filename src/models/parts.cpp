@@ -106,10 +106,33 @@ Mesh revolve(const Polygon2& profile) {
   return revolve_profile(profile, circle_segments(r_max));
 }
 
-// Shaft: collar d44 x 20, journals d33 x 17, 3 mm tip chamfer to d27; 60 long.
+// Square with rounded corners (side `side`, corner radius `radius`), centred on the origin,
+// counter-clockwise; each corner arc has a vertex on the diagonal, so the corner distance from
+// the centre is exact and the outline maps onto itself under quarter turns and mirrors.
+Polygon2 rounded_square(double side, double radius) {
+  const double h = side / 2, c = h - radius;
+  Polygon2 p;
+  for (int k = 0; k < 4; ++k) {
+    const double a = kPi / 4 + k * kPi / 2;  // the corner's direction
+    const Eigen::Vector2d centre = c * std::sqrt(2.0) * Eigen::Vector2d(std::cos(a), std::sin(a));
+    const Eigen::Vector2d from = centre + radius * Eigen::Vector2d(std::cos(a - kPi / 4), std::sin(a - kPi / 4));
+    const Eigen::Vector2d to = centre + radius * Eigen::Vector2d(std::cos(a + kPi / 4), std::sin(a + kPi / 4));
+    p.push_back(from);
+    append(p, arc_points(centre, from, to, true, arc_step(radius)));
+    p.push_back(to);
+  }
+  return p;
+}
+
+// Shaft: square collar 44 x 44 (corners rounded so that they lie 30.3 mm from the axis, R ~1.96),
+// 21 long; journals d33, 19.5 long each side, with a 3 mm 45-degree tip chamfer to d27; 60 long.
+// Collar flats parallel to x and y.
+constexpr double kShaftCollarSide = 44, kShaftCornerDistance = 30.3;
 Mesh shaft_mm() {
-  return revolve({{0, -30}, {13.5, -30}, {16.5, -27}, {16.5, -10}, {22, -10},
-                  {22, 10}, {16.5, 10}, {16.5, 27}, {13.5, 30}, {0, 30}});
+  const double h = kShaftCollarSide / 2;
+  const double radius = (h * std::sqrt(2.0) - kShaftCornerDistance) / (std::sqrt(2.0) - 1);  // ~1.96
+  return prism_with_revolved_ends(rounded_square(kShaftCollarSide, radius), 10.5,
+                                  {{16.5, 10.5}, {16.5, 27}, {13.5, 30}, {0, 30}}, circle_segments(16.5));
 }
 
 // Peg profile as half-widths: collar 31 x 22 long, 4 mm chamfer to 23, shank 12 long each side,
@@ -148,7 +171,7 @@ std::vector<PartSpec> make_specs() {
   const Pose flip_about_y = rotation(diag(-1, 1, -1));  // turn the plate over about its y axis
   const Pose flip_about_x = rotation(diag(1, -1, -1));  // end-for-end / turn over about x
   const ContinuousSymmetry about_z{};
-  std::vector<Pose> square_peg;  // dihedral group D4 without the identity
+  std::vector<Pose> square_peg;  // dihedral group D4 without the identity (square peg, shaft)
   for (int k = 0; k < 4; ++k) {
     const Eigen::Matrix3d rz = Eigen::AngleAxisd(k * kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     if (k > 0) square_peg.push_back(rotation(rz.array().round().matrix()));
@@ -163,7 +186,8 @@ std::vector<PartSpec> make_specs() {
        plate + ", x along the length, y from the straight edge (-26.5 mm) to the cut-out edge"},
       {"pendulum", "pendulum.ply", red, {flip_about_x}, {}, {78.25, 0},
        plate + ", x along the length, pivot (square hole) at x = -78.25 mm"},
-      {"shaft", "shaft.ply", steel, {flip_about_x}, {about_z}, {0, 0}, turned},
+      {"shaft", "shaft.ply", steel, square_peg, {}, {0, 0},
+       turned + " (square collar, flats parallel to x and y)"},
       {"bolt angular", "bolt_angular.ply", steel2, square_peg, {}, {0, 0},
        turned + " (square sections, sides parallel to x and y)"},
       {"bolt sensor", "bolt_sensor.ply", steel, {flip_about_x}, {about_z}, {0, 0}, turned},

@@ -145,6 +145,63 @@ Mesh extrude_plate(Polygon2 outline, std::vector<PlateHole> holes, double thickn
   return std::move(b.mesh);
 }
 
+Mesh prism_with_revolved_ends(Polygon2 outline, double half_length, const Polygon2& end_profile, int segments,
+                              double phase) {
+  if (end_profile.size() < 2 || end_profile.front().x() <= 0 || end_profile.back().x() != 0 ||
+      end_profile.front().y() != half_length || segments < 3)
+    throw std::invalid_argument("prism_with_revolved_ends: the end profile must run from the face to the axis");
+  make_ccw(outline);
+  auto ring_polygon = [&](double r) {
+    Polygon2 p;
+    for (int j = 0; j < segments; ++j) {
+      const double a = phase + 2 * kPi * j / segments;
+      p.emplace_back(r * std::cos(a), r * std::sin(a));
+    }
+    return p;
+  };
+  const Polygon2 foot = ring_polygon(end_profile.front().x());
+  const auto face = triangulate_polygon({outline, foot});  // the annulus between outline and foot ring
+
+  MeshBuilder b;
+  const auto outline_top = b.add_ring(outline, half_length);
+  const auto outline_bottom = b.add_ring(outline, -half_length);
+  b.band(outline_top, outline_bottom, true);
+  for (const double side : {1.0, -1.0}) {
+    // Rings from the face outwards (up for the upper end, down for the lower one).
+    std::vector<std::vector<int>> rings;
+    for (std::size_t k = 0; k < end_profile.size(); ++k) {
+      const double r = end_profile[k].x(), z = side * end_profile[k].y();
+      rings.push_back(r == 0 ? std::vector<int>{b.add({0, 0, z})} : b.add_ring(ring_polygon(r), z));
+    }
+    std::vector<int> face_ids = side > 0 ? outline_top : outline_bottom;
+    face_ids.insert(face_ids.end(), rings[0].begin(), rings[0].end());
+    for (const auto& t : face) {
+      if (side > 0) b.tri(face_ids[t[0]], face_ids[t[1]], face_ids[t[2]]);
+      else b.tri(face_ids[t[0]], face_ids[t[2]], face_ids[t[1]]);
+    }
+    for (std::size_t k = 0; k + 1 < rings.size(); ++k) {
+      // Upper end: from ring k up to ring k + 1 the surface faces away from the axis when
+      // listed as (inner = the next ring, outer = this ring); the lower end is mirrored.
+      const auto& near = rings[k];
+      const auto& far = rings[k + 1];
+      for (int j = 0; j < segments; ++j) {
+        const int jn = (j + 1) % segments;
+        if (far.size() == 1) {
+          if (side > 0) b.tri(near[j], near[jn], far[0]);
+          else b.tri(near[jn], near[j], far[0]);
+        } else if (side > 0) {
+          b.tri(near[j], near[jn], far[jn]);
+          b.tri(near[j], far[jn], far[j]);
+        } else {
+          b.tri(near[jn], near[j], far[j]);
+          b.tri(near[jn], far[j], far[jn]);
+        }
+      }
+    }
+  }
+  return std::move(b.mesh);
+}
+
 Mesh revolve_profile(const Polygon2& profile, int segments, double phase) {
   if (profile.size() < 3 || profile.front().x() != 0 || profile.back().x() != 0 || segments < 3)
     throw std::invalid_argument("revolve_profile: profile must run from the axis to the axis");

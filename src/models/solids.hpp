@@ -33,6 +33,16 @@ Mesh extrude_plate(Polygon2 outline, std::vector<PlateHole> holes, double thickn
 /// is segments = 4, phase = pi / 4, r = half the side times sqrt 2).
 Mesh revolve_profile(const Polygon2& profile, int segments, double phase = 0.0);
 
+/// A prism of `outline` along z from -half_length to +half_length with a solid of revolution
+/// about z on each end face (a shaft's collar and journals). `end_profile` lists (r, z) of the
+/// upper end from its foot ring on the prism's face (z = half_length, r > 0) to its top point on
+/// the axis (r = 0); the lower end is its mirror image (z -> -z). Each ring has `segments`
+/// vertices at angles phase + 2 pi k / segments; the foot ring must lie inside the outline.
+/// The end faces are triangulated between outline and foot ring, so the solid is one closed
+/// surface without internal faces.
+Mesh prism_with_revolved_ends(Polygon2 outline, double half_length, const Polygon2& end_profile, int segments,
+                              double phase = 0.0);
+
 /// Signed area (> 0 counter-clockwise).
 double polygon_area(const Polygon2& p);
 

@@ -106,9 +106,12 @@ TEST(Catalog, FixtureIsValidAndConvertsUnits) {
   const Catalog cat = load_catalog(f.write());
   ASSERT_EQ(cat.models.size(), 1u);
   EXPECT_EQ(cat.models[0].file, (f.dir / "shaft.ply").lexically_normal());
-  // Continuous symmetry about z, and the flip.
-  ASSERT_EQ(cat.models[0].symmetries_continuous.size(), 1u);
-  EXPECT_TRUE(cat.models[0].symmetries_continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ()));
+  // The square collar: quarter turns about z and the flips (7 besides the identity), nothing continuous.
+  EXPECT_EQ(cat.models[0].symmetries_discrete.size(), 7u);
+  EXPECT_TRUE(cat.models[0].symmetries_continuous.empty());
+  f.j["models"][0]["symmetries_continuous"] = {{{"axis", {0, 0, 2}}, {"offset", {0, 0, 0}}}};
+  ASSERT_EQ(load_catalog(f.write()).models[0].symmetries_continuous.size(), 1u);
+  EXPECT_TRUE(load_catalog(f.write()).models[0].symmetries_continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ()));
   // Translations of symmetries are converted to metres.
   f.j["models"][0]["symmetries_discrete"][0][3] = 20.0;  // 20 mm
   f.j["models"][0]["units"] = "cm";
@@ -135,7 +138,8 @@ TEST(Catalog, ErrorsNameTheFileTheEntryAndTheProblem) {
          j["models"][0]["symmetries_discrete"][0] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
        },
        "is a reflection"},
-      {[](auto& j) { j["models"][0]["symmetries_continuous"][0]["axis"] = {0, 0, 0}; }, "axis must not be zero"},
+      {[](auto& j) { j["models"][0]["symmetries_continuous"] = {{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}}; },
+       "axis must not be zero"},
       {[](auto& j) { j["models"][0]["color"] = {300, 0, 0}; }, "color must be 3 integers 0..255"},
       {[](auto& j) { j["models"][0]["diameter"] = -1; }, "diameter must be positive"},
       {[](auto& j) { j["models"].push_back(j["models"][0]); }, "models[1] (\"shaft\"): duplicate model name"},

@@ -57,7 +57,7 @@ TEST(PartMesh, BoundingBoxesMatchTheTable) {
       {"faceplate", {-101, -100.45, -10}, {101, 100.45, 10}},      // 202 x 200.9 (z -23.1 .. -224.0)
       {"separator", {-90, -26.5, -10}, {90, 26.5, 10}},            // 180 x 53 x 20
       {"pendulum", {-118.25, -40, -10}, {118.25, 40, 10}},         // 236.5 long, R40 pivot end
-      {"shaft", {-22, -22, -30}, {22, 22, 30}},                    // collar d44, 60 long
+      {"shaft", {-22, -22, -30}, {22, 22, 30}},                    // collar 44 x 44, 60 long
       {"bolt angular", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},     // collar 31 x 31, 60 long
       {"bolt sensor", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},      // collar d31, 60 long
       {"pendulum head", {-35, -35, -22.5}, {35, 35, 22.5}},        // disc d70 x 25 + stub 20
@@ -220,13 +220,15 @@ void add_radius(std::vector<Probe>& v, double r, double z, bool square) {
 TEST(PartMesh, TurnedPartsProfilesMatchTheTable) {
   std::vector<Probe> shaft;
   for (double zs : {-1.0, 1.0}) {
-    add_radius(shaft, 22, zs * 5, false);         // collar d44 x 20
-    add_radius(shaft, 16.5, zs * 18, false);      // journals d33 x 17
+    add_radius(shaft, 22, zs * 5, true);          // square collar 44 x 44, 21 long
+    add_radius(shaft, 16.5, zs * 18, false);      // journals d33 x 19.5
     add_radius(shaft, 15, zs * 28.5, false);      // tip chamfer d33 -> d27 over 3 mm
     shaft.push_back({0, 0, zs * 29.5, true});
     shaft.push_back({0, 0, zs * 30.5, false});
-    shaft.push_back({20, 0, zs * 9.5, true});     // collar ends at +-10
-    shaft.push_back({20, 0, zs * 10.5, false});
+    shaft.push_back({20, 0, zs * 10, true});      // collar ends at +-10.5
+    shaft.push_back({20, 0, zs * 11, false});
+    shaft.push_back({21, 21, zs * 10, true});     // rounded corners 30.3 from the axis
+    shaft.push_back({21.6, 21.6, zs * 10, false});
   }
   expect_probes("shaft", shaft);
   for (const std::string part : {"bolt sensor", "bolt angular"}) {

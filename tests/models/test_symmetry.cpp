@@ -47,7 +47,7 @@ TEST(Symmetry, EveryListedSymmetryMapsTheMeshOntoItself) {
         ++checked;
       }
   }
-  EXPECT_EQ(checked, 1 + 1 + 1 + (1 + 4) + 7 + (1 + 4) + 4);
+  EXPECT_EQ(checked, 1 + 1 + 1 + 7 + 7 + (1 + 4) + 4);
 }
 
 TEST(Symmetry, RotationsThatAreNotSymmetriesDoNotMapTheMeshOntoItself) {
@@ -64,6 +64,7 @@ TEST(Symmetry, RotationsThatAreNotSymmetriesDoNotMapTheMeshOntoItself) {
       {"pendulum head", rotation_about(Eigen::Vector3d::UnitX(), o, M_PI)},  // stub to the other face
       {"bolt angular", rotation_about(Eigen::Vector3d::UnitZ(), o, M_PI / 4)},
       {"shaft", rotation_about(Eigen::Vector3d::UnitY(), o, M_PI / 2)},
+      {"shaft", rotation_about(Eigen::Vector3d::UnitZ(), o, M_PI / 4)},      // square collar
   };
   for (const auto& c : cases) {
     const auto& m = committed().at(c.name);
@@ -71,17 +72,19 @@ TEST(Symmetry, RotationsThatAreNotSymmetriesDoNotMapTheMeshOntoItself) {
   }
 }
 
-TEST(Symmetry, SquarePegListsTheWholeDihedralGroup) {
+TEST(Symmetry, SquarePegAndShaftListTheWholeDihedralGroup) {
   // 4-fold about the axis and the end-for-end flip: 8 elements, 7 without the identity.
-  const auto& syms = committed().at("bolt angular").symmetries_discrete;
-  ASSERT_EQ(syms.size(), 7u);
-  for (const auto& a : syms)
-    for (const auto& b : syms) {
-      const Pose ab = a * b;
-      bool found = ab.isApprox(Pose::Identity(), 1e-9);
-      for (const auto& c : syms) found = found || ab.isApprox(c, 1e-9);
-      EXPECT_TRUE(found) << "the listed symmetries are not closed under composition";
-    }
+  for (const char* name : {"bolt angular", "shaft"}) {
+    const auto& syms = committed().at(name).symmetries_discrete;
+    ASSERT_EQ(syms.size(), 7u) << name;
+    for (const auto& a : syms)
+      for (const auto& b : syms) {
+        const Pose ab = a * b;
+        bool found = ab.isApprox(Pose::Identity(), 1e-9);
+        for (const auto& c : syms) found = found || ab.isApprox(c, 1e-9);
+        EXPECT_TRUE(found) << name << ": the listed symmetries are not closed under composition";
+      }
+  }
 }
 
 }  // namespace
