@@ -164,8 +164,10 @@ bool build_assembly(const AssemblyParts& a, const Pose& face, Rng& rng, std::vec
   };
   if (interpenetrates(*a.faceplate, face, local, 0.0005)) return false;
   local.push_back({a.faceplate, face});
-  Pose shaft = vertical_at(*a.shaft, rot_z(rng.uniform(0, 2 * kPi)), kShaftHole);
+  // The shaft's turn about its axis is set with the pendulum's below.
+  Pose shaft = vertical_at(*a.shaft, Eigen::Matrix3d::Identity(), kShaftHole);
   if (!lower_onto(*a.shaft, shaft, local)) return false;
+  const std::size_t shaft_index = local.size();
   local.push_back({a.shaft, shaft});
   for (int h : a.round_holes) {
     Pose peg = vertical_at(*a.round_peg, rot_z(rng.uniform(0, 2 * kPi)), kRoundHoles[h]);
@@ -184,11 +186,21 @@ bool build_assembly(const AssemblyParts& a, const Pose& face, Rng& rng, std::vec
     if (!lower_onto(*a.separator, sep, local)) return false;
     local.push_back({a.separator, sep});
   }
-  // The pendulum turns about the shaft; its arm points away from the separator side (-y).
+  // The pendulum turns about the shaft; its arm points away from the separator side (-y). Its
+  // square pivot hole (46 x 46) locks the shaft's square collar (44 x 44, corners 30.3 mm from
+  // the axis), so the shaft turns with it: collar flats parallel to the hole's.
   bool ok = false;
   Pose pend;
   for (int t = 0; t < 12 && !ok; ++t) {
     const double phi = rng.uniform(-kPi + 0.45, -0.45);
+    Pose turned = shaft;
+    turned.linear() = face.linear() * rot_z(phi);
+    const Eigen::Vector3d axis_point = 0.5 * (a.shaft->query->box_min() + a.shaft->query->box_max());
+    turned.translation() = shaft * axis_point - turned.linear() * axis_point;
+    std::vector<Placed> others = local;
+    others.erase(others.begin() + static_cast<std::ptrdiff_t>(shaft_index));
+    if (interpenetrates(*a.shaft, turned, others, 0.0005)) continue;
+    local[shaft_index].pose = turned;
     pend = Pose::Identity();
     pend.linear() = face.linear() * rot_z(phi);
     pend.translation() = face * kShaftHole - pend.linear() * kPendulumPivot;
@@ -343,7 +355,7 @@ SceneSpec generate_scene(const std::string& category, int index, const SceneMode
   SceneSpec s;
   char name[64];
   std::snprintf(name, sizeof name, "%s_%02d", category.c_str(), index);
-  s.scene = name;
+  s.scene = cfg.scene_prefix + name;
   s.category = category;
   s.seed = scene_seed(cfg.seed, category, index);
   Rng rng{s.seed};

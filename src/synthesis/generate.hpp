@@ -34,6 +34,7 @@ struct GeneratorConfig {
   double max_distance = 1.3;
   double min_elevation_deg = 35;   ///< look-down angle range
   double max_elevation_deg = 60;
+  std::string scene_prefix;        ///< prepended to the scene names (e.g. "val_" for the validation split)
 
   template <class V>
   void visit(V& v) {
@@ -44,6 +45,7 @@ struct GeneratorConfig {
     v.field("max_distance", max_distance, "m", "farthest camera distance to the scene centre", 0.5, 3.0);
     v.field("min_elevation_deg", min_elevation_deg, "deg", "smallest look-down angle", 10.0, 90.0);
     v.field("max_elevation_deg", max_elevation_deg, "deg", "largest look-down angle", 10.0, 90.0);
+    v.field("scene_prefix", scene_prefix, "", "prepended to the scene names (the seeds depend on category and index only)");
   }
 };
 
@@ -54,7 +56,7 @@ const std::vector<std::string>& cranfield_part_names();
 using RestingLibrary = std::map<std::string, std::vector<Eigen::Matrix3d>>;
 RestingLibrary make_resting_library(const SceneModels& models, std::uint64_t seed);
 
-/// One scene's specification ("<category>_<index, from 1, two digits>").
+/// One scene's specification ("<scene_prefix><category>_<index, from 1, two digits>").
 SceneSpec generate_scene(const std::string& category, int index, const SceneModels& models,
                          const RestingLibrary& resting, const GeneratorConfig& config);
 

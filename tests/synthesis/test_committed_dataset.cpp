@@ -136,3 +136,33 @@ TEST(CommittedDataset, CategoriesAreAsHardAsTheyShouldBe) {
   EXPECT_LT(mean("assembled"), 0.8);
   EXPECT_LT(mean("clutter"), mean("simple"));
 }
+
+TEST(CommittedDataset, AssembledShaftCollarsSitSquareInThePendulumPivotHoles) {
+  // The shaft's square collar (44 x 44) locks in the pendulum's 46 x 46 pivot hole: the shaft's
+  // axis on the hole's centre and parallel to the hole's, the collar's flats parallel to the
+  // hole's (a turn of more than ~3 degrees would put the collar's corners into the pendulum).
+  const Eigen::Vector3d pivot(-0.07825, 0, 0);  // pendulum model frame
+  int pairs = 0;
+  for (const auto& f : spec_files()) {
+    const SceneSpec s = read_scene_spec(f);
+    if (s.category != "assembled") continue;
+    for (const auto& p : s.instances) {
+      if (p.model != "pendulum") continue;
+      const Eigen::Vector3d hole = p.pose * pivot;
+      for (const auto& q : s.instances) {
+        if (q.model != "shaft") continue;
+        const Eigen::Vector3d axis = q.pose.linear().col(2), hole_axis = p.pose.linear().col(2);
+        const Eigen::Vector3d d = q.pose.translation() - hole;
+        if ((d - d.dot(hole_axis) * hole_axis).norm() > 0.005) continue;  // not this pendulum's shaft
+        ++pairs;
+        EXPECT_GT(std::abs(axis.dot(hole_axis)), std::cos(0.5 * M_PI / 180)) << s.scene;
+        const double turn = std::atan2(hole_axis.dot(p.pose.linear().col(0).cross(q.pose.linear().col(0))),
+                                       p.pose.linear().col(0).dot(q.pose.linear().col(0)));
+        const double off = std::remainder(turn, M_PI / 2);
+        EXPECT_LT(std::abs(off), 0.5 * M_PI / 180) << s.scene << ": collar turned " << off * 180 / M_PI
+                                                   << " degrees in the pivot hole";
+      }
+    }
+  }
+  EXPECT_EQ(pairs, 12);  // two assemblies per scene
+}
