@@ -39,6 +39,28 @@ struct MeshBuilder {
       }
     }
   }
+  // Band of a surface of revolution about z from ring `a` to ring `b` (corresponding vertices
+  // counter-clockwise seen from +z, or a single vertex on the axis), facing away from the axis:
+  // b lies above a, or below it when `downward`.
+  void revolved_band(const std::vector<int>& a, const std::vector<int>& b, bool downward) {
+    const std::size_t n = std::max(a.size(), b.size());
+    for (std::size_t j = 0; j < n; ++j) {
+      const std::size_t jn = (j + 1) % n;
+      if (a.size() == 1) {
+        if (downward) tri(a[0], b[j], b[jn]);
+        else tri(a[0], b[jn], b[j]);
+      } else if (b.size() == 1) {
+        if (downward) tri(a[jn], a[j], b[0]);
+        else tri(a[j], a[jn], b[0]);
+      } else if (downward) {
+        tri(a[jn], a[j], b[j]);
+        tri(a[jn], b[j], b[jn]);
+      } else {
+        tri(a[j], a[jn], b[jn]);
+        tri(a[j], b[jn], b[j]);
+      }
+    }
+  }
 };
 
 void make_ccw(Polygon2& p) {
@@ -179,25 +201,7 @@ Mesh prism_with_revolved_ends(Polygon2 outline, double half_length, const Polygo
       if (side > 0) b.tri(face_ids[t[0]], face_ids[t[1]], face_ids[t[2]]);
       else b.tri(face_ids[t[0]], face_ids[t[2]], face_ids[t[1]]);
     }
-    for (std::size_t k = 0; k + 1 < rings.size(); ++k) {
-      // Upper end: from ring k up to ring k + 1 the surface faces away from the axis when
-      // listed as (inner = the next ring, outer = this ring); the lower end is mirrored.
-      const auto& near = rings[k];
-      const auto& far = rings[k + 1];
-      for (int j = 0; j < segments; ++j) {
-        const int jn = (j + 1) % segments;
-        if (far.size() == 1) {
-          if (side > 0) b.tri(near[j], near[jn], far[0]);
-          else b.tri(near[jn], near[j], far[0]);
-        } else if (side > 0) {
-          b.tri(near[j], near[jn], far[jn]);
-          b.tri(near[j], far[jn], far[j]);
-        } else {
-          b.tri(near[jn], near[j], far[j]);
-          b.tri(near[jn], far[j], far[jn]);
-        }
-      }
-    }
+    for (std::size_t k = 0; k + 1 < rings.size(); ++k) b.revolved_band(rings[k], rings[k + 1], side < 0);
   }
   return std::move(b.mesh);
 }
@@ -220,21 +224,7 @@ Mesh revolve_profile(const Polygon2& profile, int segments, double phase) {
     }
     rings.push_back(ring);
   }
-  for (std::size_t k = 0; k + 1 < rings.size(); ++k) {
-    const auto& lo = rings[k];
-    const auto& hi = rings[k + 1];
-    for (int j = 0; j < segments; ++j) {
-      const int jn = (j + 1) % segments;
-      if (lo.size() == 1) {
-        b.tri(lo[0], hi[jn], hi[j]);
-      } else if (hi.size() == 1) {
-        b.tri(lo[j], lo[jn], hi[0]);
-      } else {
-        b.tri(lo[j], lo[jn], hi[jn]);
-        b.tri(lo[j], hi[jn], hi[j]);
-      }
-    }
-  }
+  for (std::size_t k = 0; k + 1 < rings.size(); ++k) b.revolved_band(rings[k], rings[k + 1], false);
   return std::move(b.mesh);
 }
 
