@@ -8,6 +8,7 @@ namespace {
 struct BenchOptions {
   std::string config;
   std::string out = "results/latest";
+  std::string dataset;  // overrides the config key `dataset`
   bool resume = false;
 };
 
@@ -21,10 +22,13 @@ const bool registered = modelseg::register_command(
                       "JSON file overriding any subset of the configuration (modelseg config "
                       "--reference lists the keys); e.g. benchmarks/ci.json");
        sub.add_option("--out", opt->out, "output folder")->capture_default_str();
+       sub.add_option("--dataset", opt->dataset,
+                      "dataset folder, e.g. build/validation (overrides the config key `dataset`)");
        sub.add_flag("--resume", opt->resume,
                     "reuse the scene records already in the output folder (same configuration)");
        sub.callback([opt] {
-         const modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
+         modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
+         if (!opt->dataset.empty()) config.dataset = opt->dataset;
          const int code = modelseg::bench_command(config, opt->out, opt->resume, std::cout,
                                                   std::cerr, modelseg::Progress::stderr_is_terminal());
          if (code != 0)
