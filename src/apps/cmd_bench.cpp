@@ -3,12 +3,14 @@
 
 #include "apps/command.hpp"
 #include "bench/runner.hpp"
+#include "bench/sweep.hpp"
 
 namespace {
 struct BenchOptions {
   std::string config;
   std::string out = "results/latest";
   bool resume = false;
+  std::string shard;
 };
 
 const bool registered = modelseg::register_command(
@@ -23,10 +25,18 @@ const bool registered = modelseg::register_command(
        sub.add_option("--out", opt->out, "output folder")->capture_default_str();
        sub.add_flag("--resume", opt->resume,
                     "reuse the scene records already in the output folder (same configuration)");
+       sub.add_option("--shard", opt->shard,
+                      "K/N: run only scenes K, K+N, ... (records and shard.json; combine the "
+                      "shards with `modelseg merge`)");
        sub.callback([opt] {
          const modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
-         const int code = modelseg::bench_command(config, opt->out, opt->resume, std::cout,
-                                                  std::cerr, modelseg::Progress::stderr_is_terminal());
+         const bool terminal = modelseg::Progress::stderr_is_terminal();
+         const int code =
+             opt->shard.empty()
+                 ? modelseg::bench_command(config, opt->out, opt->resume, std::cout, std::cerr, terminal)
+                 : modelseg::bench_shard_command(config, opt->out, opt->resume,
+                                                 modelseg::parse_shard(opt->shard), std::cout,
+                                                 std::cerr, terminal);
          if (code != 0)
            throw modelseg::ExitCode(code, "some scenes failed; their errors are in " + opt->out +
                                               "/results.json");

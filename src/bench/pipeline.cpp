@@ -41,13 +41,11 @@ LoadedScene load_scene(const DatasetScene& s) {
   return out;
 }
 
-namespace {
-
 /// The points of each library model for the pose errors: its dense surface samples, or at most
 /// `max_points` of them chosen by farthest-point sampling (pcl::FarthestPointSampling, fixed
 /// seed), which spreads them evenly over the surface (ADD averages over them) and picks the
 /// extreme points early (MSSD's maximum over a surface is reached at extreme points).
-ScoringModels scoring_models(const ModelLibrary& library, const EvaluationConfig& config) {
+ScoringModels make_scoring_models(const ModelLibrary& library, const EvaluationConfig& config) {
   ScoringModels out;
   for (int i = 0; i < library.size(); ++i) {
     const auto cloud = library.cloud(i);
@@ -72,15 +70,13 @@ ScoringModels scoring_models(const ModelLibrary& library, const EvaluationConfig
   return out;
 }
 
-}  // namespace
-
 Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   const double t0 = wall_seconds();
   const Catalog catalog = load_catalog(plan.dataset_root / "models" / "models.json");
   ModelLibraryPtr library = build_model_library(catalog, plan.models, config.library);
   Pipeline p;
   const double t1 = wall_seconds();
-  p.scoring_models = scoring_models(*library, config.evaluation);
+  p.scoring_models = make_scoring_models(*library, config.evaluation);
   p.scoring_setup_wall_s = wall_seconds() - t1;
   p.load = load_scene;
   const SegmentationConfig seg = config.segmentation;

@@ -83,6 +83,9 @@ struct Pipeline {
 /// The real stages: builds the model library (cached on disk) and the scoring models.
 Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan);
 
+/// The pose-error points of every library model (make_pipeline's scoring models).
+ScoringModels make_scoring_models(const ModelLibrary& library, const EvaluationConfig& config);
+
 struct BenchRun {
   std::vector<SceneRecord> records;  ///< per scene: each method, then "model-free"
   int failed = 0;                    ///< records with an error

@@ -8,30 +8,44 @@
 
 namespace modelseg {
 
-MethodResult run_point_based(const SceneInput& input, const ModelLibrary& library,
-                             const PointBasedConfig& config) {
+PointBasedRecognition recognize_point_based(const SceneInput& input, const ModelLibrary& library,
+                                            const PointBasedConfig& config,
+                                            SceneFeaturesPtr features) {
   if (!input.cloud) throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
-  MethodResult result;
-  const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, config.scene, library.config().descriptor);
-  result.timings = features->timings();
-  result.warnings = features->warnings();
-  result.labels.assign(input.cloud->size(), 0);
+  PointBasedRecognition out;
+  out.features = features ? std::move(features)
+                          : compute_scene_features(input.cloud, config.scene, library.config().descriptor);
+  out.timings = out.features->timings();
+  out.warnings = out.features->warnings();
 
   GenerationStats stats;
   const std::vector<Hypothesis> hypotheses = generate_hypotheses(
-      *features, library, nullptr, config.grouping_threshold, config.generator, &stats);
-  result.timings.insert(result.timings.end(), stats.timings.begin(), stats.timings.end());
+      *out.features, library, nullptr, config.grouping_threshold, config.generator, &stats);
+  out.timings.insert(out.timings.end(), stats.timings.begin(), stats.timings.end());
 
   StageTimer timer;
   VerificationResult verified =
-      verify_hypotheses(*features, input.camera, hypotheses, library, config.verification);
-  result.timings.push_back(timer.lap("verification"));
-  result.hypotheses = std::move(verified.accepted);
+      verify_hypotheses(*out.features, input.camera, hypotheses, library, config.verification);
+  out.timings.push_back(timer.lap("verification"));
+  out.accepted = std::move(verified.accepted);
+  return out;
+}
 
-  result.labels = label_points_knn(*features, result.hypotheses, library, config.labeling);
+MethodResult label_point_based(const PointBasedRecognition& recognition,
+                               const ModelLibrary& library, const LabelingConfig& labeling) {
+  MethodResult result;
+  result.timings = recognition.timings;
+  result.warnings = recognition.warnings;
+  result.hypotheses = recognition.accepted;
+  StageTimer timer;
+  result.labels = label_points_knn(*recognition.features, result.hypotheses, library, labeling);
   result.timings.push_back(timer.lap("labeling"));
   return result;
+}
+
+MethodResult run_point_based(const SceneInput& input, const ModelLibrary& library,
+                             const PointBasedConfig& config) {
+  return label_point_based(recognize_point_based(input, library, config), library, config.labeling);
 }
 
 }  // namespace modelseg

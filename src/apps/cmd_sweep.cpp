@@ -1,0 +1,39 @@
+// `modelseg sweep`: a parameter sweep of the benchmark (see bench/sweep.hpp).
+#include <iostream>
+#include <optional>
+
+#include "apps/command.hpp"
+#include "bench/sweep.hpp"
+
+namespace {
+struct SweepOptions {
+  std::string config, grid, out, shard;
+  bool resume = false;
+};
+
+const bool registered = modelseg::register_command(
+    {"sweep",
+     "Run the benchmark once per setting of a parameter grid, reusing the stages the settings "
+     "share; tidy sweep_*.csv and sweep.json",
+     [](CLI::App& sub) {
+       auto opt = std::make_shared<SweepOptions>();
+       sub.add_option("--config", opt->config, "base configuration (JSON overrides), e.g. benchmarks/ci.json");
+       sub.add_option("--grid", opt->grid,
+                      "grid JSON: {\"product\": {\"a.b\": [values]}, \"settings\": [partial configs]}, "
+                      "e.g. benchmarks/sweeps/labeling_k.json")
+           ->required();
+       sub.add_option("--out", opt->out, "output folder")->required();
+       sub.add_option("--shard", opt->shard,
+                      "K/N: run only items K, K+N, ... of the (setting, scene) items; combine with "
+                      "`modelseg merge`");
+       sub.add_flag("--resume", opt->resume, "reuse the records already in the output folders");
+       sub.callback([opt] {
+         const modelseg::BenchConfig base = modelseg::load_bench_config(opt->config);
+         std::optional<modelseg::Shard> shard;
+         if (!opt->shard.empty()) shard = modelseg::parse_shard(opt->shard);
+         const int code = modelseg::sweep_command(base, opt->grid, opt->out, opt->resume, shard, std::cout,
+                                                  std::cerr, modelseg::Progress::stderr_is_terminal());
+         if (code != 0) throw modelseg::ExitCode(code, "some records failed; see the settings' results.json");
+       });
+     }});
+}  // namespace

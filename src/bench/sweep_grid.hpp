@@ -1,0 +1,53 @@
+#pragma once
+// The grid of a parameter sweep (issue 9): a JSON file
+//
+//   {"product":  {"point_based.labeling.k": [1, 4, 8], "library.descriptor.support_radius": [0.02, 0.03]},
+//    "settings": [{}, {"segment_based": {"min_patch_points": 200}}]}
+//
+// "product" maps config paths (dotted, as `modelseg config --reference` lists them) to lists of
+// values: their Cartesian product (keys in sorted order, the last varying fastest). "settings"
+// lists partial configurations (nested, as a --config file; {} = the base configuration as it
+// is). With both, every setting is combined with every point of the product (a key may not be
+// in both). Each setting's values are checked against the config machinery (known key, type,
+// range) as a --config file would be. Keys that choose the run's items (dataset, scenes,
+// categories, methods) cannot be swept.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/bench_config.hpp"
+
+namespace modelseg {
+
+struct SweepSetting {
+  std::string hash;            ///< first 10 hex digits of sha256(overrides), the folder name
+  nlohmann::json overrides;    ///< the partial configuration, nested
+  BenchConfig config;          ///< base + overrides
+};
+
+struct SweepGrid {
+  std::string source;                    ///< the grid file (for messages and sweep.json)
+  nlohmann::json json;                   ///< the grid as read
+  std::vector<std::string> parameters;   ///< dotted paths of every swept key, sorted
+  std::vector<SweepSetting> settings;    ///< in grid order
+};
+
+/// Reads and checks a grid file; ConfigError / InputError naming the file and the problem.
+SweepGrid load_sweep_grid(const std::filesystem::path& file, const BenchConfig& base);
+SweepGrid sweep_grid_from_json(const nlohmann::json& grid, const std::string& source,
+                               const BenchConfig& base);
+
+/// Dotted paths of the leaves of partial configurations (the swept parameters), sorted.
+std::vector<std::string> swept_parameters(const std::vector<nlohmann::json>& overrides);
+
+/// A setting's value of a dotted parameter: from its overrides, else its effective `config`.
+nlohmann::json setting_value(const nlohmann::json& overrides, const nlohmann::json& config,
+                             const std::string& parameter);
+
+/// A parameter value as a CSV cell: strings as they are, everything else as JSON.
+std::string parameter_cell(const nlohmann::json& value);
+
+}  // namespace modelseg

@@ -1,0 +1,366 @@
+// Sweeps, shards and merge (issue 9) on the mini dataset with the fake pipeline: grid parsing
+// and its bad input, shard numbers, stage keys, and that merging N = 1, 2, 3 shards writes
+// exactly what one process writes (timings and run blocks aside).
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "bench/merge.hpp"
+#include "bench/stage_cache.hpp"
+#include "bench/sweep.hpp"
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/source_dir.hpp"
+#include "mini_dataset.hpp"
+
+using namespace modelseg;
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+namespace {
+
+BenchConfig mini_config(const fs::path& root) {
+  BenchConfig c;
+  c.dataset = root.string();
+  c.figures = false;
+  c.paper_results = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();
+  return c;
+}
+
+/// A grid whose settings change real scoring: segment-based's false positive counts or not as
+/// a confusion depending on the distance; te_re vs mssd matching.
+const json kGrid = json::parse(R"({
+  "product": {"evaluation.matching.confusion_distance": [0.5, 2.0]},
+  "settings": [{}, {"evaluation": {"matching": {"metric": "te_re"}}}]
+})");
+
+fs::path write_grid(const fs::path& dir, const json& grid, const std::string& name = "grid.json") {
+  fs::create_directories(dir);
+  write_json_atomic(dir / name, grid);
+  return dir / name;
+}
+
+PipelineFactory fake_factory(std::shared_ptr<test::FakeState> state) {
+  return [state](const RunUnit& u, StageCache&) { return test::fake_pipeline(u.config.dataset, state); };
+}
+
+/// Runs `modelseg sweep` (or bench with grid empty) in-process with the fake pipeline.
+int sweep(const BenchConfig& c, const fs::path& grid, const fs::path& out, std::optional<Shard> shard) {
+  std::ostringstream log;
+  auto state = std::make_shared<test::FakeState>();
+  return sweep_command(c, grid, out, false, shard, log, log, false, fake_factory(state));
+}
+
+int bench_shard(const BenchConfig& c, const fs::path& out, const Shard& shard) {
+  std::ostringstream log;
+  return bench_shard_command(c, out, false, shard, log, log, false,
+                             fake_factory(std::make_shared<test::FakeState>()));
+}
+
+/// The plain bench of test_runner: plan, fake pipeline, run, outputs.
+void bench(const BenchConfig& c, const fs::path& out) {
+  BenchPlan plan = plan_bench(c, out, false);
+  const Pipeline p = test::fake_pipeline(c.dataset, std::make_shared<test::FakeState>());
+  std::ostringstream log;
+  Progress progress(log, int(plan.scenes.size()), false);
+  BenchRun run = run_bench(plan, c, p, progress);
+  write_bench_outputs(plan, c, run);
+}
+
+int merge(const std::vector<fs::path>& dirs, const fs::path& out) {
+  std::ostringstream log;
+  return merge_command(dirs, out, log, log);
+}
+
+/// A results.json, record, sweep.json or setting.json without what differs between runs.
+json stable(json j) {
+  j.erase("run");
+  j.erase("timing");
+  j.erase("scoring_share");
+  j.erase("timings");
+  j.erase("scoring");
+  if (j.contains("scenes") && j["scenes"].is_array())
+    for (auto& s : j["scenes"]) {
+      s.erase("timings");
+      s.erase("scoring");
+    }
+  return j;
+}
+
+/// Every file of `expected` (a single process's output) has its equal in `actual`: CSVs and
+/// images byte for byte (timings aside), JSON without the run blocks and timings.
+void expect_same_outputs(const fs::path& expected, const fs::path& actual) {
+  int compared = 0;
+  for (const auto& e : fs::recursive_directory_iterator(expected)) {
+    if (!e.is_regular_file()) continue;
+    const fs::path rel = fs::relative(e.path(), expected);
+    const std::string name = rel.filename().string();
+    if (name == "report.md" || name == "timings.csv" || name == "sweep_timings.csv") continue;
+    SCOPED_TRACE(rel.string());
+    ASSERT_TRUE(fs::exists(actual / rel)) << "missing in the merged output";
+    if (rel.extension() == ".json") {
+      EXPECT_EQ(stable(read_json(e.path())), stable(read_json(actual / rel)));
+    } else {
+      EXPECT_EQ(read_text_file(e.path()), read_text_file(actual / rel));
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 10);
+}
+
+std::vector<fs::path> run_shards(int n, const std::function<void(const Shard&, const fs::path&)>& run,
+                                 const fs::path& base) {
+  std::vector<fs::path> dirs;
+  for (int k = 1; k <= n; ++k) {
+    dirs.push_back(base / ("shard" + std::to_string(k) + "of" + std::to_string(n)));
+    run(Shard{k, n}, dirs.back());
+  }
+  return dirs;
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+}  // namespace
+
+TEST(SweepGrid, ProductTimesSettingsWithStableHashesAndEffectiveValues) {
+  const BenchConfig base;
+  const SweepGrid g = sweep_grid_from_json(kGrid, "grid.json", base);
+  ASSERT_EQ(g.settings.size(), 4u);  // 2 settings x 2 product values
+  EXPECT_EQ(g.parameters, (std::vector<std::string>{"evaluation.matching.confusion_distance",
+                                                    "evaluation.matching.metric"}));
+  EXPECT_DOUBLE_EQ(g.settings[1].config.evaluation.matching.confusion_distance, 2.0);
+  EXPECT_EQ(g.settings[1].config.evaluation.matching.metric, "mssd");
+  EXPECT_EQ(g.settings[3].config.evaluation.matching.metric, "te_re");
+  std::set<std::string> hashes;
+  for (const auto& s : g.settings) {
+    EXPECT_EQ(s.hash.size(), 10u);
+    hashes.insert(s.hash);
+  }
+  EXPECT_EQ(hashes.size(), 4u);
+  // Same grid, same hashes; the effective value of a key a setting leaves alone is the base's.
+  const SweepGrid again = sweep_grid_from_json(kGrid, "other.json", base);
+  EXPECT_EQ(again.settings[2].hash, g.settings[2].hash);
+  EXPECT_EQ(setting_value(g.settings[0].overrides, to_json(g.settings[0].config),
+                          "evaluation.matching.metric"),
+            json("mssd"));
+}
+
+TEST(SweepGrid, UnknownParameterIsAnErrorNamingTheFileAndKey) {
+  const std::string e = error_of([] {
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.kk": [1, 2]}})"), "g.json", {});
+  });
+  EXPECT_NE(e.find("g.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("point_based.labeling.kk is not a known key"), std::string::npos) << e;
+}
+
+TEST(SweepGrid, WrongTypeIsAnError) {
+  const std::string e = error_of([] {
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [4, "eight"]}})"), "g.json", {});
+  });
+  EXPECT_NE(e.find("g.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
+}
+
+TEST(SweepGrid, OutOfRangeValueIsAnError) {
+  const std::string e = error_of([] {
+    sweep_grid_from_json(json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"),
+                         "g.json", {});
+  });
+  EXPECT_NE(e.find("g.json settings[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("library.descriptor.support_radius is 5, allowed range"), std::string::npos) << e;
+}
+
+TEST(SweepGrid, EmptyGridsAreErrors) {
+  for (const char* grid : {"{}", R"({"product": {}})", R"({"settings": []})",
+                           R"({"product": {"point_based.labeling.k": []}})"}) {
+    const std::string e = error_of([&] { sweep_grid_from_json(json::parse(grid), "g.json", {}); });
+    EXPECT_NE(e.find("g.json"), std::string::npos) << grid << ": " << e;
+    EXPECT_TRUE(e.find("empty") != std::string::npos || e.find("no values") != std::string::npos)
+        << grid << ": " << e;
+  }
+}
+
+TEST(SweepGrid, KeysThatChooseTheItemsCannotBeSwept) {
+  const std::string e = error_of(
+      [] { sweep_grid_from_json(json::parse(R"({"product": {"scenes": [["a"], ["b"]]}})"), "g.json", {}); });
+  EXPECT_NE(e.find("scenes cannot be swept"), std::string::npos) << e;
+}
+
+TEST(Shard, NumbersOutOfRangeAreErrors) {
+  for (const char* bad : {"0/2", "3/2", "1/0", "x/2", "2", "-1/2"}) {
+    const std::string e = error_of([&] { parse_shard(bad); });
+    EXPECT_NE(e.find(std::string("--shard ") + bad), std::string::npos) << e;
+  }
+  EXPECT_EQ(parse_shard("2/3").k, 2);
+  const Shard s{2, 3};
+  EXPECT_FALSE(s.selects(0));
+  EXPECT_TRUE(s.selects(1));
+  EXPECT_TRUE(s.selects(4));
+}
+
+TEST(StageCache, KeysDependOnlyOnTheKeysAStageReads) {
+  BenchConfig a, b, c;
+  b.point_based.labeling.k = a.point_based.labeling.k + 3;
+  c.library.descriptor.support_radius = a.library.descriptor.support_radius * 1.5;
+  const json ja = to_json(a), jb = to_json(b), jc = to_json(c);
+  const std::vector<std::string> recognition{"/library", "/point_based"};
+  const std::vector<std::string> drop{"/point_based/labeling"};
+  EXPECT_EQ(stage_key(ja, recognition, drop), stage_key(jb, recognition, drop));  // labelling only
+  EXPECT_NE(stage_key(ja, recognition), stage_key(jb, recognition));
+  EXPECT_NE(stage_key(ja, recognition, drop), stage_key(jc, recognition, drop));  // SHOT radius
+  EXPECT_EQ(stage_key(ja, {"/segmentation"}), stage_key(jc, {"/segmentation"}));
+}
+
+TEST(Merge, BenchShardsMergeToExactlyTheSingleProcessOutputForN1To3) {
+  const fs::path root = test::make_mini_dataset("merge_bench");
+  const BenchConfig c = mini_config(root);
+  bench(c, root / "single");
+  for (int n = 1; n <= 3; ++n) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const auto dirs = run_shards(
+        n, [&](const Shard& s, const fs::path& d) { EXPECT_EQ(bench_shard(c, d, s), 0); }, root);
+    const fs::path merged = root / ("merged" + std::to_string(n));
+    ASSERT_EQ(merge(dirs, merged), 0);
+    expect_same_outputs(root / "single", merged);
+    EXPECT_EQ(read_json(merged / "results.json")["scenes"].size(), 9u);
+  }
+  fs::remove_all(root);
+}
+
+TEST(Merge, SweepShardsMergeToExactlyTheSingleProcessSweepForN1To3) {
+  const fs::path root = test::make_mini_dataset("merge_sweep");
+  const BenchConfig c = mini_config(root);
+  const fs::path grid = write_grid(root, kGrid);
+  ASSERT_EQ(sweep(c, grid, root / "single", std::nullopt), 0);
+
+  const json s = read_json(root / "single" / "sweep.json");
+  ASSERT_EQ(s["settings"].size(), 4u);
+  // The fake point-based finds both parts at their poses (100 %), segment-based the faceplate.
+  EXPECT_DOUBLE_EQ(s["best"]["point-based"]["average_recognition_rate"].get<double>(), 100.0);
+  EXPECT_EQ(s["best"]["point-based"]["setting"], s["settings"][0]["hash"]);  // ties: the first
+  for (const auto& st : s["settings"]) {
+    EXPECT_TRUE(fs::exists(root / "single" / st["hash"].get<std::string>() / "results.json"));
+    EXPECT_TRUE(fs::exists(root / "single" / st["hash"].get<std::string>() / "setting.json"));
+  }
+  // Tidy tables: one block of rows per setting, led by its hash and parameter values.
+  const std::string rec = read_text_file(root / "single" / "sweep_recognition.csv");
+  EXPECT_EQ(rec.substr(0, rec.find('\n')),
+            "setting,evaluation.matching.confusion_distance,evaluation.matching.metric,method,model,"
+            "category,metric,value,unit");
+  const std::string h3 = s["settings"][3]["hash"];
+  EXPECT_NE(rec.find(h3 + ",2.0,te_re,point-based,average,all,recognition_rate,100,%"), std::string::npos);
+
+  for (int n = 1; n <= 3; ++n) {
+    SCOPED_TRACE("N = " + std::to_string(n));
+    const auto dirs = run_shards(
+        n, [&](const Shard& sh, const fs::path& d) { EXPECT_EQ(sweep(c, grid, d, sh), 0); }, root);
+    const fs::path merged = root / ("merged" + std::to_string(n));
+    ASSERT_EQ(merge(dirs, merged), 0);
+    expect_same_outputs(root / "single", merged);
+  }
+  fs::remove_all(root);
+}
+
+namespace {
+/// Two finished bench shards of the mini dataset, 1/2 and 2/2.
+struct TwoShards {
+  fs::path root;
+  BenchConfig config;
+  std::vector<fs::path> dirs;
+  explicit TwoShards(const std::string& tag) : root(test::make_mini_dataset(tag)), config(mini_config(root)) {
+    dirs = run_shards(2, [&](const Shard& s, const fs::path& d) { bench_shard(config, d, s); }, root);
+  }
+  ~TwoShards() { fs::remove_all(root); }
+};
+}  // namespace
+
+TEST(Merge, ShardsOfDifferentConfigurationsAreRefusedAndNothingIsWritten) {
+  TwoShards t("merge_config");
+  BenchConfig other = t.config;
+  other.point_based.labeling.k += 1;
+  bench_shard(other, t.root / "other2", Shard{2, 2});
+  const std::string e = error_of([&] { merge({t.dirs[0], t.root / "other2"}, t.root / "merged"); });
+  EXPECT_NE(e.find((t.root / "other2" / "shard.json").string()), std::string::npos) << e;
+  EXPECT_NE(e.find("different configuration"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+TEST(Merge, ShardsOfDifferentDatasetsAreRefused) {
+  TwoShards t("merge_data");
+  const fs::path other_root = test::make_mini_dataset("merge_data_other");
+  test::write_scene(other_root, "dense", "dense_b");  // one scene more
+  BenchConfig other = mini_config(other_root);
+  bench_shard(other, t.root / "other2", Shard{2, 2});
+  const std::string e = error_of([&] { merge({t.dirs[0], t.root / "other2"}, t.root / "merged"); });
+  EXPECT_NE(e.find("other2/shard.json"), std::string::npos) << e;
+  EXPECT_NE(e.find("different dataset"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+  fs::remove_all(other_root);
+}
+
+TEST(Merge, TheSameShardTwiceIsRefused) {
+  TwoShards t("merge_twice");
+  fs::copy(t.dirs[0], t.root / "copy1", fs::copy_options::recursive);
+  const std::string e = error_of([&] { merge({t.dirs[0], t.root / "copy1"}, t.root / "merged"); });
+  EXPECT_NE(e.find("copy1/shard.json: is shard 1/2, the same shard as"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+TEST(Merge, AMissingShardOrUnfinishedFolderIsRefused) {
+  TwoShards t("merge_missing");
+  std::string e = error_of([&] { merge({t.dirs[0]}, t.root / "merged"); });
+  EXPECT_NE(e.find("shards missing from the merge: 2/2"), std::string::npos) << e;
+  e = error_of([&] { merge({t.dirs[0], t.root / "nothing"}, t.root / "merged"); });
+  EXPECT_NE(e.find("nothing/shard.json: not found"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+namespace {
+const char* binary() {
+  const char* b = std::getenv("MODELSEG_BINARY");
+  return b && *b && fs::exists(b) ? b : nullptr;
+}
+int run_cli(const std::string& args) {
+  const int status = std::system((std::string(binary()) + " " + args + " > /dev/null 2>&1").c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+}  // namespace
+
+TEST(SweepCommand, BadGridOrShardExitsTwoAndOverwritesNothing) {
+  if (!binary()) GTEST_SKIP() << "MODELSEG_BINARY not set: the CLI is not built";
+  const fs::path root = test::make_mini_dataset("sweep_cli");
+  const fs::path cfg = root / "base.json";
+  write_json_atomic(cfg, to_json(mini_config(root)));
+  const fs::path out = root / "out";
+  fs::create_directories(out);
+  write_text_atomic(out / "sweep.json", "earlier\n");
+  const fs::path bad = write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [0]}})"), "bad.json");
+  const fs::path good = write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [2]}})"), "good.json");
+  const std::string base = "sweep --config " + cfg.string() + " --out " + out.string() + " --grid ";
+  EXPECT_EQ(run_cli(base + bad.string()), 2);
+  EXPECT_EQ(run_cli(base + (root / "absent.json").string()), 2);
+  for (const char* shard : {"0/2", "3/2", "1/0"}) {
+    EXPECT_EQ(run_cli(base + good.string() + " --shard " + shard), 2) << shard;
+    EXPECT_EQ(run_cli("bench --config " + cfg.string() + " --out " + out.string() + " --shard " + shard), 2);
+  }
+  EXPECT_EQ(run_cli("merge " + out.string() + " --out " + (root / "m").string()), 2);
+  EXPECT_EQ(read_text_file(out / "sweep.json"), "earlier\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  EXPECT_FALSE(fs::exists(root / "m"));
+  fs::remove_all(root);
+}
