@@ -88,7 +88,7 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   const json j = to_json(config);
   json models = plan.models;
   json keyed = j;
-  keyed["/models"_json_pointer] = models;  // the selected models, catalogue order
+  keyed["models"] = models;  // the selected models, catalogue order
 
   const double t0 = wall_seconds();
   const std::string library_key = stage_key(keyed, {"/library", "/models"});

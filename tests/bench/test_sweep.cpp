@@ -364,3 +364,54 @@ TEST(SweepCommand, BadGridOrShardExitsTwoAndOverwritesNothing) {
   EXPECT_FALSE(fs::exists(root / "m"));
   fs::remove_all(root);
 }
+
+namespace {
+/// Runs a shell command, returns its stdout; `status` gets the exit code.
+std::string shell(const std::string& cmd, int& status) {
+  std::string out;
+  FILE* p = ::popen((cmd + " 2>/dev/null").c_str(), "r");
+  char buf[512];
+  while (p && std::fgets(buf, sizeof buf, p)) out += buf;
+  const int s = p ? ::pclose(p) : -1;
+  status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  return out;
+}
+const fs::path kSlurm = fs::path(source_dir()) / "scripts" / "slurm";
+}  // namespace
+
+TEST(SlurmScripts, SubmitBuildsAnArrayAndADependentMerge) {
+  int status = 0;
+  const std::string out = shell((kSlurm / "submit.sh").string() +
+                                    " --dry-run --shards 3 --cpus 2 --out /tmp/runs/k --bin /opt/modelseg -- "
+                                    "sweep --config base.json --grid grid.json",
+                                status);
+  ASSERT_EQ(status, 0) << out;
+  const std::string array = out.substr(0, out.find('\n'));
+  const std::string merge = out.substr(out.find('\n') + 1);
+  EXPECT_NE(array.find("sbatch --parsable --array=1-3 --cpus-per-task=2"), std::string::npos) << array;
+  EXPECT_NE(array.find("MODELSEG_ARGS=sweep --config base.json --grid grid.json"), std::string::npos) << array;
+  EXPECT_NE(array.find("MODELSEG_OUT=/tmp/runs/k,"), std::string::npos) << array;
+  EXPECT_NE(array.find("shard.sbatch"), std::string::npos) << array;
+  EXPECT_NE(merge.find("--dependency=afterok:ARRAY_JOB_ID"), std::string::npos) << merge;
+  EXPECT_NE(merge.find("merge.sbatch"), std::string::npos) << merge;
+  // Bad input: no shards, or --shard given by hand.
+  shell((kSlurm / "submit.sh").string() + " --dry-run --shards 0 --out /tmp/x -- sweep --grid g", status);
+  EXPECT_EQ(status, 2);
+  shell((kSlurm / "submit.sh").string() + " --dry-run --shards 2 --out /tmp/x -- sweep --shard 1/2", status);
+  EXPECT_EQ(status, 2);
+}
+
+TEST(SlurmScripts, ArrayTaskAndMergeJobRunTheRightCommands) {
+  // With MODELSEG_BIN=echo the job scripts print the command they would run.
+  int status = 0;
+  const std::string env = "MODELSEG_BIN=/bin/echo MODELSEG_OUT=/tmp/runs/k MODELSEG_SHARDS=3 "
+                          "MODELSEG_ARGS='sweep --config base.json --grid grid.json' ";
+  std::string out = shell(env + "SLURM_ARRAY_TASK_ID=2 SLURM_CPUS_PER_TASK=4 bash " +
+                              (kSlurm / "shard.sbatch").string(),
+                          status);
+  EXPECT_EQ(status, 0);
+  EXPECT_EQ(out, "sweep --config base.json --grid grid.json --out /tmp/runs/k/shard-2 --shard 2/3\n");
+  out = shell(env + "bash " + (kSlurm / "merge.sbatch").string(), status);
+  EXPECT_EQ(status, 0);
+  EXPECT_EQ(out, "merge /tmp/runs/k/shard-1 /tmp/runs/k/shard-2 /tmp/runs/k/shard-3 --out /tmp/runs/k/merged\n");
+}
