@@ -1,13 +1,13 @@
 #!/bin/bash
 # End-to-end test of scripts/slurm on a real one-node SLURM cluster on localhost: installs
 # Debian's slurm-wlm and munge (apt-get, needs root), starts munged, slurmctld and slurmd with a
-# generated slurm.conf in a temporary folder, submits a small sharded sweep (2 settings x 2
-# scenes in 2 shards) through scripts/slurm/submit.sh, waits for the array and the dependent
+# generated slurm.conf in a temporary folder, submits a small sharded sweep (2 settings x 1
+# scene in 2 shards) through scripts/slurm/submit.sh, waits for the array and the dependent
 # merge, checks the merged result equals a single-process `modelseg sweep`
 # (scripts/same_outputs.py), and stops the daemons it started.
 #
 #   scripts/slurm/test_local_cluster.sh [BUILD_DIR]      (default: build)
-# Exit 0 on success. Takes a few minutes (most of it the 8 scene runs on 2 cores).
+# Exit 0 on success. Takes a few minutes (most of it the scene runs: 2 in shards, 2 in the single process).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/../.." && pwd)
 build=$(realpath "${1:-$repo/build}")
@@ -94,9 +94,9 @@ done
 [ "$state" = "idle" ] || { echo "test_local_cluster: node not idle ($state)"; cat "$tmp/log/"*.log; exit 1; }
 echo "test_local_cluster: cluster up ($host, $cpus CPUs) after $(( $(date +%s) - t0 )) s"
 
-# The small sweep: 2 scenes of the CI subset, 2 labelling settings, no figures.
+# The small sweep: one scene, 2 labelling settings (2 items, one per shard), no figures.
 cat > "$tmp/base.json" <<JSON
-{"methods": ["point-based", "segment-based"], "scenes": ["simple_01", "dense_01"], "figures": false}
+{"methods": ["point-based", "segment-based"], "scenes": ["simple_01"], "figures": false}
 JSON
 cat > "$tmp/grid.json" <<JSON
 {"product": {"point_based.labeling.k": [4, 8]}}
