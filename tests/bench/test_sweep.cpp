@@ -276,6 +276,22 @@ TEST(Merge, SweepShardsMergeToExactlyTheSingleProcessSweepForN1To3) {
   fs::remove_all(root);
 }
 
+TEST(SweepCommand, ResumeReusesEveryRecordOfTheSameSettings) {
+  const fs::path root = test::make_mini_dataset("sweep_resume");
+  const BenchConfig c = mini_config(root);
+  const fs::path grid = write_grid(root, kGrid);
+  ASSERT_EQ(sweep(c, grid, root / "out", std::nullopt), 0);
+  const std::string before = read_text_file(root / "out" / "sweep_recognition.csv");
+  auto state = std::make_shared<test::FakeState>();
+  std::ostringstream log;
+  ASSERT_EQ(sweep_command(c, grid, root / "out", true, std::nullopt, log, log, false, fake_factory(state)), 0);
+  EXPECT_EQ(state->runs.load(), 0);      // 4 settings x 3 scenes x 2 methods, all reused
+  EXPECT_EQ(state->segments.load(), 0);
+  EXPECT_EQ(read_text_file(root / "out" / "sweep_recognition.csv"), before);
+  EXPECT_EQ(read_json(root / "out" / "sweep.json")["run"]["units"][0]["records_resumed"], 9);
+  fs::remove_all(root);
+}
+
 namespace {
 /// Two finished bench shards of the mini dataset, 1/2 and 2/2.
 struct TwoShards {
