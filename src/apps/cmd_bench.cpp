@@ -3,6 +3,7 @@
 
 #include "apps/command.hpp"
 #include "bench/runner.hpp"
+#include "bench/sweep.hpp"
 
 namespace {
 struct BenchOptions {
@@ -10,6 +11,7 @@ struct BenchOptions {
   std::string out = "results/latest";
   std::string dataset;  // overrides the config key `dataset`
   bool resume = false;
+  std::string shard;
 };
 
 const bool registered = modelseg::register_command(
@@ -26,11 +28,25 @@ const bool registered = modelseg::register_command(
                       "dataset folder, e.g. build/validation (overrides the config key `dataset`)");
        sub.add_flag("--resume", opt->resume,
                     "reuse the scene records already in the output folder (same configuration)");
+       sub.add_option("--shard", opt->shard,
+                      "K/N: run only scenes K, K+N, ... (records and shard.json; combine the "
+                      "shards with `modelseg merge`)");
        sub.callback([opt] {
+<<<<<<< HEAD
          modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
          if (!opt->dataset.empty()) config.dataset = opt->dataset;
          const int code = modelseg::bench_command(config, opt->out, opt->resume, std::cout,
                                                   std::cerr, modelseg::Progress::stderr_is_terminal());
+=======
+         const modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
+         const bool terminal = modelseg::Progress::stderr_is_terminal();
+         const int code =
+             opt->shard.empty()
+                 ? modelseg::bench_command(config, opt->out, opt->resume, std::cout, std::cerr, terminal)
+                 : modelseg::bench_shard_command(config, opt->out, opt->resume,
+                                                 modelseg::parse_shard(opt->shard), std::cout,
+                                                 std::cerr, terminal);
+>>>>>>> sweep
          if (code != 0)
            throw modelseg::ExitCode(code, "some scenes failed; their errors are in " + opt->out +
                                               "/results.json");
