@@ -75,6 +75,10 @@ modelseg_area(segmentation DEPS modelseg_core ${PCL_SEGMENTATION_LIBRARIES} ${PC
 modelseg_area(recognition DEPS modelseg_models ${PCL_FEATURES_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
               ${PCL_RECOGNITION_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES}
               ${PCL_SEARCH_LIBRARIES} OpenMP::OpenMP_CXX)
+# OpenCV's point pair features (opencv_contrib surface_matching) for the ppf method: only
+# recognition/ppf_generator.cpp includes OpenCV, so it is a private dependency of that area.
+find_package(OpenCV 4 REQUIRED COMPONENTS core surface_matching)
+target_link_libraries(modelseg_recognition PRIVATE opencv_core opencv_surface_matching)
 modelseg_area(methods DEPS modelseg_recognition modelseg_segmentation modelseg_dataset)
 modelseg_area(evaluation DEPS modelseg_dataset ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(report DEPS modelseg_evaluation PNG::PNG)
@@ -92,7 +96,7 @@ if(MODELSEG_BUILD_TESTS)
   # One test program per area: tests/<area>/*.cpp -> test_<area>, linked to modelseg_<area>
   # and to the extra libraries listed here (e.g. a renderer to make test scenes).
   set(MODELSEG_TEST_DEPS_recognition modelseg_synthesis modelseg_evaluation)
-  set(MODELSEG_TEST_DEPS_methods modelseg_evaluation ${PCL_IO_LIBRARIES})
+  set(MODELSEG_TEST_DEPS_methods modelseg_evaluation modelseg_synthesis ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_evaluation ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_segmentation ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_synthesis "")

@@ -11,6 +11,7 @@ packages=(
   libpcl-dev libeigen3-dev nlohmann-json3-dev libassimp-dev libcli11-dev libfmt-dev
   libssl-dev libpng-dev libglu1-mesa-dev libembree-dev libbullet-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  libopencv-contrib-dev libopencv-dev
   python3 python3-matplotlib
 )
 

@@ -1,4 +1,5 @@
-// `modelseg recognize`: the point-based baseline (paper sections 3.1 and 3.3) on one scene.
+// `modelseg recognize`: the point-based baseline (paper sections 3.1 and 3.3) or the ppf method
+// (point pair features with the same ICP, verification and labelling) on one scene.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -23,7 +24,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RecognizeArgs {
-  std::string scene, out, config, labels, units = "m";
+  std::string scene, out, config, labels, units = "m", method = "point-based";
   std::vector<std::string> models;
 };
 
@@ -58,7 +59,7 @@ nlohmann::json timing_json(const modelseg::StageTiming& t) {
 
 const bool registered = modelseg::register_command(
     {"recognize",
-     "Point-based baseline (recognition on the whole scene, k-nearest labelling) on one scene",
+     "Point-based baseline or ppf (recognition on the whole scene, k-nearest labelling) on one scene",
      [](CLI::App& sub) {
        auto args = std::make_shared<RecognizeArgs>();
        sub.add_option("--scene", args->scene, "Organized scene PCD (XYZRGBA, metres)")->required();
@@ -68,8 +69,10 @@ const bool registered = modelseg::register_command(
            ->required();
        sub.add_option("--units", args->units, "Units of model files given as files: m, cm or mm")
            ->check(CLI::IsMember({"m", "cm", "mm"}));
+       sub.add_option("--method", args->method, "Method: point-based or ppf")
+           ->check(CLI::IsMember({"point-based", "ppf"}));
        sub.add_option("--config", args->config,
-                      "JSON configuration; its \"library\" and \"point_based\" sections apply "
+                      "JSON configuration; its \"library\" and \"point_based\" (or \"ppf\") sections apply "
                       "(see modelseg config --reference)");
        sub.add_option("--out", args->out, "Output JSON (hypotheses, stage timings), written atomically")
            ->required();
@@ -90,12 +93,21 @@ const bool registered = modelseg::register_command(
          input.cloud = cloud;
          const auto fitted = fit_intrinsics(*cloud);
          input.camera = fitted.value_or(CameraIntrinsics{});
-         MethodResult result = run_point_based(input, *library, config.point_based);
+         StageTiming training_time{"ppf training", 0.0, 0.0};
+         MethodResult result;
+         if (args->method == "ppf") {
+           StageTimer train_timer;
+           const PpfModelsPtr ppf_models = train_ppf_models(*library, config.ppf.generator);
+           training_time = train_timer.lap("ppf training");
+           result = run_ppf(input, *library, *ppf_models, config.ppf);
+         } else {
+           result = run_point_based(input, *library, config.point_based);
+         }
          if (!fitted) result.warnings.push_back("camera intrinsics could not be fitted to the scene; Kinect v1 defaults used");
 
          nlohmann::json j;
          j["scene"] = args->scene;
-         j["method"] = "point-based";
+         j["method"] = args->method;
          j["models"] = nlohmann::json::array();
          for (int i = 0; i < library->size(); ++i)
            j["models"].push_back({{"name", library->name(i)}, {"file", library->info(i).file.string()},
@@ -114,6 +126,7 @@ const bool registered = modelseg::register_command(
          }
          j["timings"] = nlohmann::json::array();
          j["timings"].push_back(timing_json(library_time));
+         if (args->method == "ppf") j["timings"].push_back(timing_json(training_time));
          double total = 0.0;
          for (const auto& t : result.timings) {
            j["timings"].push_back(timing_json(t));
@@ -121,8 +134,9 @@ const bool registered = modelseg::register_command(
          }
          j["scene_wall_s"] = total;
          j["warnings"] = result.warnings;
-         j["config"] = {{"library", modelseg::to_json(config.library)},
-                        {"point_based", modelseg::to_json(config.point_based)}};
+         j["config"] = {{"library", modelseg::to_json(config.library)}};
+         if (args->method == "ppf") j["config"]["ppf"] = modelseg::to_json(config.ppf);
+         else j["config"]["point_based"] = modelseg::to_json(config.point_based);
          if (!args->labels.empty()) save_label_cloud(args->labels, *cloud, result.labels);
          write_json_atomic(args->out, j);
          for (const auto& w : result.warnings) std::cerr << "modelseg: warning: " << w << "\n";

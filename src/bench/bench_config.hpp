@@ -3,9 +3,10 @@
 // threads, outputs) and one section per pipeline stage. `modelseg config --print` prints it,
 // results.json stores it, and `modelseg config --reference` lists every key.
 //
-//   {"dataset": "", "methods": ["point-based", "segment-based"], "categories": [], "scenes": [],
+//   {"dataset": "", "methods": ["point-based", "segment-based", "ppf"], "categories": [], "scenes": [],
 //    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 2,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
+//    "ppf": {...},
 //    "evaluation": {"matching": {...}, "segmentation": {...}}}
 
 #include <string>
@@ -14,6 +15,7 @@
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
 #include "methods/point_based.hpp"
+#include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/model_library.hpp"
 #include "segmentation/colour_segmentation.hpp"
@@ -22,7 +24,7 @@ namespace modelseg {
 
 /// The method names `methods` may list, in the order the reports show them.
 inline const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> names{"point-based", "segment-based"};
+  static const std::vector<std::string> names{"point-based", "segment-based", "ppf"};
   return names;
 }
 
@@ -50,7 +52,7 @@ struct EvaluationConfig {
 struct BenchConfig {
   /// Dataset folder with scenes/, groundtruth/ and models/models.json; "" = the repository's.
   std::string dataset;
-  std::vector<std::string> methods{"point-based", "segment-based"};
+  std::vector<std::string> methods{"point-based", "segment-based", "ppf"};
   std::vector<std::string> categories;  ///< only these categories; empty = all
   std::vector<std::string> scenes;      ///< only these scenes (names); empty = all
   std::vector<std::string> models;      ///< recognise only these models; empty = the catalogue's
@@ -63,13 +65,14 @@ struct BenchConfig {
   SegmentationConfig segmentation;
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
+  PpfConfig ppf;
   EvaluationConfig evaluation;
 
   template <class V>
   void visit(V& v) {
     v.field("dataset", dataset, "",
             "dataset folder (scenes/, groundtruth/, models/models.json); empty = the bundled one");
-    v.field("methods", methods, "", "methods to run, in order: point-based, segment-based");
+    v.field("methods", methods, "", "methods to run, in order: point-based, segment-based, ppf");
     v.field("categories", categories, "", "only scenes of these categories; empty = all");
     v.field("scenes", scenes, "", "only these scenes (e.g. simple_01); empty = all");
     v.field("models", models, "", "recognise only these models; empty = every catalogue model");
@@ -84,6 +87,7 @@ struct BenchConfig {
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");
+    v.section("ppf", ppf, "point pair features (OpenCV) with the baseline's ICP, verification, labelling");
     v.section("evaluation", evaluation, "scoring");
   }
 };

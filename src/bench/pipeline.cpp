@@ -1,4 +1,5 @@
 // make_pipeline: the real stages of a benchmark run.
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -90,9 +91,15 @@ Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   };
   const PointBasedConfig point_based = config.point_based;
   const SegmentBasedConfig segment_based = config.segment_based;
+  const PpfConfig ppf = config.ppf;
+  // The ppf detectors are trained once per run (OpenCV 4.6 cannot store them), if ppf runs.
+  PpfModelsPtr ppf_models;
+  if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
+    ppf_models = train_ppf_models(*library, ppf.generator);
   p.run = [=](const std::string& method, const SceneInput& input) -> MethodResult {
     if (method == "point-based") return run_point_based(input, *library, point_based);
     if (method == "segment-based") return run_segment_based(input, *library, segment_based);
+    if (method == "ppf" && ppf_models) return run_ppf(input, *library, *ppf_models, ppf);
     throw std::invalid_argument("unknown method \"" + method + "\"");
   };
   p.setup_wall_s = wall_seconds() - t0;

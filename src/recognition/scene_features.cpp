@@ -168,6 +168,7 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
   } else {
     on_plane.clear();
   }
+  d->on_plane = on_plane;
   d->timings.push_back(timer.lap("scene plane"));
 
   std::vector<int> candidates;

@@ -31,6 +31,8 @@ struct SceneData {
   CameraIntrinsics camera;
   int candidates = 0;
   int plane_points = 0;
+  /// Per organized point, 1 = on the removed supporting plane; empty when none was removed.
+  std::vector<char> on_plane;
   std::vector<StageTiming> timings;
   std::vector<std::string> warnings;
 };

@@ -1,0 +1,47 @@
+// The ppf method: see ppf.hpp.
+#include "methods/ppf.hpp"
+
+#include <stdexcept>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+namespace modelseg {
+
+MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const PpfModels& models,
+                     const PpfConfig& config) {
+  if (!input.cloud) throw std::invalid_argument("run_ppf: scene \"" + input.name + "\" has no cloud");
+  MethodResult result;
+  // PPF needs the normals and the plane, not SHOT: the coarsest keypoint grid allowed keeps the
+  // keypoint and SHOT stages (computed by the shared scene-feature code) negligible.
+  SceneFeatureConfig scene = config.scene;
+  scene.keypoint_spacing = 0.2;
+  const SceneFeaturesPtr features =
+      compute_scene_features(input.cloud, scene, library.config().descriptor);
+  result.timings = features->timings();
+  result.warnings = features->warnings();
+  result.labels.assign(input.cloud->size(), 0);
+
+  StageTimer timer;
+  std::vector<Hypothesis> hypotheses = ppf_hypotheses(*features, library, models);
+  result.timings.push_back(timer.lap("ppf voting"));
+
+  // ICP, in parallel over hypotheses (each writes its own slot).
+  const int n = static_cast<int>(hypotheses.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < n; ++i)
+    hypotheses[i].pose = refine_pose_icp(*features, library, library.find(hypotheses[i].model),
+                                         hypotheses[i].pose, config.icp);
+  result.timings.push_back(timer.lap("icp"));
+
+  VerificationResult verified =
+      verify_hypotheses(*features, input.camera, hypotheses, library, config.verification);
+  result.timings.push_back(timer.lap("verification"));
+  result.hypotheses = std::move(verified.accepted);
+
+  result.labels = label_points_knn(*features, result.hypotheses, library, config.labeling);
+  result.timings.push_back(timer.lap("labeling"));
+  return result;
+}
+
+}  // namespace modelseg
