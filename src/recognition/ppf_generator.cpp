@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <Eigen/SVD>
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 #include <opencv2/surface_matching.hpp>
@@ -14,6 +15,7 @@
 #include <pcl/point_types.h>
 
 #include "recognition/detail/scene_data.hpp"
+#include "recognition/detail/uniform_sampling.hpp"
 
 namespace modelseg {
 
@@ -26,33 +28,36 @@ class Detector : public cv::ppf_match_3d::PPF3DDetector {
   int sampled_points() const { return sampled_pc.rows; }
 };
 
-/// The library's dense cloud as OpenCV's N x 6 float matrix (x y z nx ny nz).
-cv::Mat model_matrix(const ModelCloud& cloud) {
-  cv::Mat m(static_cast<int>(cloud.size()), 6, CV_32F);
+/// The library's dense cloud, sampled on an isotropic grid of `leaf` (the point nearest each
+/// cell's centre, with its normal), as OpenCV's N x 6 float matrix (x y z nx ny nz).
+cv::Mat model_matrix(const ModelCloud& cloud, double leaf) {
+  const std::vector<int> keep = detail::uniform_sample_indices(cloud, leaf);
+  cv::Mat m(static_cast<int>(keep.size()), 6, CV_32F);
   for (int i = 0; i < m.rows; ++i) {
-    const auto& p = cloud[i];
+    const auto& p = cloud[keep[i]];
     float* r = m.ptr<float>(i);
     r[0] = p.x, r[1] = p.y, r[2] = p.z, r[3] = p.normal_x, r[4] = p.normal_y, r[5] = p.normal_z;
   }
   return m;
 }
 
-/// OpenCV's pose as a rigid Pose: its rotation rebuilt from the (averaged, unnormalised)
-/// quaternion, its translation as it is.
+/// OpenCV's pose as a rigid Pose: its 3 x 3 block projected onto the rotations (clustered poses
+/// average quaternions without normalising them, so the block need not be orthonormal), its
+/// translation as it is. (Pose3D::q does not follow Eigen's quaternion convention: measured, the
+/// rotation Eigen builds from it differs from the pose matrix.)
 Pose to_pose(const cv::ppf_match_3d::Pose3D& p) {
-  Eigen::Quaterniond q(p.q[0], p.q[1], p.q[2], p.q[3]);  // OpenCV: w x y z
-  Pose out = Pose::Identity();
-  if (q.norm() > 1e-9) {
-    out.linear() = q.normalized().toRotationMatrix();
-  } else {  // degenerate average: project the matrix onto the rotations
-    Eigen::Matrix3d r;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) r(a, b) = p.pose(a, b);
-    Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d rot = svd.matrixU() * svd.matrixV().transpose();
-    if (rot.determinant() < 0) rot = -rot;
-    out.linear() = rot;
+  Eigen::Matrix3d r;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) r(a, b) = p.pose(a, b);
+  Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d rot = svd.matrixU() * svd.matrixV().transpose();
+  if (rot.determinant() < 0) {
+    Eigen::Matrix3d u = svd.matrixU();
+    u.col(2) = -u.col(2);
+    rot = u * svd.matrixV().transpose();
   }
+  Pose out = Pose::Identity();
+  out.linear() = rot;
   out.translation() = Eigen::Vector3d(p.t[0], p.t[1], p.t[2]);
   return out;
 }
@@ -87,7 +92,12 @@ PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorCon
                                           static_cast<double>(config.angles));
     const double diameter = library.info(m).diameter;
     det->setSearchParams(config.cluster_translation * diameter, config.cluster_rotation, false);
-    det->trainModel(model_matrix(*library.cloud(m)));
+    // Drost et al. sample the model with a distance of sampling_step x diameter. OpenCV's own
+    // grid has 1 / sampling_step cells per side of the bounding box, so it is finer along the
+    // thin sides of a plate or a peg; its training cost grows with the square of the points
+    // times the length of the hash chains (see the header). Sampling on the isotropic grid
+    // first keeps Drost's density; OpenCV's grid then hardly merges further.
+    det->trainModel(model_matrix(*library.cloud(m), config.sampling_step * diameter));
     impl->diameters[m] = diameter;
     impl->detectors[m] = std::move(det);
   }
@@ -125,6 +135,7 @@ std::vector<Hypothesis> ppf_hypotheses(const SceneFeatures& scene, const ModelLi
     hi = hi.cwiseMax(p.getVector3fMap());
   }
   const double extent = std::max(1e-6, double((hi - lo).maxCoeff()));
+  if (stats) stats->scene_extent = extent;
 
   const auto& impl = models.impl();
 #pragma omp parallel for schedule(dynamic, 1)

@@ -17,13 +17,13 @@
 //     relativeSceneDistance is relative to the scene's box, not the model diameter as documented.
 //     The project converts scene_distance (fraction of the model diameter) into OpenCV's relative
 //     step along the longest side of the scene box, with at most max_scene_cells cells per axis
-//     (the grid allocates (cells + 1)^3 vectors).
+//     (the grid allocates (cells + 1)^3 vectors: 200 cells, about 190 MB per call).
 //   - The distance step of the hash is diameter * relativeSamplingStep; the constructor's
 //     relativeDistanceStep is stored but unused.
 //   - setSearchParams' defaults mix units (position threshold = the relative sampling step taken
 //     as an absolute length; rotation threshold about 30 rad): the project always sets both.
 //   - Clustered poses average quaternions without normalising (or aligning their signs), so a
-//     returned 4x4 is not a rotation: the project normalises the averaged quaternion.
+//     returned 4x4 need not be a rotation: the project projects it onto the rotations.
 //   - The hash table's insert walks a bucket's whole chain: training costs O(pairs x chain), slow
 //     on planar parts whose point pairs share few features.
 //   - In Debian's build, train and match run serially (the module is built without OpenMP and
@@ -58,7 +58,7 @@ struct PpfGeneratorConfig {
   /// relativeSceneDistance; 0.05 as its sample and as the model's sampling step).
   double scene_distance = 0.05;
   /// At most this many grid cells per axis of the scene box (memory: (cells + 1)^3 vectors).
-  int max_scene_cells = 100;
+  int max_scene_cells = 200;
   /// Pose clustering (setSearchParams): poses closer than cluster_translation x diameter and
   /// cluster_rotation are one cluster (OpenCV's intended defaults: the sampling step and one
   /// angle step, 2 pi / angles).
@@ -118,6 +118,7 @@ PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorCon
 struct PpfStats {
   int scene_points = 0;  ///< points handed to OpenCV (off the plane, finite normal)
   int poses = 0;         ///< clustered poses kept (at most max_hypotheses_per_model per model)
+  double scene_extent = 0.0;  ///< m, longest side of the box of the points handed to OpenCV
 };
 
 /// Pose hypotheses (not refined, not verified; `correspondences` holds OpenCV's votes), at most
