@@ -56,14 +56,6 @@ TEST(Ppf, FindsARenderedPartAtItsPose) {
   std::cout << kPart << ": " << r.models->sampled_points(0) << " sampled model points\n";
   const auto syms = symmetry_transformations(r.catalog.at(kPart));
   const Pose& gt = r.scene.model_to_camera[0];
-  {  // diagnostics: OpenCV's poses before ICP
-    const SceneFeaturesPtr f = compute_scene_features(r.scene.cloud, SceneFeatureConfig{}, r.library->config().descriptor);
-    PpfStats st;
-    for (const auto& h : ppf_hypotheses(*f, *r.library, *r.models, &st))
-      std::cout << "  raw votes " << h.correspondences << " te " << translation_error_sym(h.pose, gt, syms) * 1000
-                << " mm re " << rotation_error_sym(h.pose, gt, syms) * 180 / M_PI << " deg\n";
-    std::cout << "  scene points " << st.scene_points << ", extent " << st.scene_extent << " m\n";
-  }
   const MethodResult res = run_ppf(r.input, *r.library, *r.models, PpfConfig{});
   print(res);
   ASSERT_EQ(res.hypotheses.size(), 1u);
