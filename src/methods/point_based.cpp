@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "methods/verify_and_label.hpp"
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -23,14 +25,8 @@ MethodResult run_point_based(const SceneInput& input, const ModelLibrary& librar
       *features, library, nullptr, config.grouping_threshold, config.generator, &stats);
   result.timings.insert(result.timings.end(), stats.timings.begin(), stats.timings.end());
 
-  StageTimer timer;
-  VerificationResult verified =
-      verify_hypotheses(*features, input.camera, hypotheses, library, config.verification);
-  result.timings.push_back(timer.lap("verification"));
-  result.hypotheses = std::move(verified.accepted);
-
-  result.labels = label_points_knn(*features, result.hypotheses, library, config.labeling);
-  result.timings.push_back(timer.lap("labeling"));
+  verify_and_label(*features, input, hypotheses, library, config.verification, config.labeling,
+                   result);
   return result;
 }
 

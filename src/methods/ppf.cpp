@@ -3,6 +3,8 @@
 
 #include <stdexcept>
 
+#include "methods/verify_and_label.hpp"
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -34,13 +36,8 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
                                          hypotheses[i].pose, config.icp);
   result.timings.push_back(timer.lap("icp"));
 
-  VerificationResult verified =
-      verify_hypotheses(*features, input.camera, hypotheses, library, config.verification);
-  result.timings.push_back(timer.lap("verification"));
-  result.hypotheses = std::move(verified.accepted);
-
-  result.labels = label_points_knn(*features, result.hypotheses, library, config.labeling);
-  result.timings.push_back(timer.lap("labeling"));
+  verify_and_label(*features, input, hypotheses, library, config.verification, config.labeling,
+                   result);
   return result;
 }
 
