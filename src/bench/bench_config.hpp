@@ -6,6 +6,7 @@
 //   {"dataset": "", "methods": ["point-based", "segment-based"], "categories": [], "scenes": [],
 //    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 2,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
+//    "ppf": {...},
 //    "evaluation": {"matching": {...}, "segmentation": {...}}}
 
 #include <string>
@@ -15,6 +16,7 @@
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
 #include "methods/point_based.hpp"
+#include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/model_library.hpp"
 #include "segmentation/colour_segmentation.hpp"
@@ -23,7 +25,7 @@ namespace modelseg {
 
 /// The method names `methods` may list, in the order the reports show them.
 inline const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> names{"point-based", "segment-based"};
+  static const std::vector<std::string> names{"point-based", "segment-based", "ppf"};
   return names;
 }
 
@@ -53,6 +55,7 @@ struct EvaluationConfig {
 struct BenchConfig {
   /// Dataset folder with scenes/, groundtruth/ and models/models.json; "" = the repository's.
   std::string dataset;
+  /// The paper's two methods by default; "ppf" is opt-in: its OpenCV voting costs ~50 s CPU a scene.
   std::vector<std::string> methods{"point-based", "segment-based"};
   std::vector<std::string> categories;  ///< only these categories; empty = all
   std::vector<std::string> scenes;      ///< only these scenes (names); empty = all
@@ -66,13 +69,14 @@ struct BenchConfig {
   SegmentationConfig segmentation;
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
+  PpfConfig ppf;
   EvaluationConfig evaluation;
 
   template <class V>
   void visit(V& v) {
     v.field("dataset", dataset, "",
             "dataset folder (scenes/, groundtruth/, models/models.json); empty = the bundled one");
-    v.field("methods", methods, "", "methods to run, in order: point-based, segment-based");
+    v.field("methods", methods, "", "methods to run, in order: point-based, segment-based, ppf");
     v.field("categories", categories, "", "only scenes of these categories; empty = all");
     v.field("scenes", scenes, "", "only these scenes (e.g. simple_01); empty = all");
     v.field("models", models, "", "recognise only these models; empty = every catalogue model");
@@ -87,6 +91,7 @@ struct BenchConfig {
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");
+    v.section("ppf", ppf, "point pair features (OpenCV) with the baseline's ICP, verification, labelling");
     v.section("evaluation", evaluation, "scoring");
   }
 };

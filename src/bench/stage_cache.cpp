@@ -1,12 +1,14 @@
 // Stage reuse across the settings of a sweep: see stage_cache.hpp.
 #include "bench/stage_cache.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "core/config.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
 #include "methods/point_based.hpp"
+#include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "models/catalog.hpp"
 
@@ -45,12 +47,14 @@ struct StageCache::Impl {
   // Process-wide (by stage key).
   std::map<std::string, ModelLibraryPtr> libraries;
   std::map<std::string, std::shared_ptr<const ScoringModels>> scoring;
+  std::map<std::string, PpfModelsPtr> ppf_models;
   // Scene-level (by scene name + stage key), cleared by next_scene().
   std::map<std::string, LoadedScene> scenes;
   std::map<std::string, std::vector<std::uint32_t>> segments;
   std::map<std::string, SceneFeaturesPtr> features;
   std::map<std::string, PointBasedRecognition> recognitions;
   std::map<std::string, MethodResult> segment_based;
+  std::map<std::string, MethodResult> ppf;
 };
 
 StageCache::StageCache() : impl_(std::make_unique<Impl>()) {}
@@ -62,6 +66,7 @@ void StageCache::next_scene() {
   impl_->features.clear();
   impl_->recognitions.clear();
   impl_->segment_based.clear();
+  impl_->ppf.clear();
 }
 
 namespace {
@@ -121,10 +126,19 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
       stage_key(keyed, {"/library", "/models", "/point_based"}, {"/point_based/labeling"});
   const std::string segment_based_key =
       stage_key(keyed, {"/library", "/models", "/segmentation", "/segment_based"});
+  const std::string ppf_key = stage_key(keyed, {"/library", "/models", "/ppf"});
+  // The ppf detectors (trained once per library and generator setting, only if ppf runs).
+  PpfModelsPtr ppf_models;
+  if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
+    ppf_models = through(c.ppf_models, stage_key(keyed, {"/library", "/models", "/ppf/generator"}),
+                         "ppf detectors", stats,
+                         [&] { return train_ppf_models(*library, config.ppf.generator); });
   const PointBasedConfig point_based = config.point_based;
   const SegmentBasedConfig segment_based = config.segment_based;
-  p.run = [&c, &stats, library, point_based, segment_based, features_key, recognition_key,
-           segment_based_key](const std::string& method, const SceneInput& input) -> MethodResult {
+  const PpfConfig ppf = config.ppf;
+  p.run = [&c, &stats, library, point_based, segment_based, ppf, ppf_models, features_key,
+           recognition_key, segment_based_key,
+           ppf_key](const std::string& method, const SceneInput& input) -> MethodResult {
     if (method == "point-based") {
       const auto& recognition =
           through(c.recognitions, input.name + "/" + recognition_key, "point-based recognition", stats, [&] {
@@ -142,6 +156,9 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
     if (method == "segment-based")
       return through(c.segment_based, input.name + "/" + segment_based_key, "segment-based", stats,
                      [&] { return run_segment_based(input, *library, segment_based); });
+    if (method == "ppf" && ppf_models)
+      return through(c.ppf, input.name + "/" + ppf_key, "ppf", stats,
+                     [&] { return run_ppf(input, *library, *ppf_models, ppf); });
     throw std::invalid_argument("unknown method \"" + method + "\"");
   };
   return p;

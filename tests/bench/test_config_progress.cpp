@@ -33,11 +33,11 @@ std::string config_error(const std::string& text) {
 
 TEST(BenchConfig, DefaultsAreThePaperBenchmarkWithEveryStageAsASection) {
   const BenchConfig c = load_bench_config("");
-  EXPECT_EQ(c.methods, (std::vector<std::string>{"point-based", "segment-based"}));
+  EXPECT_EQ(c.methods, (std::vector<std::string>{"point-based", "segment-based"}));  // ppf opt-in
   EXPECT_TRUE(c.dataset.empty());
   EXPECT_TRUE(c.scenes.empty());
   const nlohmann::json j = to_json(c);
-  for (const char* section : {"library", "segmentation", "point_based", "segment_based", "evaluation"})
+  for (const char* section : {"library", "segmentation", "point_based", "segment_based", "ppf", "evaluation"})
     EXPECT_TRUE(j.contains(section) && j[section].is_object()) << section;
   EXPECT_EQ(j["evaluation"]["matching"]["metric"], "mssd");
   EXPECT_DOUBLE_EQ(j["evaluation"]["matching"]["threshold"].get<double>(), 0.1);
