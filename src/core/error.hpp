@@ -8,10 +8,19 @@
 
 namespace modelseg {
 
+/// `text` cut to at most about `max_chars` (its start and end, with the number of characters
+/// left out), so an error never echoes a huge path or value whole.
+inline std::string quote_cut(const std::string& text, std::size_t max_chars = 300) {
+  if (text.size() <= max_chars) return text;
+  const std::size_t head = max_chars * 2 / 3, tail = max_chars - head;
+  return text.substr(0, head) + "...[" + std::to_string(text.size() - head - tail) +
+         " characters cut]..." + text.substr(text.size() - tail);
+}
+
 /// Bad input: a missing, unreadable, corrupt or implausible file.
 struct InputError : std::runtime_error {
   InputError(const std::filesystem::path& file, const std::string& problem)
-      : std::runtime_error(file.string() + ": " + problem) {}
+      : std::runtime_error(quote_cut(file.string()) + ": " + problem) {}
   explicit InputError(const std::string& message) : std::runtime_error(message) {}
 };
 

@@ -4,7 +4,10 @@
 
 #include <fstream>
 #include <iomanip>
+#include <set>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <openssl/evp.h>
@@ -15,14 +18,27 @@ namespace modelseg {
 namespace fs = std::filesystem;
 
 void write_file_atomic(const fs::path& target, const std::function<void(const fs::path&)>& write) {
-  if (target.has_parent_path()) fs::create_directories(target.parent_path());
+  if (fs::is_directory(target))
+    throw InputError(target, "is a folder; expected the name of a file to write");
+  std::error_code ec;
+  if (target.has_parent_path()) {
+    fs::create_directories(target.parent_path(), ec);
+    if (ec) throw InputError(target, "cannot be written: its folder cannot be created (" + ec.message() + ")");
+  }
   fs::path tmp = target;
   tmp += ".tmp." + std::to_string(::getpid());
   try {
     write(tmp);
-    fs::rename(tmp, target);
+    fs::rename(tmp, target, ec);
+    if (ec) throw InputError(target, "cannot be written: " + ec.message());
+  } catch (const InputError&) {
+    fs::remove(tmp, ec);
+    throw;
+  } catch (const std::exception& e) {
+    // Library writers (PCL, libpng) report failures without the file name: name it here.
+    fs::remove(tmp, ec);
+    throw InputError(target, std::string("cannot be written: ") + e.what());
   } catch (...) {
-    std::error_code ec;
     fs::remove(tmp, ec);
     throw;
   }
@@ -52,11 +68,66 @@ std::string read_text_file(const fs::path& path) {
   return s.str();
 }
 
+namespace {
+struct DuplicateKey {
+  std::string path;
+};
+}  // namespace
+
+nlohmann::json parse_json_strict(const std::string& text) {
+  using json = nlohmann::json;
+  // The parser callback sees every key as it is read; nlohmann keeps the last of duplicate keys
+  // silently, so the check is done here (one set of keys per open object).
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;
+    std::string key;
+  };
+  std::vector<Frame> stack;
+  auto where = [&] {
+    std::string path;
+    for (const auto& f : stack) {
+      if (!f.object) path += "[]";
+      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+    }
+    return path;
+  };
+  const json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start: stack.push_back({true, {}, {}}); break;
+      case json::parse_event_t::array_start: stack.push_back({false, {}, {}}); break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end:
+        if (!stack.empty()) stack.pop_back();
+        break;
+      case json::parse_event_t::key:
+        if (!stack.empty()) {
+          Frame& f = stack.back();
+          f.key = parsed.get<std::string>();
+          if (!f.keys.insert(f.key).second) throw DuplicateKey{where()};
+        }
+        break;
+      case json::parse_event_t::value: break;
+    }
+    return true;
+  };
+  try {
+    return json::parse(text, cb);
+  } catch (const DuplicateKey& d) {
+    throw std::invalid_argument("duplicate key \"" + quote_cut(d.path, 200) +
+                                "\" (JSON objects must not repeat a key; which one would count is "
+                                "ambiguous)");
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range.406 for numbers such as 1e999 that overflow a double.
+    throw std::invalid_argument(e.what());
+  }
+}
+
 nlohmann::json read_json(const fs::path& path) {
   const std::string text = read_text_file(path);
   try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+    return parse_json_strict(text);
+  } catch (const std::invalid_argument& e) {
     throw InputError(path, std::string("invalid JSON: ") + e.what());
   }
 }

@@ -11,7 +11,8 @@
 namespace modelseg {
 
 /// Calls `write(tmp)` to write a temporary file next to `target`, then renames it to `target`.
-/// If `write` throws, the temporary file is removed and the exception propagates.
+/// If `write` throws, the temporary file is removed and the error propagates as an InputError
+/// naming `target` (a library's own message kept); `target` being a folder is an InputError too.
 void write_file_atomic(const std::filesystem::path& target,
                        const std::function<void(const std::filesystem::path& tmp)>& write);
 
@@ -24,7 +25,11 @@ void write_json_atomic(const std::filesystem::path& target, const nlohmann::json
 /// Reads a whole file; InputError naming the file if it is missing or unreadable.
 std::string read_text_file(const std::filesystem::path& path);
 
-/// Reads and parses a JSON file; InputError naming the file and the parse error.
+/// Parses JSON text strictly: std::invalid_argument for a syntax error, a number that overflows
+/// (1e999) or a key repeated within one object.
+nlohmann::json parse_json_strict(const std::string& text);
+
+/// Reads and parses a JSON file (parse_json_strict); InputError naming the file and the problem.
 nlohmann::json read_json(const std::filesystem::path& path);
 
 /// SHA-256 of a file's bytes, as lower-case hex (for cache keys and dataset checksums).

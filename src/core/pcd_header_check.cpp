@@ -1,0 +1,144 @@
+#include "core/pcd_header_check.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "core/error.hpp"
+
+namespace modelseg {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Written by hand because PCL's own header parser is the one that allocates (see the header);
+// only the size-deciding lines are read here, PCL still parses the header in full afterwards.
+struct PcdSizes {
+  std::vector<std::uint64_t> sizes, counts;
+  std::size_t fields = 0;
+  std::uint64_t width = 0, height = 0, points = 0;
+  bool has_width = false, has_height = false, has_points = false;
+  std::string data;
+  std::uint64_t data_offset = 0;  ///< first byte of the body
+};
+
+std::uint64_t mul_checked(std::uint64_t a, std::uint64_t b, bool& overflow) {
+  if (a != 0 && b > std::numeric_limits<std::uint64_t>::max() / a) overflow = true;
+  return overflow ? 0 : a * b;
+}
+
+bool read_numbers(std::istringstream& in, std::vector<std::uint64_t>& out) {
+  out.clear();
+  std::string tok;
+  while (in >> tok) {
+    if (tok.empty() || tok.find_first_not_of("0123456789") != std::string::npos || tok.size() > 19) return false;
+    out.push_back(std::stoull(tok));
+  }
+  return true;
+}
+
+}  // namespace
+
+void check_pcd_header_sizes(const fs::path& file) {
+  std::error_code ec;
+  const std::uint64_t file_size = fs::file_size(file, ec);
+  if (ec) throw InputError(file, "cannot be read (" + ec.message() + ")");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "cannot be read");
+
+  PcdSizes h;
+  std::string line;
+  const std::size_t max_header_lines = 10000;  // a real header has about 11
+  for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
+    std::istringstream s(line);
+    std::string key;
+    if (!(s >> key) || key[0] == '#') continue;
+    std::vector<std::uint64_t> v;
+    auto one = [&](std::uint64_t& value, bool& seen) {
+      if (!read_numbers(s, v) || v.size() != 1)
+        throw InputError(file, "PCD header line \"" + quote_cut(line, 80) + "\" needs one whole number");
+      value = v[0];
+      seen = true;
+    };
+    if (key == "FIELDS" || key == "COLUMNS") {
+      std::string name;
+      h.fields = 0;
+      while (s >> name) ++h.fields;
+    } else if (key == "SIZE") {
+      if (!read_numbers(s, h.sizes)) throw InputError(file, "PCD header: SIZE must list whole numbers");
+      for (auto x : h.sizes)
+        if (x != 1 && x != 2 && x != 4 && x != 8)
+          throw InputError(file, "PCD header: field size " + std::to_string(x) + " (allowed: 1, 2, 4, 8)");
+    } else if (key == "COUNT") {
+      if (!read_numbers(s, h.counts)) throw InputError(file, "PCD header: COUNT must list whole numbers");
+    } else if (key == "WIDTH") {
+      one(h.width, h.has_width);
+    } else if (key == "HEIGHT") {
+      one(h.height, h.has_height);
+    } else if (key == "POINTS") {
+      one(h.points, h.has_points);
+    } else if (key == "DATA") {
+      s >> h.data;
+      const auto pos = in.tellg();
+      h.data_offset = pos < 0 ? file_size : static_cast<std::uint64_t>(pos);
+      break;
+    }
+  }
+  if (h.data.empty()) return;  // no DATA line: PCL rejects the header itself, without allocating
+
+  // The point size and count as PCL computes them (COUNT defaults to 1 per field).
+  if (h.counts.empty()) h.counts.assign(h.sizes.size(), 1);
+  bool overflow = false;
+  std::uint64_t point_size = 0, values = 0;
+  for (std::size_t i = 0; i < h.sizes.size() && i < h.counts.size(); ++i) {
+    point_size += mul_checked(h.sizes[i], h.counts[i], overflow);
+    values += h.counts[i];
+  }
+  std::uint64_t points = h.has_points ? h.points : mul_checked(h.width, h.has_height ? h.height : 1, overflow);
+  if (h.has_width && h.has_height && h.has_points && mul_checked(h.width, h.height, overflow) != h.points && !overflow)
+    throw InputError(file, "PCD header: WIDTH x HEIGHT (" + std::to_string(h.width) + " x " +
+                               std::to_string(h.height) + ") is not POINTS (" + std::to_string(h.points) + ")");
+  if (h.has_width && h.has_height) points = std::max(points, mul_checked(h.width, h.height, overflow));
+  const std::uint64_t body_bytes = mul_checked(points, point_size, overflow);
+  const std::uint64_t available = file_size > h.data_offset ? file_size - h.data_offset : 0;
+  const std::string claim = "the header claims " + std::to_string(points) + " points of " +
+                            std::to_string(point_size) + " bytes";
+  if (overflow || body_bytes > (std::uint64_t(1) << 40))
+    throw InputError(file, "implausible PCD header: " + claim + " (more than 1 TB)");
+
+  if (h.data == "binary") {
+    if (body_bytes > available)
+      throw InputError(file, "truncated PCD: " + claim + " (" + std::to_string(body_bytes) +
+                                 " bytes), the file holds " + std::to_string(available) + " after the header");
+  } else if (h.data == "binary_compressed") {
+    std::uint32_t sizes[2] = {0, 0};
+    if (available < sizeof sizes) throw InputError(file, "truncated PCD: the compressed body has no size fields");
+    in.clear();
+    in.seekg(static_cast<std::streamoff>(h.data_offset));
+    in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
+    if (!in) throw InputError(file, "truncated PCD: the compressed body has no size fields");
+    const std::uint64_t compressed = sizes[0], uncompressed = sizes[1];
+    if (compressed > available - sizeof sizes)
+      throw InputError(file, "truncated PCD: the compressed body states " + std::to_string(compressed) +
+                                 " bytes, the file holds " + std::to_string(available - sizeof sizes));
+    if (uncompressed != body_bytes)
+      throw InputError(file, "corrupt PCD: the compressed body states " + std::to_string(uncompressed) +
+                                 " bytes uncompressed, " + claim + " (" + std::to_string(body_bytes) + " bytes)");
+    // LZF encodes at most 264 bytes in a 3-byte back reference: it never expands more than 88x.
+    if (uncompressed > 88 * compressed + 64)
+      throw InputError(file, "corrupt PCD: " + std::to_string(compressed) + " compressed bytes cannot hold " +
+                                 std::to_string(uncompressed) + " (LZF expands at most 88 times)");
+  } else {
+    // ASCII: at least one character per value (and a separator) per point.
+    if (mul_checked(points, std::max<std::uint64_t>(values, 1), overflow) > available + 1 || overflow)
+      throw InputError(file, "truncated PCD: " + claim + ", the ASCII body has only " +
+                                 std::to_string(available) + " bytes");
+  }
+}
+
+}  // namespace modelseg

@@ -1,0 +1,154 @@
+// Issue 15, the core's part: JSON that overflows or repeats a key, outputs that cannot be
+// written, long quotes cut, PCD headers that claim more than their file holds, output sets.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/output_set.hpp"
+#include "core/pcd_header_check.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace modelseg;
+
+fs::path fresh(const std::string& tag) {
+  const fs::path d = fs::temp_directory_path() / ("modelseg_rel_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+template <class E, class F>
+std::string error_of(F&& f) {
+  try {
+    f();
+  } catch (const E& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+struct Small {
+  double spacing = 0.002;
+  struct Inner {
+    int k = 8;
+    template <class V> void visit(V& v) { v.field("k", k, "", "k", 1, 100); }
+  } inner;
+  template <class V> void visit(V& v) {
+    v.field("spacing", spacing, "m", "spacing", 0.0, 1.0);
+    v.section("inner", inner);
+  }
+};
+
+TEST(ReliableJson, NumberOverflowIsAnInputErrorNamingTheFile) {
+  const fs::path d = fresh("overflow");
+  write_text_atomic(d / "big.json", "{\"spacing\": 1e999}");
+  const std::string e = error_of<InputError>([&] { read_json(d / "big.json"); });
+  EXPECT_NE(e.find((d / "big.json").string() + ": invalid JSON"), std::string::npos) << e;
+  EXPECT_NE(e.find("406"), std::string::npos) << e;  // nlohmann's number overflow
+  fs::remove_all(d);
+}
+
+TEST(ReliableJson, DuplicateKeysAreRefusedWithTheirPath) {
+  const fs::path d = fresh("dup");
+  write_text_atomic(d / "dup.json", "{\"spacing\": 0.001, \"inner\": {\"k\": 3, \"k\": 4}}");
+  Small s;
+  const std::string e = error_of<InputError>([&] { load_config_file(d / "dup.json", s); });
+  EXPECT_NE(e.find("dup.json: invalid JSON: duplicate key \"inner.k\""), std::string::npos) << e;
+  EXPECT_EQ(s.inner.k, 8) << "nothing applied";
+  // The same key in two different objects is fine, and so are arrays of objects.
+  EXPECT_NO_THROW(parse_json_strict("{\"a\": {\"k\": 1}, \"b\": {\"k\": 2}, \"c\": [{\"k\": 1}, {\"k\": 2}]}"));
+  EXPECT_THROW(parse_json_strict("[{\"k\": 1, \"k\": 1}]"), std::invalid_argument);
+  fs::remove_all(d);
+}
+
+TEST(ReliableOutput, WritingToAFolderOrAnUnwritablePlaceNamesTheFile) {
+  const fs::path d = fresh("out");
+  fs::create_directories(d / "taken");
+  std::string e = error_of<InputError>([&] { write_text_atomic(d / "taken", "x"); });
+  EXPECT_NE(e.find((d / "taken").string() + ": is a folder"), std::string::npos) << e;
+  e = error_of<InputError>([&] { check_output_file(d / "taken"); });
+  EXPECT_NE(e.find((d / "taken").string() + ": is a folder"), std::string::npos) << e;
+  // A library writer's exception (no file name of its own) is named.
+  e = error_of<InputError>([&] {
+    write_file_atomic(d / "lib.pcd", [](const fs::path&) { throw std::runtime_error("[writer] Error during open!"); });
+  });
+  EXPECT_NE(e.find((d / "lib.pcd").string() + ": cannot be written: [writer] Error during open!"), std::string::npos) << e;
+  // A file where a folder is needed.
+  write_text_atomic(d / "file", "x");
+  e = error_of<InputError>([&] { check_output_file(d / "file" / "out.json"); });
+  EXPECT_NE(e.find((d / "file" / "out.json").string() + ": cannot be written"), std::string::npos) << e;
+  EXPECT_NO_THROW(check_output_file(d / "new" / "out.json"));
+  fs::remove_all(d);
+}
+
+TEST(ReliableOutput, AnOutputSetIsIncompleteUntilItsEnd) {
+  const fs::path d = fresh("set");
+  EXPECT_NO_THROW(require_complete_output_set(d));  // no marker: a complete (or older) folder
+  begin_output_set(d);
+  const std::string e = error_of<InputError>([&] { require_complete_output_set(d); });
+  EXPECT_NE(e.find(d.string() + ": holds an incomplete run"), std::string::npos) << e;
+  end_output_set(d);
+  EXPECT_NO_THROW(require_complete_output_set(d));
+  fs::remove_all(d);
+}
+
+TEST(ReliableQuote, LongTextIsCutKeepingBothEnds) {
+  const std::string path = "/start" + std::string(50'000'000, 'x') + "/end.json";
+  const InputError e(path, "file not found");
+  const std::string m = e.what();
+  EXPECT_LT(m.size(), 400u);
+  EXPECT_EQ(m.rfind("/start", 0), 0u);
+  EXPECT_NE(m.find("/end.json: file not found"), std::string::npos) << m;
+  EXPECT_NE(m.find("characters cut"), std::string::npos);
+  EXPECT_EQ(quote_cut("short"), "short");
+}
+
+std::string pcd_header(const std::string& width, const std::string& height, const std::string& points,
+                       const std::string& data) {
+  return "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH " +
+         width + "\nHEIGHT " + height + "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + points + "\nDATA " + data + "\n";
+}
+
+TEST(ReliablePcdHeader, ClaimedSizesAreCheckedAgainstTheFile) {
+  const fs::path d = fresh("pcd");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_pcd_header_sizes(d / name); });
+  };
+  // 10^13 points of 16 bytes: far beyond any file (PCL would try to allocate it).
+  std::string e = check("huge.pcd", pcd_header("100000000", "100000", "10000000000000", "binary") + "abcd");
+  EXPECT_NE(e.find("huge.pcd: implausible PCD header"), std::string::npos) << e;
+  e = check("big.pcd", pcd_header("1000", "1000", "1000000", "binary") + std::string(64, '\0'));
+  EXPECT_NE(e.find("big.pcd: truncated PCD: the header claims 1000000 points of 16 bytes"), std::string::npos) << e;
+  // A compressed body that states a 4 GB uncompressed size.
+  std::string body(8, '\0');
+  const std::uint32_t sizes[2] = {16, 0xFFFFFFF0u};
+  std::memcpy(body.data(), sizes, 8);
+  e = check("zip.pcd", pcd_header("2", "2", "4", "binary_compressed") + body + std::string(16, 'a'));
+  EXPECT_NE(e.find("zip.pcd: corrupt PCD: the compressed body states 4294967280 bytes uncompressed"), std::string::npos) << e;
+  // Consistent sizes but more than LZF can expand.
+  const std::uint32_t lzf[2] = {4, 1600000};
+  std::memcpy(body.data(), lzf, 8);
+  e = check("lzf.pcd", pcd_header("1000", "100", "100000", "binary_compressed") + body + "abcd");
+  EXPECT_NE(e.find("lzf.pcd: corrupt PCD: 4 compressed bytes cannot hold 1600000"), std::string::npos) << e;
+  e = check("ascii.pcd", pcd_header("100", "100", "10000", "ascii") + "1 2 3 4\n");
+  EXPECT_NE(e.find("ascii.pcd: truncated PCD"), std::string::npos) << e;
+  e = check("mismatch.pcd", pcd_header("10", "10", "99", "ascii") + "1 2 3 4\n");
+  EXPECT_NE(e.find("mismatch.pcd: PCD header: WIDTH x HEIGHT (10 x 10) is not POINTS (99)"), std::string::npos) << e;
+  // A plausible header passes (PCL reads and checks the body itself).
+  EXPECT_EQ(check("ok.pcd", pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n"), "(no error)");
+  EXPECT_EQ(check("okbin.pcd", pcd_header("2", "1", "2", "binary") + std::string(32, '\0')), "(no error)");
+  fs::remove_all(d);
+}
+
+}  // namespace
