@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct DatasetArgs {
-  std::string dataset = source_dir();
-  std::string models = default_catalog_path().string();
+  std::string dataset = modelseg::source_dir();
+  std::string models;  ///< empty: <dataset>/models/models.json, as `modelseg bench` reads it
   bool deep = false;
 };
 
@@ -25,12 +25,13 @@ const bool registered = register_command(
        sub.require_subcommand(1);
        auto common = [a](CLI::App* c) {
          c->add_option("--dataset", a->dataset, "Dataset root folder")->capture_default_str();
-         c->add_option("--models", a->models, "Model catalogue (models.json)")->capture_default_str();
+         c->add_option("--models", a->models, "Model catalogue (default: DATASET/models/models.json, as bench reads it)");
        };
        auto* list = sub.add_subcommand("list", "List the scenes by category");
        common(list);
        list->callback([a] {
-         const Dataset ds = load_dataset(a->dataset, load_catalog(a->models));
+         Dataset ds;
+         throw_dataset_problems(a->dataset, check_dataset_folder(a->dataset, a->models, {}, &ds));
          for (const auto& c : ds.categories()) {
            const auto scenes = ds.in_category(c);
            std::cout << c << " (" << scenes.size() << " scenes)\n";
@@ -49,7 +50,7 @@ const bool registered = register_command(
        check->add_flag("--deep", a->deep, "Also read every cloud and label image");
        check->callback([a] {
          Dataset ds;
-         const auto problems = check_dataset(a->dataset, model_names(load_catalog(a->models)), {a->deep}, &ds);
+         const auto problems = check_dataset_folder(a->dataset, a->models, {a->deep}, &ds);
          if (!problems.empty()) {
            for (const auto& p : problems) std::cerr << p << "\n";
            throw ExitCode(2, std::to_string(problems.size()) + " problem(s) in dataset " + a->dataset);

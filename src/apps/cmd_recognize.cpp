@@ -12,6 +12,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/output_set.hpp"
 #include "core/timer.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "models/catalog.hpp"
@@ -78,6 +79,9 @@ const bool registered = modelseg::register_command(
                       "hypothesis k), organized like the scene, atomically");
        sub.callback([args] {
          using namespace modelseg;
+         // Outputs first: a bad --out must not cost the whole computation.
+         check_output_file(args->out);
+         if (!args->labels.empty()) check_output_file(args->labels);
          const BenchConfig config = load_bench_config(args->config);
          const std::vector<ModelInfo> models = resolve_models(args->models, args->units);
          const SceneCloudPtr cloud = load_scene_cloud(args->scene);

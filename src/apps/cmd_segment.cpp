@@ -9,6 +9,7 @@
 
 #include "apps/command.hpp"
 #include "bench/bench_config.hpp"
+#include "core/output_set.hpp"
 #include "core/timer.hpp"
 #include "dataset/png_io.hpp"
 #include "dataset/scene_cloud.hpp"
@@ -45,6 +46,8 @@ const bool registered = modelseg::register_command(
        sub.add_option("--preview", args->preview, "Also write a PNG of the segments");
        sub.callback([args] {
          using namespace modelseg;
+         check_output_file(args->out);  // before the work
+         if (!args->preview.empty()) check_output_file(args->preview);
          const BenchConfig config = load_bench_config(args->config);
          const SceneCloudPtr cloud = load_scene_cloud(args->scene);
          StageTimer timer;

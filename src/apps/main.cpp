@@ -1,7 +1,11 @@
 // modelseg: benchmark harness for model-based segmentation of 3D point clouds.
 #include <algorithm>
+#include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <vector>
+
+#include <pcl/console/print.h>
 
 #include "apps/command.hpp"
 #include "core/config.hpp"
@@ -19,10 +23,23 @@ bool register_command(Command command) {
   registry().push_back(std::move(command));
   return true;
 }
+
+namespace {
+/// An error message with every line cut to a readable length (a 50 MB path stays short).
+std::string cut_lines(const std::string& message) {
+  std::istringstream in(message);
+  std::string line, out;
+  while (std::getline(in, line)) out += (out.empty() ? "" : "\n") + quote_cut(line, 1000);
+  return out;
+}
+}  // namespace
 }  // namespace modelseg
 
 int main(int argc, char** argv) {
   using namespace modelseg;
+  // PCL prints warnings of its own (SHOT's NaN normals, PCD readers) between the progress lines;
+  // the project reports what matters in its own words, so PCL's console stays at errors.
+  pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
   CLI::App app{"modelseg: benchmark harness for model-based segmentation of point clouds\n"
                "(Explaining Point Cloud Segments in Terms of Object Models)"};
   app.set_version_flag("--version", std::string(MODELSEG_VERSION));
@@ -36,16 +53,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const ExitCode& e) {
-    if (*e.what()) std::cerr << "modelseg: " << e.what() << "\n";
+    if (*e.what()) std::cerr << "modelseg: " << cut_lines(e.what()) << "\n";
     return e.code;
   } catch (const InputError& e) {
-    std::cerr << "modelseg: error: " << e.what() << "\n";
+    std::cerr << "modelseg: error: " << cut_lines(e.what()) << "\n";
+    return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refuses (missing, too long, no permission): bad input, named by path1.
+    std::cerr << "modelseg: error: " << cut_lines(e.what()) << "\n";
     return 2;
   } catch (const ConfigError& e) {
-    std::cerr << "modelseg: config error: " << e.what() << "\n";
+    std::cerr << "modelseg: config error: " << cut_lines(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "modelseg: error: " << e.what() << "\n";
+    std::cerr << "modelseg: error: " << cut_lines(e.what()) << "\n";
     return 1;
   }
   return 0;

@@ -72,13 +72,12 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
 
   // Dataset: the folders, the catalogue, every scene with its ground truth.
   plan.dataset_root = config.dataset.empty() ? fs::path(source_dir()) : fs::path(config.dataset);
-  if (!fs::is_directory(plan.dataset_root))
-    throw InputError(plan.dataset_root, "dataset folder not found");
   const fs::path catalog_file = plan.dataset_root / "models" / "models.json";
-  if (!fs::exists(catalog_file))
-    throw InputError(catalog_file, "model catalogue not found (a dataset needs models/models.json)");
-  const Catalog catalog = load_catalog(catalog_file);
-  const Dataset dataset = load_dataset(plan.dataset_root, catalog);
+  Catalog catalog;
+  Dataset dataset;
+  // The same check as `modelseg dataset check` (every problem listed).
+  throw_dataset_problems(plan.dataset_root,
+                         check_dataset_folder(plan.dataset_root, catalog_file, {}, &dataset, &catalog));
 
   for (const auto& m : config.models)
     if (!catalog.contains(m))

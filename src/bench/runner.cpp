@@ -11,6 +11,7 @@
 #include "bench/scoring.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/output_set.hpp"
 #include "core/timer.hpp"
 #include "report/csv.hpp"
 #include "report/panels.hpp"
@@ -31,11 +32,12 @@ fs::path labels_path(const BenchPlan& plan, const std::string& scene, const std:
   return plan.out / "scenes" / (scene + "." + method + ".labels.png");
 }
 
-/// A stored record that --resume may reuse: readable, same config, no error.
+/// A stored record that --resume may reuse: readable, same config, no error, and all its files
+/// (the labels PNG too: the panels and a later resume need it).
 std::optional<SceneRecord> reusable(const BenchPlan& plan, const std::string& scene,
                                     const std::string& method) {
   const fs::path file = record_path(plan, scene, method);
-  if (!plan.resume || !fs::exists(file)) return std::nullopt;
+  if (!plan.resume || !fs::exists(file) || !fs::exists(labels_path(plan, scene, method))) return std::nullopt;
   SceneRecord r = scene_record_from_json(read_json(file), file.string());
   if (!r.ok || r.config_hash != plan.config_hash) return std::nullopt;
   return r;
@@ -138,9 +140,11 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
       }
     }
     const fs::path panel_file = plan.out / "panels" / (s.name + ".png");
-    if (todo.empty()) {
+    // A resumed scene is loaded only to draw a missing panel (figures turned on in a resume).
+    const bool need_panel = config.figures && !fs::exists(panel_file);
+    if (todo.empty() && !need_panel) {
       progress.done(index, s.name, "all", "resumed", 0.0);
-      if (config.figures && fs::exists(panel_file)) run.figures.push_back("panels/" + s.name + ".png");
+      if (config.figures) run.figures.push_back("panels/" + s.name + ".png");
     } else {
       ++run.scenes_run;
       std::map<std::string, std::vector<std::uint32_t>> labels;
@@ -303,6 +307,7 @@ std::string plot_figure6(const fs::path& csv, const fs::path& png) {
 
 std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig& config, BenchRun& run) {
   std::vector<std::string> written;
+  begin_output_set(plan.out);  // compare refuses the folder until end_output_set below
   auto text = [&](const std::string& name, const std::string& content) {
     write_text_atomic(plan.out / name, content);
     written.push_back(name);
@@ -353,6 +358,7 @@ std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig&
   results["scenes"] = scenes;
   write_json_atomic(plan.out / "results.json", results);
   written.push_back("results.json");
+  end_output_set(plan.out);
   return written;
 }
 

@@ -145,15 +145,45 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
   return problems;
 }
 
+void throw_dataset_problems(const fs::path& root, const std::vector<std::string>& problems) {
+  if (problems.empty()) return;
+  std::string msg = "dataset " + quote_cut(root.string()) + " has " + std::to_string(problems.size()) + " problem(s):";
+  for (const auto& p : problems) msg += "\n  " + p;
+  throw InputError(msg);
+}
+
 Dataset load_dataset(const fs::path& root, const std::vector<std::string>& names) {
   Dataset ds;
-  const auto problems = check_dataset(root, names, {}, &ds);
-  if (!problems.empty()) {
-    std::string msg = "dataset " + root.string() + " has " + std::to_string(problems.size()) + " problem(s):";
-    for (const auto& p : problems) msg += "\n  " + p;
-    throw InputError(msg);
-  }
+  throw_dataset_problems(root, check_dataset(root, names, {}, &ds));
   return ds;
+}
+
+std::vector<std::string> check_dataset_folder(const fs::path& root, const fs::path& catalog_file,
+                                              const DatasetCheckOptions& options, Dataset* listing,
+                                              Catalog* catalog) {
+  std::error_code ec;  // a path too long for the system is "not found" too, not an exception
+  if (!fs::is_directory(root, ec)) return {InputError(root, "dataset folder not found").what()};
+  const fs::path cat_file = catalog_file.empty() ? root / "models" / "models.json" : catalog_file;
+  std::vector<std::string> problems;
+  std::vector<std::string> names;
+  bool have_catalog = false;
+  if (!fs::exists(cat_file)) {
+    problems.push_back(InputError(cat_file, "model catalogue not found (a dataset needs models/models.json)").what());
+  } else {
+    try {
+      Catalog c = load_catalog(cat_file);
+      names = model_names(c);
+      have_catalog = true;
+      if (catalog) *catalog = std::move(c);
+    } catch (const InputError& e) {
+      problems.push_back(e.what());
+    }
+  }
+  auto more = check_dataset(root, names, options, listing);
+  // Without a catalogue every model name is unknown: those lines would only repeat the problem.
+  for (auto& p : more)
+    if (have_catalog || p.find("names unknown model") == std::string::npos) problems.push_back(std::move(p));
+  return problems;
 }
 
 std::vector<std::string> model_names(const Catalog& catalog) {

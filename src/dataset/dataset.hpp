@@ -53,6 +53,18 @@ std::vector<std::string> check_dataset(const std::filesystem::path& root,
                                        const DatasetCheckOptions& options = {},
                                        Dataset* listing = nullptr);
 
+/// The one check `modelseg bench` and `modelseg dataset check` share: the folder exists, its
+/// catalogue (`catalog_file`, or <root>/models/models.json when empty) is present and valid,
+/// then check_dataset with the catalogue's model names. Every problem is listed, none thrown;
+/// `catalog` (if given) receives the catalogue when it could be read.
+std::vector<std::string> check_dataset_folder(const std::filesystem::path& root,
+                                              const std::filesystem::path& catalog_file,
+                                              const DatasetCheckOptions& options = {},
+                                              Dataset* listing = nullptr, Catalog* catalog = nullptr);
+
+/// InputError "dataset ROOT has N problem(s):" with one problem per line (none: returns).
+void throw_dataset_problems(const std::filesystem::path& root, const std::vector<std::string>& problems);
+
 /// check_dataset (shallow), throwing InputError with all problems if there are any.
 Dataset load_dataset(const std::filesystem::path& root, const std::vector<std::string>& model_names);
 Dataset load_dataset(const std::filesystem::path& root, const Catalog& catalog);

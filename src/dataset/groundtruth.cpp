@@ -1,5 +1,7 @@
 #include "dataset/groundtruth.hpp"
 
+#include <cmath>
+
 #include <set>
 #include <stdexcept>
 
@@ -86,11 +88,16 @@ GroundTruth read_groundtruth(const fs::path& json_file) {
     g.visible_fraction = number(e, "visible_fraction", json_file, where);
     if (g.visible_fraction < 0 || g.visible_fraction > 1)
       throw InputError(json_file, where + ".visible_fraction must be in [0, 1]");
-    if (e.contains("visible_pixels")) g.visible_pixels = static_cast<int>(number(e, "visible_pixels", json_file, where));
-    if (e.contains("unoccluded_pixels"))
-      g.unoccluded_pixels = static_cast<int>(number(e, "unoccluded_pixels", json_file, where));
-    if (e.contains("labelled_points"))
-      g.labelled_points = static_cast<int>(number(e, "labelled_points", json_file, where));
+    // Pixel counts: whole numbers a 32-bit int holds (a cast of 1e300 would be undefined).
+    auto count = [&](const char* key) {
+      const double v = number(e, key, json_file, where);
+      if (!(v >= 0 && v <= 2147483647.0) || v != std::floor(v))
+        throw InputError(json_file, where + "." + key + " must be a whole number in [0, 2147483647]");
+      return static_cast<int>(v);
+    };
+    if (e.contains("visible_pixels")) g.visible_pixels = count("visible_pixels");
+    if (e.contains("unoccluded_pixels")) g.unoccluded_pixels = count("unoccluded_pixels");
+    if (e.contains("labelled_points")) g.labelled_points = count("labelled_points");
     gt.instances.push_back(std::move(g));
   }
   gt.labels_file = json_file.parent_path() / text(j, "labels", json_file, "ground truth");

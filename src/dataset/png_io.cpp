@@ -83,8 +83,8 @@ struct ReadPng {
 
 // Reads the header, sets the transformations, then the rows into `out` (resized by the
 // `alloc` callback once the size is known). Returns false (message in err) on failure.
-bool read_png_rows(std::FILE* f, bool to_rgb, ReadPng& out, std::vector<png_bytep>& rows,
-                   PngError& err) {
+bool read_png_rows(std::FILE* f, bool to_rgb, std::uintmax_t file_size, ReadPng& out,
+                   std::vector<png_bytep>& rows, PngError& err) {
   png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, png_error_keep,
                                            png_warning_ignore);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -123,6 +123,14 @@ bool read_png_rows(std::FILE* f, bool to_rgb, ReadPng& out, std::vector<png_byte
     std::snprintf(err.message, sizeof err.message, "implausible image size");
     return false;
   }
+  // zlib's deflate never compresses more than 1032:1, so a small file cannot hold a huge image:
+  // refuse before allocating what the header claims.
+  if (static_cast<double>(row) * out.height > 1032.0 * static_cast<double>(file_size) + 65536.0) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    std::snprintf(err.message, sizeof err.message, "header claims %d x %d pixels, more than %ju bytes can hold",
+                  out.width, out.height, file_size);
+    return false;
+  }
   out.bytes.resize(row * static_cast<std::size_t>(out.height));
   rows.resize(static_cast<std::size_t>(out.height));
   for (int r = 0; r < out.height; ++r)
@@ -143,7 +151,9 @@ ReadPng read_png(const fs::path& path, bool to_rgb) {
   ReadPng out;
   std::vector<png_bytep> rows;
   PngError err;
-  if (!read_png_rows(f.get(), to_rgb, out, rows, err))
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(path, ec);
+  if (!read_png_rows(f.get(), to_rgb, ec ? 0 : size, out, rows, err))
     throw InputError(path, std::string("corrupt or truncated PNG (") + err.message + ")");
   return out;
 }

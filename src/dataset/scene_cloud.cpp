@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/pcd_header_check.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -17,6 +18,7 @@ namespace fs = std::filesystem;
 SceneCloudPtr load_scene_cloud(const fs::path& pcd_file) {
   if (!fs::exists(pcd_file)) throw InputError(pcd_file, "file not found");
   if (fs::is_directory(pcd_file)) throw InputError(pcd_file, "is a directory, expected a PCD file");
+  check_pcd_header_sizes(pcd_file);  // before PCL allocates what the header claims
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;

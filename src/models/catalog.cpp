@@ -84,7 +84,16 @@ ModelInfo read_entry(const fs::path& file, const json& e, std::size_t index, std
   if (!e.contains("file") || !e["file"].is_string() || e["file"].get<std::string>().empty())
     r.fail("\"file\" must be a non-empty string");
   m.file = fs::path(e["file"].get<std::string>());
-  if (m.file.is_relative()) m.file = fs::absolute(file).parent_path() / m.file;
+  if (m.file.is_relative()) {
+    // A relative entry stays inside the catalogue's folder ("../../etc/passwd" is refused); a
+    // file elsewhere must be asked for with an absolute path.
+    const fs::path folder = fs::absolute(file).parent_path().lexically_normal();
+    const fs::path inside = m.file.lexically_normal();
+    if (inside.empty() || *inside.begin() == "..")
+      r.fail("\"file\" " + quote_cut(m.file.string(), 200) + " leaves the catalogue's folder " +
+             folder.string() + " (give an absolute path to use a model file elsewhere)");
+    m.file = folder / inside;
+  }
   m.file = m.file.lexically_normal();
   if (!fs::exists(m.file)) r.fail("model file " + m.file.string() + " not found");
 

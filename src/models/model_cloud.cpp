@@ -16,6 +16,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "core/error.hpp"
+#include "core/pcd_header_check.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
 
@@ -46,6 +47,7 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   const bool is_ply = read_file_head(file, 3) == "ply";
   int rc = -1, version = 0;
+  if (!is_ply) check_pcd_header_sizes(file);  // before PCL allocates what the header claims
   try {
     rc = is_ply ? pcl::PLYReader().read(file.string(), raw, origin, orientation, version)
                 : pcl::PCDReader().read(file.string(), raw, origin, orientation, version);

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/output_set.hpp"
 #include "evaluation/segmentation_metrics.hpp"
 #include "report/csv.hpp"
 
@@ -51,12 +52,60 @@ Tolerances load_tolerances(const fs::path& file) {
   return t;
 }
 
+namespace {
+/// A results.json's gated block must be objects three levels deep ending in finite numbers
+/// (aggregate writes only finite rates and scores): a null or a string there is a malformed file.
+void check_leaves3(const fs::path& file, const json& j, const std::string& block) {
+  auto bad = [&](const std::string& key, const std::string& what) {
+    throw InputError(file, "malformed results: " + block + key + " " + what);
+  };
+  if (!j.is_object()) bad("", "must be an object");
+  for (const auto& [k1, a] : j.items()) {
+    if (!a.is_object()) bad("." + k1, "must be an object");
+    for (const auto& [k2, b] : a.items()) {
+      if (!b.is_object()) bad("." + k1 + "." + k2, "must be an object");
+      for (const auto& [k3, c] : b.items())
+        if (!c.is_number() || !std::isfinite(c.get<double>()))
+          bad("." + k1 + "." + k2 + "." + k3, "is " + quote_cut(c.dump(), 60) + ", expected a finite number");
+    }
+  }
+}
+}  // namespace
+
 json read_results(const fs::path& dir_or_file) {
-  const fs::path file = fs::is_directory(dir_or_file) ? dir_or_file / "results.json" : dir_or_file;
+  const bool is_dir = fs::is_directory(dir_or_file);
+  if (is_dir) require_complete_output_set(dir_or_file);
+  const fs::path file = is_dir ? dir_or_file / "results.json" : dir_or_file;
   json j = read_json(file);
   if (!j.is_object() || !j.contains("recognition_rate") || !j.contains("segmentation"))
     throw InputError(file, "is not a modelseg results.json (no recognition_rate / segmentation)");
+  check_leaves3(file, j["recognition_rate"], "recognition_rate");
+  check_leaves3(file, j["segmentation"], "segmentation");
   return j;
+}
+
+std::vector<std::string> config_differences(const json& a, const json& b, const std::string& prefix) {
+  std::vector<std::string> out;
+  auto shown = [](const json* v) { return v ? quote_cut(v->dump(), 80) : std::string("(absent)"); };
+  if (a.is_object() && b.is_object()) {
+    std::set<std::string> keys;
+    for (const auto& [k, v] : a.items()) keys.insert(k);
+    for (const auto& [k, v] : b.items()) keys.insert(k);
+    for (const auto& k : keys) {
+      const std::string key = prefix.empty() ? k : prefix + "." + k;
+      const json* x = a.contains(k) ? &a[k] : nullptr;
+      const json* y = b.contains(k) ? &b[k] : nullptr;
+      if (x && y) {
+        auto sub = config_differences(*x, *y, key);
+        out.insert(out.end(), sub.begin(), sub.end());
+      } else {
+        out.push_back(key + ": " + shown(x) + " -> " + shown(y));
+      }
+    }
+  } else if (a != b) {
+    out.push_back((prefix.empty() ? "(top level)" : prefix) + ": " + shown(&a) + " -> " + shown(&b));
+  }
+  return out;
 }
 
 namespace {
@@ -179,8 +228,8 @@ Comparison compare_results(const json& baseline, const json& current, const Tole
     if (!b) return x;
     return x.is_object() && x.contains(b) ? x[b] : json(nullptr);
   };
-  if (run_field(baseline, "config", nullptr) != run_field(current, "config", nullptr))
-    c.notes.push_back("the configurations differ");
+  c.config_differences =
+      config_differences(run_field(baseline, "config", nullptr), run_field(current, "config", nullptr));
   if (run_field(baseline, "dataset", "checksum") != run_field(current, "dataset", "checksum"))
     c.notes.push_back("the datasets differ (checksum)");
   return c;
@@ -190,6 +239,10 @@ std::string format_comparison(const Comparison& c, const std::string& baseline_n
                               const std::string& current_name) {
   std::ostringstream s;
   s << "compare " << baseline_name << " -> " << current_name << "\n";
+  if (!c.config_differences.empty()) {
+    s << "  the configurations differ in " << c.config_differences.size() << " key(s):\n";
+    for (const auto& d : c.config_differences) s << "    " << d << "\n";
+  }
   if (c.changes.empty()) s << "  recognition rates and segmentation scores: identical\n";
   for (const auto& ch : c.changes)
     s << (ch.regression ? "  WORSE  " : "  change ") << ch.what << ": " << fmt(ch.before) << " -> "

@@ -48,6 +48,8 @@ struct Comparison {
   std::vector<Change> changes;       ///< every gated quantity that differs (within tolerance too)
   std::vector<std::string> failures; ///< one line per gate that failed
   std::vector<std::string> notes;    ///< reported, not gated (timings, new entries, metadata)
+  /// Configuration keys that differ ("key: before -> after"), printed first; not gated.
+  std::vector<std::string> config_differences;
   bool failed() const { return !failures.empty(); }
 };
 
@@ -55,8 +57,14 @@ struct Comparison {
 Comparison compare_results(const nlohmann::json& baseline, const nlohmann::json& current,
                            const Tolerances& tolerances = {});
 
-/// DIR/results.json, or the file itself when `dir_or_file` is a file.
+/// DIR/results.json, or the file itself when `dir_or_file` is a file. InputError naming the
+/// file for a malformed one (a gated rate or score that is not a finite number, e.g. null) or
+/// for a folder whose outputs were left incomplete (core/output_set.hpp).
 nlohmann::json read_results(const std::filesystem::path& dir_or_file);
+
+/// The dotted keys in which two configurations differ, "key: before -> after", sorted.
+std::vector<std::string> config_differences(const nlohmann::json& before, const nlohmann::json& after,
+                                            const std::string& prefix = "");
 
 /// Human-readable summary: changes, notes, failures, and a closing verdict line.
 std::string format_comparison(const Comparison& c, const std::string& baseline_name,

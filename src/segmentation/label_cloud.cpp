@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/pcd_header_check.hpp"
 
 namespace modelseg {
 
@@ -36,6 +37,7 @@ void save_label_cloud(const std::filesystem::path& pcd_file, const SceneCloud& s
 
 LabelCloud load_label_cloud(const std::filesystem::path& pcd_file) {
   if (!std::filesystem::is_regular_file(pcd_file)) throw InputError(pcd_file, "file not found");
+  check_pcd_header_sizes(pcd_file);  // before PCL allocates what the header claims
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
   if (reader.read(pcd_file.string(), blob) != 0)

@@ -146,6 +146,10 @@ TEST(Cli, DatasetCheckReportsMismatchedAndTruncatedFiles) {
     fs::copy_file(root / f, d / f);
   }
   std::string err;
+  // A dataset needs its catalogue, as `bench` requires (one check for both).
+  EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 2);
+  EXPECT_NE(err.find((d / "models" / "models.json").string() + ": model catalogue not found"), std::string::npos) << err;
+  fs::copy(root / "models", d / "models", fs::copy_options::recursive);
   EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 0) << err;
   // Ground truth without a scene, and a scene without ground truth.
   fs::copy_file(root / "groundtruth" / "clutter_01.json", d / "groundtruth" / "clutter_01.json");
@@ -160,6 +164,6 @@ TEST(Cli, DatasetCheckReportsMismatchedAndTruncatedFiles) {
   write_text_atomic(d / "scenes" / "simple" / "simple_01.pcd", bytes.substr(0, bytes.size() - 1000));
   EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 0) << "the shallow check reads no cloud";
   EXPECT_EQ(run_cli("dataset check --deep --dataset " + d.string(), err), 2);
-  EXPECT_NE(err.find("simple_01.pcd: cannot be read"), std::string::npos) << err;
+  EXPECT_NE(err.find("simple_01.pcd: truncated PCD"), std::string::npos) << err;
   EXPECT_THROW(load_scene_cloud(d / "scenes" / "simple" / "simple_01.pcd"), InputError);
 }
