@@ -1,0 +1,263 @@
+// Issue 15 through the command line: every bad input named, exit code 2, nothing silently
+// wrong. Runs the built program ($MODELSEG_BINARY, set by ctest).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "core/io.hpp"
+#include "core/output_set.hpp"
+#include "core/source_dir.hpp"
+#include "mini_dataset.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace modelseg;
+using nlohmann::json;
+
+const fs::path repo = modelseg::source_dir();
+
+struct Cli {
+  int code = -1;
+  std::string out, err;
+};
+
+Cli run(const std::string& args) {
+  const char* bin = std::getenv("MODELSEG_BINARY");
+  const fs::path base = fs::temp_directory_path() / ("modelseg_badcli_" + std::to_string(::getpid()));
+  const int rc = std::system((std::string(bin) + " " + args + " > " + base.string() + ".out 2> " +
+                              base.string() + ".err").c_str());
+  Cli c;
+  c.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  c.out = read_text_file(base.string() + ".out");
+  c.err = read_text_file(base.string() + ".err");
+  fs::remove(base.string() + ".out");
+  fs::remove(base.string() + ".err");
+  return c;
+}
+
+class BadInputCli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const char* bin = std::getenv("MODELSEG_BINARY");
+    if (!bin || !fs::exists(bin)) GTEST_SKIP() << "MODELSEG_BINARY not set (run through ctest)";
+    dir_ = fs::temp_directory_path() / ("modelseg_badcli_dir_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+  fs::path dir_;
+};
+
+// Errors naming the file, item 1: numbers that overflow a double, in every kind of JSON file.
+TEST_F(BadInputCli, OverflowingNumberInAConfigNamesTheFile) {
+  write_text_atomic(dir_ / "c.json", "{\"threads\": 1e999}");
+  const Cli c = run("config --print --config " + (dir_ / "c.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": invalid JSON")) << c.err;
+}
+
+TEST_F(BadInputCli, OverflowingNumberInModelsJsonNamesTheFile) {
+  std::string text = read_text_file(repo / "models" / "models.json");
+  const auto at = text.find("\"diameter\":");
+  ASSERT_NE(at, std::string::npos);
+  text.insert(at + std::strlen("\"diameter\":"), " 1e999, \"x\":");
+  fs::create_directories(dir_ / "m");
+  write_text_atomic(dir_ / "m" / "models.json", text);
+  const Cli c = run("models list --models " + (dir_ / "m" / "models.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "m" / "models.json").string() + ": invalid JSON")) << c.err;
+}
+
+TEST_F(BadInputCli, DatasetCheckListsEveryBadGroundTruthFile) {
+  const fs::path root = test::make_mini_dataset("badcli_gt");
+  for (const char* s : {"simple_a", "dense_a"}) {
+    std::string t = read_text_file(root / "groundtruth" / (std::string(s) + ".json"));
+    t.insert(t.find('{') + 1, "\"overflow\": 1e999, ");
+    write_text_atomic(root / "groundtruth" / (std::string(s) + ".json"), t);
+  }
+  const Cli c = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (root / "groundtruth" / "simple_a.json").string() + ": invalid JSON")) << c.err;
+  EXPECT_TRUE(has(c.err, (root / "groundtruth" / "dense_a.json").string() + ": invalid JSON")) << c.err;
+  EXPECT_TRUE(has(c.err, "2 problem(s)")) << c.err;
+  fs::remove_all(root);
+}
+
+TEST_F(BadInputCli, OverflowingNumberInResultsJsonNamesTheFile) {
+  fs::create_directories(dir_ / "a");
+  std::string t = read_text_file(repo / "results" / "reference-ci" / "results.json");
+  t.insert(t.find('{') + 1, "\"overflow\": -1e999, ");
+  write_text_atomic(dir_ / "a" / "results.json", t);
+  const Cli c = run("compare " + (dir_ / "a").string() + " " + (repo / "results" / "reference-ci").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "a" / "results.json").string() + ": invalid JSON")) << c.err;
+}
+
+// Item 2: a PCD header claiming more than the file holds.
+TEST_F(BadInputCli, PcdHeaderClaimingAHugeSizeNamesTheFile) {
+  const std::string header =
+      "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 100000000\n"
+      "HEIGHT 100000\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 10000000000000\nDATA binary\n";
+  write_text_atomic(dir_ / "huge.pcd", header + std::string(64, '\0'));
+  Cli c = run("segment --scene " + (dir_ / "huge.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "huge.pcd").string() + ": implausible PCD header")) << c.err;
+  // A compressed body whose stated uncompressed size is 4 GB.
+  std::string body(8, '\0');
+  const std::uint32_t sizes[2] = {16, 0xFFFFFFF0u};
+  std::memcpy(body.data(), sizes, 8);
+  write_text_atomic(dir_ / "zip.pcd",
+                    "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 640\n"
+                    "HEIGHT 480\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 307200\nDATA binary_compressed\n" +
+                        body + std::string(16, 'a'));
+  c = run("segment --scene " + (dir_ / "zip.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "zip.pcd").string() + ": corrupt PCD")) << c.err;
+  EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
+}
+
+// Item 3: outputs that cannot be written.
+TEST_F(BadInputCli, SegmentOutNamingAFolderIsAClearError) {
+  fs::create_directories(dir_ / "taken");
+  const Cli c = run("segment --scene " + (repo / "scenes" / "simple" / "simple_01.pcd").string() + " --out " +
+                    (dir_ / "taken").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "taken").string() + ": is a folder")) << c.err;
+  EXPECT_FALSE(has(c.err, "filesystem error")) << c.err;
+}
+
+TEST_F(BadInputCli, RecognizeChecksItsOutputBeforeAnyWork) {
+  // The scene does not exist either: the output is checked first, so its error is the one given.
+  const Cli c = run("recognize --scene " + (dir_ / "absent.pcd").string() + " --models " + (repo / "models").string() +
+                    " --out /proc/modelseg-cannot-write/out.json");
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, "/proc/modelseg-cannot-write/out.json: cannot be written")) << c.err;
+  EXPECT_FALSE(has(c.err, "absent.pcd")) << c.err;
+}
+
+TEST_F(BadInputCli, UnwritableLabelsPcdNamesTheFile) {
+  // PCL's writer says only "Error during open!"; the program names the file.
+  fs::create_directories(dir_ / "ro");
+  fs::permissions(dir_ / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  if (::access((dir_ / "ro").c_str(), W_OK) == 0) GTEST_SKIP() << "running as root: permissions not enforced";
+  const Cli c = run("segment --scene " + (repo / "scenes" / "simple" / "simple_01.pcd").string() + " --out " +
+                    (dir_ / "ro" / "l.pcd").string());
+  fs::permissions(dir_ / "ro", fs::perms::owner_all);
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "ro" / "l.pcd").string() + ": cannot be written")) << c.err;
+}
+
+// Item 4: what an error quotes is cut.
+TEST_F(BadInputCli, AHugePathInAConfigIsNotEchoedWhole) {
+  const std::string path = "/nowhere/" + std::string(5'000'000, 'p');
+  write_json_atomic(dir_ / "c.json", json{{"dataset", path}});
+  const Cli c = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, "dataset folder not found")) << c.err.substr(0, 2000);
+  EXPECT_TRUE(has(c.err, "characters cut")) << c.err.substr(0, 2000);
+  EXPECT_LT(c.err.size(), 4000u);
+}
+
+// Silently wrong, item 3: one dataset check for `dataset check` and `bench`.
+TEST_F(BadInputCli, DatasetWithoutModelsFailsBothCheckAndBench) {
+  const fs::path root = test::make_mini_dataset("badcli_nomodels");
+  fs::remove_all(root / "models");
+  const std::string expected = (root / "models" / "models.json").string() + ": model catalogue not found";
+  const Cli check = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(check.code, 2);
+  EXPECT_TRUE(has(check.err, expected)) << check.err;
+  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}});
+  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(bench.code, 2);
+  EXPECT_TRUE(has(bench.err, expected)) << bench.err;
+  fs::remove_all(root);
+}
+
+// Item 5: compare refuses a malformed side and says first which configuration keys differ.
+TEST_F(BadInputCli, CompareRefusesANullRate) {
+  json j = read_json(repo / "results" / "reference-ci" / "results.json");
+  j["recognition_rate"]["point-based"]["faceplate"]["all"] = nullptr;
+  fs::create_directories(dir_ / "base");
+  write_json_atomic(dir_ / "base" / "results.json", j);
+  const Cli c = run("compare " + (dir_ / "base").string() + " " + (repo / "results" / "reference-ci").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "base" / "results.json").string() +
+                             ": malformed results: recognition_rate.point-based.faceplate.all is null"))
+      << c.err;
+  EXPECT_FALSE(has(c.out, "NaN")) << c.out;
+}
+
+TEST_F(BadInputCli, CompareSaysFirstWhichConfigurationKeysDiffer) {
+  json j = read_json(repo / "results" / "reference-ci" / "results.json");
+  j["run"]["config"]["point_based"]["labeling"]["k"] = 3;
+  fs::create_directories(dir_ / "new");
+  write_json_atomic(dir_ / "new" / "results.json", j);
+  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "new").string());
+  EXPECT_EQ(c.code, 0) << c.err;
+  const auto second_line = c.out.substr(c.out.find('\n') + 1);
+  EXPECT_EQ(second_line.rfind("  the configurations differ in 1 key(s):\n    point_based.labeling.k: 8 -> 3\n", 0), 0u)
+      << c.out;
+}
+
+// Item 6: a run killed while writing its outputs is refused by compare.
+TEST_F(BadInputCli, CompareRefusesAnIncompleteRun) {
+  fs::create_directories(dir_ / "killed");
+  fs::copy_file(repo / "results" / "reference-ci" / "results.json", dir_ / "killed" / "results.json");
+  begin_output_set(dir_ / "killed");
+  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "killed").string() + ": holds an incomplete run")) << c.err;
+}
+
+// Item 7: duplicate keys in a configuration.
+TEST_F(BadInputCli, DuplicateKeysInAConfigAreRefused) {
+  write_text_atomic(dir_ / "dup.json", "{\"point_based\": {\"labeling\": {\"k\": 3, \"k\": 5}}}");
+  const Cli c = run("config --print --config " + (dir_ / "dup.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "dup.json").string() + ": invalid JSON: duplicate key \"point_based.labeling.k\""))
+      << c.err;
+}
+
+// Item 8: catalogue entries stay inside the catalogue's folder unless given absolute.
+TEST_F(BadInputCli, CatalogueEntriesStayInsideTheirFolder) {
+  json cat = read_json(repo / "models" / "models.json");
+  json one = cat;
+  one["models"] = json::array({cat["models"][0]});
+  one["models"][0]["file"] = "../../../../etc/passwd";
+  fs::create_directories(dir_ / "cat");
+  write_json_atomic(dir_ / "cat" / "models.json", one);
+  Cli c = run("models list --models " + (dir_ / "cat" / "models.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "cat" / "models.json").string() + ": models[0]: \"file\" ../../../../etc/passwd leaves the catalogue's folder"))
+      << c.err;
+  // Asked for explicitly (an absolute path), a file elsewhere is used.
+  one["models"][0]["file"] = (repo / "models" / cat["models"][0]["file"].get<std::string>()).string();
+  write_json_atomic(dir_ / "cat" / "models.json", one);
+  c = run("models list --models " + (dir_ / "cat" / "models.json").string());
+  EXPECT_EQ(c.code, 0) << c.err;
+}
+
+// Item 10: PCL's console stays at errors; the program's own message says what is wrong.
+TEST_F(BadInputCli, PclWarningsStayQuiet) {
+  // No HEIGHT line: PCL's reader warns "no HEIGHT given, setting to 1 (unorganized)".
+  write_text_atomic(dir_ / "flat.pcd",
+                    "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
+                    "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 1 0\n0 0 1 0\n");
+  const Cli c = run("segment --scene " + (dir_ / "flat.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "flat.pcd").string() + ": is not an organized cloud")) << c.err;
+  EXPECT_FALSE(has(c.err, "[pcl::")) << c.err;
+}
+
+}  // namespace

@@ -1,0 +1,106 @@
+// Issue 15, the runner's part: --resume reuses a record only with all its files, figures turned
+// on in a resumed run draw the panels, and the outputs are written as a set.
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+#include "bench/runner.hpp"
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/output_set.hpp"
+#include "core/source_dir.hpp"
+#include "mini_dataset.hpp"
+#include "report/compare.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace modelseg;
+
+BenchConfig config_for(const fs::path& root) {
+  BenchConfig c;
+  c.dataset = root.string();
+  c.figures = false;
+  c.paper_results = (fs::path(modelseg::source_dir()) / "tests" / "bench" / "paper_results.json").string();
+  return c;
+}
+
+BenchRun run_once(const BenchConfig& c, const fs::path& out, bool resume, std::shared_ptr<test::FakeState> state) {
+  std::ostringstream log;
+  BenchPlan plan = plan_bench(c, out, resume);
+  const Pipeline p = test::fake_pipeline(c.dataset, state);
+  Progress progress(log, int(plan.scenes.size()), false);
+  BenchRun run = run_bench(plan, c, p, progress);
+  write_bench_outputs(plan, c, run);
+  return run;
+}
+
+TEST(Reliability, ResumeReusesARecordOnlyWithItsLabels) {
+  const fs::path root = test::make_mini_dataset("rel_labels");
+  const BenchConfig c = config_for(root);
+  run_once(c, root / "out", false, std::make_shared<test::FakeState>());
+  const fs::path png = root / "out" / "scenes" / "dense_a.point-based.labels.png";
+  ASSERT_TRUE(fs::exists(png));
+  fs::remove(png);
+  auto state = std::make_shared<test::FakeState>();
+  const BenchRun r = run_once(c, root / "out", true, state);
+  EXPECT_EQ(state->runs.load(), 1);  // only dense_a point-based, whose labels were lost
+  EXPECT_EQ(r.resumed, 8);
+  EXPECT_TRUE(fs::exists(png));
+  fs::remove_all(root);
+}
+
+TEST(Reliability, FiguresTurnedOnInAResumedRunDrawThePanels) {
+  const fs::path root = test::make_mini_dataset("rel_panels");
+  BenchConfig c = config_for(root);
+  run_once(c, root / "out", false, std::make_shared<test::FakeState>());
+  EXPECT_FALSE(fs::exists(root / "out" / "panels"));
+  c.figures = true;  // a run-only key: the records are reused
+  auto state = std::make_shared<test::FakeState>();
+  const BenchRun r = run_once(c, root / "out", true, state);
+  EXPECT_EQ(state->runs.load(), 0);
+  EXPECT_EQ(r.resumed, 9);
+  for (const char* s : {"simple_a", "simple_b", "dense_a"})
+    EXPECT_TRUE(fs::exists(root / "out" / "panels" / (std::string(s) + ".png"))) << s;
+  EXPECT_EQ(r.figures.size(), 3u);
+  fs::remove_all(root);
+}
+
+TEST(Reliability, OutputsAreWrittenAsASet) {
+  const fs::path root = test::make_mini_dataset("rel_set");
+  const BenchConfig c = config_for(root);
+  run_once(c, root / "out", false, std::make_shared<test::FakeState>());
+  EXPECT_FALSE(fs::exists(root / "out" / kIncompleteMarker));
+  EXPECT_NO_THROW(read_results(root / "out"));
+  // As if killed between two output files of the next run.
+  begin_output_set(root / "out");
+  try {
+    read_results(root / "out");
+    ADD_FAILURE() << "an incomplete output set was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((root / "out").string() + ": holds an incomplete run"), std::string::npos)
+        << e.what();
+  }
+  // The resumed run completes the set.
+  run_once(c, root / "out", true, std::make_shared<test::FakeState>());
+  EXPECT_FALSE(fs::exists(root / "out" / kIncompleteMarker));
+  EXPECT_NO_THROW(read_results(root / "out"));
+  fs::remove_all(root);
+}
+
+TEST(Reliability, BenchAndDatasetCheckShareOneCheck) {
+  const fs::path root = test::make_mini_dataset("rel_check");
+  fs::remove(root / "models" / "models.json");
+  const auto problems = check_dataset_folder(root, {});
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_EQ(problems[0], (root / "models" / "models.json").string() +
+                             ": model catalogue not found (a dataset needs models/models.json)");
+  try {
+    plan_bench(config_for(root), root / "out", false);
+    ADD_FAILURE() << "bench accepted a dataset without models";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(problems[0]), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
