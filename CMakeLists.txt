@@ -20,6 +20,11 @@ endif()
 
 option(MODELSEG_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(MODELSEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+# Reliability builds (README "Reliability"): AddressSanitizer + UndefinedBehaviorSanitizer for
+# everything (scripts/test_sanitize.sh, into build-sanitize/), and libFuzzer targets for the
+# file readers (fuzz/, clang only; scripts/fuzz.sh, into build-fuzz/).
+option(MODELSEG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(MODELSEG_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -41,6 +46,18 @@ target_compile_options(modelseg_options INTERFACE -Wall -Wextra -Wno-unused-para
                        $<$<CONFIG:Release>:-O2>)
 target_include_directories(modelseg_options INTERFACE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(modelseg_options INTERFACE MODELSEG_VERSION="${PROJECT_VERSION}")
+if(MODELSEG_SANITIZE OR MODELSEG_FUZZ)
+  # Every undefined-behaviour report stops the program, so a test or fuzz run cannot pass over it.
+  set(MODELSEG_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(modelseg_options INTERFACE ${MODELSEG_SANITIZER_FLAGS})
+  target_link_options(modelseg_options INTERFACE ${MODELSEG_SANITIZER_FLAGS})
+endif()
+if(MODELSEG_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "MODELSEG_FUZZ needs clang (libFuzzer): CXX=clang++ cmake -DMODELSEG_FUZZ=ON ...")
+  endif()
+  target_compile_options(modelseg_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 # The checkout's path reaches one file only (core/source_dir.cpp), so every other object is the
 # same in any checkout and ccache shares them between work trees (export CCACHE_BASEDIR).
 set_source_files_properties(${CMAKE_SOURCE_DIR}/src/core/source_dir.cpp PROPERTIES
@@ -124,4 +141,25 @@ if(MODELSEG_BUILD_BENCHMARKS)
       target_link_libraries(${bname} PRIVATE modelseg_bench benchmark::benchmark)
     endforeach()
   endif()
+endif()
+
+if(MODELSEG_FUZZ)
+  # One libFuzzer program per reader: fuzz/fuzz_<reader>.cpp; fuzz_mesh.cpp makes one per format.
+  set(MODELSEG_FUZZ_LIBS modelseg_report modelseg_dataset modelseg_models modelseg_core)
+  file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.cpp)
+  foreach(src ${fuzz_sources})
+    get_filename_component(fname ${src} NAME_WE)
+    if(fname STREQUAL "fuzz_mesh")
+      foreach(fmt ply stl obj)
+        add_executable(fuzz_mesh_${fmt} ${src})
+        target_compile_definitions(fuzz_mesh_${fmt} PRIVATE MODELSEG_FUZZ_MESH_EXT=".${fmt}")
+        target_link_libraries(fuzz_mesh_${fmt} PRIVATE ${MODELSEG_FUZZ_LIBS})
+        target_link_options(fuzz_mesh_${fmt} PRIVATE -fsanitize=fuzzer)
+      endforeach()
+    else()
+      add_executable(${fname} ${src})
+      target_link_libraries(${fname} PRIVATE ${MODELSEG_FUZZ_LIBS})
+      target_link_options(${fname} PRIVATE -fsanitize=fuzzer)
+    endif()
+  endforeach()
 endif()

@@ -3,6 +3,9 @@
 # (non-interactive, idempotent) and builds a Release build into build/.
 #   scripts/setup.sh            install (as root, or through sudo) and build
 #   SKIP_APT=1 scripts/setup.sh build only
+#   MODELSEG_FUZZ_PACKAGES=1 scripts/setup.sh   also clang and libFuzzer's runtime, for
+#                                               scripts/fuzz.sh (the sanitizer build,
+#                                               scripts/test_sanitize.sh, needs nothing extra)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -13,6 +16,9 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-matplotlib
 )
+if [[ "${MODELSEG_FUZZ_PACKAGES:-0}" == 1 ]]; then
+  packages+=(clang libclang-rt-14-dev)
+fi
 
 if [[ "${SKIP_APT:-0}" != 1 ]]; then
   missing=()

@@ -1,0 +1,50 @@
+#pragma once
+// Shared by the libFuzzer targets: the input goes to a file (the readers under test take paths,
+// as the program gives them), and the errors a reader is meant to give for bad input (InputError,
+// ConfigError: a clear message naming the file) are caught. Anything else escaping, a crash or a
+// sanitizer report is a finding.
+
+#include <unistd.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/config.hpp"
+#include "core/error.hpp"
+
+namespace modelseg::fuzz {
+
+/// A folder of this process's own (in /dev/shm when it exists: no disk writes per input).
+inline const std::filesystem::path& scratch_dir() {
+  static const std::filesystem::path dir = [] {
+    const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
+    const auto d = base / ("modelseg-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+/// Writes the fuzzer's bytes to scratch_dir()/name and returns that path.
+inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  const auto path = scratch_dir() / name;
+  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
+                                                                 static_cast<std::streamsize>(size));
+  return path;
+}
+
+/// Runs `read`; the project's input errors are the expected outcome for bad bytes.
+template <class F>
+int expect_clean_errors(F&& read) {
+  try {
+    read();
+  } catch (const InputError&) {
+  } catch (const ConfigError&) {
+  }
+  return 0;
+}
+
+}  // namespace modelseg::fuzz
