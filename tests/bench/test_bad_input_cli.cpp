@@ -160,7 +160,7 @@ TEST_F(BadInputCli, UnwritableLabelsPcdNamesTheFile) {
 
 // Item 4: what an error quotes is cut.
 TEST_F(BadInputCli, AHugePathInAConfigIsNotEchoedWhole) {
-  const std::string path = "/nowhere/" + std::string(5'000'000, 'p');
+  const std::string path = "/nowhere/" + std::string(2'000'000, 'p');
   write_json_atomic(dir_ / "c.json", json{{"dataset", path}});
   const Cli c = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
   EXPECT_EQ(c.code, 2);

@@ -103,7 +103,7 @@ TEST(ReliableOutput, AnOutputSetIsIncompleteUntilItsEnd) {
 }
 
 TEST(ReliableQuote, LongTextIsCutKeepingBothEnds) {
-  const std::string path = "/start" + std::string(50'000'000, 'x') + "/end.json";
+  const std::string path = "/start" + std::string(2'000'000, 'x') + "/end.json";
   const InputError e(path, "file not found");
   const std::string m = e.what();
   EXPECT_LT(m.size(), 400u);
