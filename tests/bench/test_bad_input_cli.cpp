@@ -239,7 +239,7 @@ TEST_F(BadInputCli, CatalogueEntriesStayInsideTheirFolder) {
   write_json_atomic(dir_ / "cat" / "models.json", one);
   Cli c = run("models list --models " + (dir_ / "cat" / "models.json").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "cat" / "models.json").string() + ": models[0]: \"file\" ../../../../etc/passwd leaves the catalogue's folder"))
+  EXPECT_TRUE(has(c.err, (dir_ / "cat" / "models.json").string() + ": models[0] (\"faceplate\"): \"file\" ../../../../etc/passwd leaves the catalogue's folder"))
       << c.err;
   // Asked for explicitly (an absolute path), a file elsewhere is used.
   one["models"][0]["file"] = (repo / "models" / cat["models"][0]["file"].get<std::string>()).string();
