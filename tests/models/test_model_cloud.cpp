@@ -196,7 +196,8 @@ TEST(ModelCloud, BadPointModelsGiveErrorsNamingTheFile) {
   write_text_atomic(dir / "corrupt.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
                                          "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\nshort");
   std::string msg = input_error([&] { load_point_model(dir / "corrupt.pcd", "m", SamplingConfig{}); });
-  EXPECT_TRUE(contains(msg, "corrupt.pcd") && contains(msg, "cannot be read")) << msg;
+  // Found by the header check (core/pcd_header_check.hpp) before PCL reads the body.
+  EXPECT_TRUE(contains(msg, "corrupt.pcd: truncated PCD: the header claims 100 points of 12 bytes")) << msg;
   pcl::PointCloud<pcl::PointXYZ> nan_only;
   nan_only.push_back({NAN, NAN, NAN});
   nan_only.push_back({NAN, 0, 0});
