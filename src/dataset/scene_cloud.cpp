@@ -46,6 +46,7 @@ SceneCloudPtr load_scene_cloud(const fs::path& pcd_file) {
   if (blob.width * blob.height != header.width * header.height ||
       blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height)
     throw InputError(pcd_file, "truncated PCD: fewer points than the header declares");
+  if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");  // PCL's conversion indexes point 0
   pcl::fromPCLPointCloud2(blob, *cloud);
   cloud->sensor_origin_ = origin;
   cloud->sensor_orientation_ = orientation;

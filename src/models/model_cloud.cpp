@@ -58,6 +58,7 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   if (!has_field(raw, "x") || !has_field(raw, "y") || !has_field(raw, "z"))
     throw InputError(file, "point cloud has no x, y, z fields");
 
+  if (raw.width == 0 || raw.height == 0) throw InputError(file, "point cloud has no points");  // PCL's conversion indexes point 0
   pcl::PointCloud<pcl::PointXYZ> xyz;
   pcl::fromPCLPointCloud2(raw, xyz);
   const bool file_normals = has_field(raw, "normal_x") && has_field(raw, "normal_y") && has_field(raw, "normal_z");

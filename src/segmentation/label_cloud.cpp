@@ -45,6 +45,7 @@ LabelCloud load_label_cloud(const std::filesystem::path& pcd_file) {
   bool has_label = false;
   for (const auto& f : blob.fields) has_label = has_label || f.name == "label";
   if (!has_label) throw InputError(pcd_file, "has no 'label' field");
+  if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");  // PCL's conversion indexes point 0
   pcl::PointCloud<pcl::Label> cloud;
   pcl::fromPCLPointCloud2(blob, cloud);
   LabelCloud out;
