@@ -21,7 +21,7 @@ TEST(FuzzRegression, PcdSceneWithNoPoints) {
     modelseg::load_scene_cloud(f);
     ADD_FAILURE() << "read without an error";
   } catch (const modelseg::InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind(f.string() + ": ", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()), f.string() + ": has no points");
   }
 }
 
