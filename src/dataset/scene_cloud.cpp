@@ -10,6 +10,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/pcd_header_check.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -17,6 +18,7 @@ namespace fs = std::filesystem;
 SceneCloudPtr load_scene_cloud(const fs::path& pcd_file) {
   if (!fs::exists(pcd_file)) throw InputError(pcd_file, "file not found");
   if (fs::is_directory(pcd_file)) throw InputError(pcd_file, "is a directory, expected a PCD file");
+  check_pcd_header_sizes(pcd_file);  // before PCL allocates what the header claims
   pcl::PCDReader reader;
   pcl::PCLPointCloud2 header;
   Eigen::Vector4f origin;
@@ -44,6 +46,7 @@ SceneCloudPtr load_scene_cloud(const fs::path& pcd_file) {
   if (blob.width * blob.height != header.width * header.height ||
       blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height)
     throw InputError(pcd_file, "truncated PCD: fewer points than the header declares");
+  if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");  // PCL's conversion indexes point 0
   pcl::fromPCLPointCloud2(blob, *cloud);
   cloud->sensor_origin_ = origin;
   cloud->sensor_orientation_ = orientation;
