@@ -14,8 +14,10 @@
 #include <pcl/point_types.h>
 
 #include "methods/segment_patches.hpp"
+#include "methods/support_split.hpp"
 #include "recognition/descriptor_matching.hpp"
 #include "recognition/icp_refinement.hpp"
+#include "recognition/subset_features.hpp"
 
 namespace modelseg {
 namespace {
@@ -33,19 +35,6 @@ struct Timings {
     list.push_back(t);
   }
 };
-
-// The matches of the patch's keypoints only (section 4.1: recognition restricted to the patch).
-SceneMatches restrict_matches(const SceneMatches& all, const SceneFeatures& features,
-                              const std::vector<std::uint8_t>& in_patch) {
-  SceneMatches out;
-  out.per_model.resize(all.per_model.size());
-  const auto& keypoints = features.keypoints();
-  for (std::size_t m = 0; m < all.per_model.size(); ++m)
-    for (const auto& c : all.per_model[m])
-      if (in_patch[keypoints[c.scene_keypoint]]) out.per_model[m].push_back(c);
-  for (int k : keypoints) out.scene_keypoints_used += in_patch[k] ? 1 : 0;
-  return out;
-}
 
 bool same_hypotheses(const std::vector<Hypothesis>& a, const std::vector<Hypothesis>& b) {
   if (a.size() != b.size()) return false;
@@ -82,31 +71,33 @@ class IcpMemo {
   std::map<std::vector<double>, Pose> memo_;
 };
 
+bool same_pose(const Hypothesis& a, const Hypothesis& b, const HypothesisGeneratorConfig& config) {
+  return a.model == b.model &&
+         (a.pose.translation() - b.pose.translation()).norm() < config.duplicate_translation &&
+         rotation_angle(a.pose.linear(), b.pose.linear()) < config.duplicate_rotation;
+}
+
 // Hypotheses of one grouping threshold: hypotheses_from_matches without its ICP, then ICP
-// through the memo and the same merge of near-identical poses of one model after ICP.
-std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& features,
-                                         const ModelLibrary& library, int threshold,
-                                         const HypothesisGeneratorConfig& config, IcpMemo& memo,
-                                         Timings& timings) {
+// through the memo and the same merge of near-identical poses of one model after ICP. Grouping
+// uses the patch's keypoints (`patch`), ICP the full scene (`scene`).
+std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& patch,
+                                         const SceneFeatures& scene, const ModelLibrary& library,
+                                         int threshold, const HypothesisGeneratorConfig& config,
+                                         IcpMemo& memo, Timings& timings) {
   HypothesisGeneratorConfig raw = config;
   raw.icp.enabled = false;
   GenerationStats stats;
   std::vector<Hypothesis> hyps =
-      hypotheses_from_matches(matches, features, library, threshold, raw, &stats);
+      hypotheses_from_matches(matches, patch, library, threshold, raw, &stats);
   for (const auto& s : stats.timings)
     if (s.stage != "icp") timings.add(s);
   StageTimer timer;
   std::vector<Hypothesis> out;
   for (Hypothesis& h : hyps) {
     const int m = library.find(h.model);
-    h.pose = memo.refine(features, library, m, h.pose, config.icp);
+    h.pose = memo.refine(scene, library, m, h.pose, config.icp);
     bool duplicate = false;
-    for (const auto& o : out)
-      duplicate = duplicate ||
-                  (o.model == h.model &&
-                   (o.pose.translation() - h.pose.translation()).norm() <
-                       config.duplicate_translation &&
-                   rotation_angle(o.pose.linear(), h.pose.linear()) < config.duplicate_rotation);
+    for (const auto& o : out) duplicate = duplicate || same_pose(o, h, config);
     if (!duplicate) out.push_back(h);
   }
   timings.add(timer.lap("icp"));
@@ -116,10 +107,14 @@ std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const Scen
 // Section 4.1: adaptive correspondence grouping. The threshold starts at the largest useful
 // value (no group can have more members than the patch has correspondences for one model) and
 // steps down until verification accepts at least one hypothesis; below the minimum, failure.
-VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatures& features,
-                                   const CameraIntrinsics& camera, const ModelLibrary& library,
-                                   const std::vector<int>& subset, const SegmentBasedConfig& config,
-                                   IcpMemo& memo, Timings& timings) {
+// With compete_thresholds > 0, the hypotheses of the next lower thresholds then join those of
+// the stopping threshold and all are verified together: a wrong model whose group is one
+// correspondence larger no longer wins by arriving first.
+VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatures& patch,
+                                   const SceneFeatures& scene, const CameraIntrinsics& camera,
+                                   const ModelLibrary& library, const std::vector<int>& subset,
+                                   const SegmentBasedConfig& config, IcpMemo& memo,
+                                   Timings& timings) {
   std::size_t most = 0;
   for (const auto& m : matches.per_model) most = std::max(most, m.size());
   VerificationConfig verification = config.verification;
@@ -127,17 +122,36 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
     verification.min_supported = config.relaxed_min_supported;
     verification.min_inlier_fraction = config.relaxed_min_inlier_fraction;
   }
+  auto hypotheses_at = [&](int t) {
+    return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, timings);
+  };
+  auto verify = [&](const std::vector<Hypothesis>& hyps) {
+    StageTimer timer;
+    VerificationResult v = verify_hypotheses(scene, camera, hyps, library, verification, &subset);
+    timings.add(timer.lap("verification"));
+    return v;
+  };
   const int start = std::min<int>(config.max_grouping_threshold, int(most));
   std::vector<Hypothesis> previous;
   for (int t = start; t >= config.min_grouping_threshold; t -= config.grouping_threshold_step) {
-    std::vector<Hypothesis> hyps =
-        patch_hypotheses(matches, features, library, t, config.generator, memo, timings);
+    std::vector<Hypothesis> hyps = hypotheses_at(t);
     if (hyps.empty() || same_hypotheses(hyps, previous)) continue;  // same input, same verdict
-    StageTimer timer;
-    VerificationResult v = verify_hypotheses(features, camera, hyps, library, verification, &subset);
-    timings.add(timer.lap("verification"));
-    if (!v.accepted.empty()) return v;
-    previous = std::move(hyps);
+    VerificationResult v = verify(hyps);
+    if (v.accepted.empty()) {
+      previous = std::move(hyps);
+      continue;
+    }
+    std::vector<Hypothesis> joint = hyps;
+    for (int j = 1; j <= config.compete_thresholds; ++j) {
+      const int lower = t - j * config.grouping_threshold_step;
+      if (lower < config.min_grouping_threshold) break;
+      for (const Hypothesis& h : hypotheses_at(lower)) {
+        bool duplicate = false;
+        for (const auto& o : joint) duplicate = duplicate || same_pose(o, h, config.generator);
+        if (!duplicate) joint.push_back(h);
+      }
+    }
+    return joint.size() == hyps.size() ? v : verify(joint);
   }
   return {};
 }
@@ -185,45 +199,10 @@ std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
   return out;
 }
 
-// A support surface (the table, a wall): planar and larger than any model. The plane is the
-// least-squares plane of the points (deterministic, unlike RANSAC); a segment with objects merged
-// into it fails the inlier test and remains a seed.
-bool is_support_surface(const SceneCloud& cloud, const PieceMap& pieces, std::uint32_t id,
-                        double min_width, double tolerance, double inlier_fraction) {
-  if (inlier_fraction >= 1.0) return false;
-  auto point = [&](std::size_t i) { return Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z); };
-  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  std::int64_t n = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (pieces.piece[i] == id) {
-      centre += point(i);
-      ++n;
-    }
-  if (n < 3) return false;
-  centre /= double(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  double radius = 0.0;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (pieces.piece[i] == id) {
-      const Eigen::Vector3d d = point(i) - centre;
-      cov += d * d.transpose();
-      radius = std::max(radius, d.norm());
-    }
-  // Wider than any model: some point farther from the centroid than the largest model diameter
-  // (twice the radius would flag elongated parts, whose centroid is off their middle).
-  if (radius <= min_width) return false;
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  const Eigen::Vector3d normal = eig.eigenvectors().col(0);  // smallest eigenvalue
-  std::int64_t on = 0;
-  for (std::size_t i = 0; i < cloud.size(); ++i)
-    if (pieces.piece[i] == id && std::fabs(normal.dot(point(i) - centre)) <= tolerance) ++on;
-  return double(on) >= inlier_fraction * double(n);
-}
-
 }  // namespace
 
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
-                               const SegmentBasedConfig& config) {
+                               const SegmentBasedConfig& config, SegmentBasedTrace* trace) {
   if (!input.cloud)
     throw std::invalid_argument("run_segment_based: scene \"" + input.name + "\" has no cloud");
   const SceneCloud& cloud = *input.cloud;
@@ -242,14 +221,19 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   result.labels.assign(cloud.size(), 0);
   Timings timings;
 
+  // The scene's normals, kd-tree and camera (for ICP, verification and the patches' features);
+  // no whole-scene keypoints or SHOT: each patch is described on its own points (section 4.1,
+  // recognition/subset_features.hpp), so the scene stage is asked for no keypoints at all
+  // (max_keypoint_depth below any point) and no plane (the support split finds the table).
+  SceneFeatureConfig surface_only = config.scene;
+  surface_only.max_keypoint_depth = 1e-9;
+  surface_only.remove_plane = false;
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, config.scene, library.config().descriptor);
-  for (const auto& t : features->timings()) timings.add(t);
+      compute_scene_features(input.cloud, surface_only, library.config().descriptor);
+  for (const auto& t : features->timings())
+    if (t.stage == "scene normals") timings.add(t);
   result.warnings = features->warnings();
   StageTimer timer;
-  const SceneMatches all_matches =
-      match_scene(*features, library, nullptr, config.generator.matching);
-  timings.add(timer.lap("matching"));
 
   std::vector<float> depth(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -268,8 +252,28 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     largest_diameter = std::max(largest_diameter, library.info(m).diameter);
   const double patch_radius = config.patch_radius_factor * largest_diameter;
 
+  // Support surfaces (the table), split off once; their status never changes (support_split.hpp).
+  const SupportSurfaces support_surfaces =
+      split_support_surfaces(pieces, cloud, depth, config.adjacency, largest_diameter,
+                             config.plane_tolerance, config.plane_inlier_fraction);
+  auto support = [&](std::uint32_t id) { return support_surfaces.pieces.count(id) > 0; };
+  // Points near a support plane stay out of the patches' descriptors, as the scene stage leaves
+  // the table plane out of the baseline's (scene.remove_plane, scene.plane_distance).
+  std::vector<std::uint8_t> near_plane(cloud.size(), 0);
+  if (config.scene.remove_plane)
+    for (std::size_t i = 0; i < cloud.size(); ++i)
+      near_plane[i] = std::isfinite(depth[i]) &&
+                      distance_to_planes(support_surfaces.planes,
+                                         Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z)) <=
+                          config.scene.plane_distance;
+  if (trace) {
+    trace->support.assign(cloud.size(), 0);
+    for (std::size_t i = 0; i < cloud.size(); ++i) trace->support[i] = support(pieces.piece[i]);
+  }
+  timings.add(timer.lap("support split"));
+
   std::set<std::uint32_t> unrecognizable;
-  std::map<std::uint32_t, bool> support_surface;
+  std::set<std::vector<int>> failed;  // patches whose recognition failed (same points, same verdict)
   IcpMemo icp;
   int iterations = 0;
   for (; iterations < config.max_iterations; ++iterations) {
@@ -281,34 +285,19 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       if (pieces.piece[i])
         centroid[pieces.piece[i]] += Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z);
     for (auto& [id, c] : centroid) c /= double(sizes.at(id));
-    // Support surfaces (the table): planar and larger than any model. They seed no patch, join
-    // none and are covered by no model. A piece keeps its status while it only loses points.
-    auto support = [&](std::uint32_t id) {
-      auto it = support_surface.find(id);
-      if (it == support_surface.end())
-        it = support_surface
-                 .emplace(id, is_support_surface(cloud, pieces, id, largest_diameter,
-                                                 config.plane_tolerance,
-                                                 config.plane_inlier_fraction))
-                 .first;
-      return it->second;
-    };
-    // Seed: the largest segment that may still be recognised (ties: the smaller id).
+    // Seed: the largest segment that may still be recognised (ties: the smaller id); support
+    // surfaces seed no patch, join none and are covered by no model.
     std::uint32_t seed = 0;
     std::int64_t seed_size = 0;
     for (const auto& [id, n] : sizes)
-      if (n >= config.min_seed_points && !unrecognizable.count(id) && n > seed_size) {
+      if (n >= config.min_seed_points && !unrecognizable.count(id) && !support(id) &&
+          n > seed_size) {
         seed = id;
         seed_size = n;
       }
     if (!seed) {
       timings.add(timer.lap("patches"));
       break;
-    }
-    if (support(seed)) {
-      unrecognizable.insert(seed);
-      timings.add(timer.lap("patches"));
-      continue;
     }
     const Adjacency adjacency = piece_adjacency(pieces, depth, config.adjacency);
     const Eigen::Vector3d seed_centre = centroid.at(seed);
@@ -319,26 +308,43 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
                                            !support(id);
                                   });
     const std::set<std::uint32_t> patch_set(patch.begin(), patch.end());
-    std::vector<std::uint8_t> in_patch(cloud.size(), 0);
-    std::vector<int> subset;
+    std::vector<int> subset, described;
     for (std::size_t i = 0; i < cloud.size(); ++i)
       if (pieces.piece[i] && patch_set.count(pieces.piece[i])) {
-        in_patch[i] = 1;
         subset.push_back(int(i));
+        if (!near_plane[i]) described.push_back(int(i));
       }
-    const SceneMatches matches = restrict_matches(all_matches, *features, in_patch);
+    if (trace) {
+      trace->seeds.emplace_back();
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        if (pieces.piece[i] == seed) trace->seeds.back().push_back(int(i));
+      trace->patches.push_back(described);
+    }
     timings.add(timer.lap("patches"));
+    if (failed.count(subset)) {  // recognition of exactly these points failed before
+      unrecognizable.insert(seed);
+      continue;
+    }
 
-    const VerificationResult verified =
-        recognise_patch(matches, *features, input.camera, library, subset, config, icp, timings);
+    // Section 4.1: the patch described on its own points, matched against the model library.
+    const SceneFeaturesPtr patch_features =
+        compute_subset_features(*features, described, config.scene);
+    for (const auto& t : patch_features->timings()) timings.add(t);
+    timer.lap("idle");
+    const SceneMatches matches =
+        match_scene(*patch_features, library, nullptr, config.generator.matching);
+    timings.add(timer.lap("matching"));
+
+    const VerificationResult verified = recognise_patch(
+        matches, *patch_features, *features, input.camera, library, subset, config, icp, timings);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
     bool explained_any = false;
     for (const Hypothesis& h : verified.accepted) {
       const int m = library.find(h.model);
       if (m < 0) continue;
-      const double radius = std::max(config.min_coverage_radius,
-                                     config.coverage_radius_fraction * library.info(m).diameter);
+      const double radius =
+          config.min_coverage_radius + config.coverage_radius_fraction * library.info(m).diameter;
       std::vector<int> covered;
       for (int i : covered_points(cloud, pieces, *library.cloud(m), h.pose, radius))
         if (!support(pieces.piece[i])) covered.push_back(i);
@@ -372,6 +378,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       explained_any = true;
     }
     if (!explained_any) unrecognizable.insert(seed);
+    if (verified.accepted.empty()) failed.insert(std::move(subset));
     timings.add(timer.lap("coverage"));
   }
   if (iterations >= config.max_iterations)

@@ -1,24 +1,28 @@
 #pragma once
 // The segment-based bottom-up method (paper section 4, Figure 4).
 //
-// Input: the scene and its model-free segmentation (SceneInput::segments). Scene features
-// (normals, keypoints, SHOT) and their matches against the model library are computed once.
+// Input: the scene and its model-free segmentation (SceneInput::segments). The scene's normals
+// are computed once; support surfaces (the table) are split off once (methods/support_split.hpp).
 // Then, repeatedly:
 //   1. the largest unexplained segment not yet marked unrecognizable seeds a surface patch: the
 //      seed plus adjacent unexplained segments (adjacency on the organized grid with a
 //      depth-gap test), longest shared border first, until the patch has min_patch_points;
-//   2. recognition restricted to the patch's scene keypoints, with adaptive correspondence
-//      grouping (section 4.1): the grouping threshold starts high and steps down until at least
-//      one hypothesis survives verification; below 3 recognition fails. Verification thresholds
-//      are relaxed when the patch has at least large_patch_points points;
+//   2. recognition restricted to the patch (section 4.1): keypoints and SHOT descriptors are
+//      computed on the patch's own points (recognition/subset_features.hpp; points near the
+//      table plane left out, as the baseline leaves the plane out), matched against the model
+//      library, with adaptive correspondence grouping: the grouping threshold starts high and
+//      steps down until at least one hypothesis survives verification (optionally together with
+//      the hypotheses of the next lower thresholds, compete_thresholds); below 3 recognition
+//      fails. ICP and verification see the full scene; verification thresholds are relaxed when
+//      the patch has at least large_patch_points points;
 //   3. on success (section 4.2) each accepted model, at its pose, covers the points of
-//      unexplained segments within a radius (a fraction of the model's diameter; kd-tree over
-//      the placed model); covered points are explained by it (a segment covered almost whole is
-//      taken whole), and the parts of the touched segments that are not covered are split off
-//      as new segments and fed back into recognition;
+//      unexplained segments within a radius (min_coverage_radius plus a fraction of the model's
+//      diameter; kd-tree over the placed model); covered points are explained by it (a segment
+//      covered almost whole is taken whole), and the parts of the touched segments that are
+//      not covered are split off as new segments and fed back into recognition;
 //   4. on failure the seed is marked unrecognizable and the next largest segment is tried;
-//      planar segments larger than every model (the table) are unrecognizable from the start;
-// until every segment is explained or unrecognizable.
+// until every segment is explained or unrecognizable. The whole-scene description stays the
+// point-based baseline's (methods/point_based.hpp).
 
 #include "methods/method.hpp"
 #include "recognition/hypothesis_generation.hpp"
@@ -30,6 +34,8 @@
 namespace modelseg {
 
 struct SegmentBasedConfig {
+  /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
+  /// near the table plane stay out of them.
   SceneFeatureConfig scene;
   HypothesisGeneratorConfig generator;
   /// Verification of patches below large_patch_points: the recognition defaults, but with a
@@ -51,10 +57,12 @@ struct SegmentBasedConfig {
   /// Segments are added to a patch only if their centroid lies within this multiple of the
   /// largest model diameter from the seed's centroid.
   double patch_radius_factor = 1.0;
-  /// Support surfaces: a segment that is planar (plane_inlier_fraction of its points within
-  /// plane_tolerance of its least-squares plane) and larger than any model (a point farther
-  /// than the largest model diameter from its centroid) is the table (or a wall), not an object:
-  /// it seeds no patch, joins none and no model covers it.
+  /// Support surfaces (methods/support_split.hpp), split off once at the start: a segment
+  /// larger than any model (a point farther than the largest model diameter from its centroid)
+  /// that is planar (plane_inlier_fraction of its points within plane_tolerance of its
+  /// least-squares plane) is the table (or a wall); one that is not loses its dominant plane's
+  /// points to a support piece if they are that wide; pieces lying on a support plane are
+  /// support too. Support pieces seed no patch, join none and no model covers them.
   double plane_tolerance = 0.01;       ///< m
   double plane_inlier_fraction = 0.95; ///< 1 = never skip a segment
 
@@ -62,6 +70,9 @@ struct SegmentBasedConfig {
   int max_grouping_threshold = 25;  ///< first threshold tried (capped by the correspondences)
   int min_grouping_threshold = 3;   ///< below this recognition fails (3: a pose needs three)
   int grouping_threshold_step = 1;
+  /// Once a threshold yields an accepted hypothesis, the hypotheses of this many next lower
+  /// thresholds are verified together with its own (0 = stop at the first threshold).
+  int compete_thresholds = 2;
 
   // Relaxed verification for large patches (section 4.1).
   int large_patch_points = 6000;
@@ -69,15 +80,21 @@ struct SegmentBasedConfig {
   double relaxed_min_inlier_fraction = 0.4;
 
   // Bottom-up segmentation (section 4.2).
-  double coverage_radius_fraction = 0.02;  ///< of the model diameter (faceplate: 5 mm)
-  double min_coverage_radius = 0.005;      ///< m, floor for small models and sensor noise
+  /// Coverage radius = min_coverage_radius + coverage_radius_fraction x model diameter: the
+  /// first for sensor noise (every model), the second for pose errors, which grow with the
+  /// model's size (a rotation error of a rad moves the far end of a model by about a x its
+  /// diameter / 2). Defaults: 5 mm for all models, the radius used so far (then the max of
+  /// 5 mm and 0.02 x diameter, which is under 5 mm for every Cranfield part); the tuning study
+  /// sets them.
+  double coverage_radius_fraction = 0.0;
+  double min_coverage_radius = 0.005;  ///< m
   double take_whole_fraction = 0.8;  ///< a segment covered this much is explained whole
   int min_explained_points = 150;    ///< a hypothesis must explain this many new points
   int max_iterations = 500;          ///< safety bound on patch attempts
 
   template <class V>
   void visit(V& v) {
-    v.section("scene", scene, "scene features (computed once per scene)");
+    v.section("scene", scene, "patch features (keypoints; table points left out)");
     v.section("generator", generator, "hypothesis generation (matching, grouping, ICP)");
     v.section("verification", verification, "hypothesis verification (patches below large_patch_points)");
     v.field("min_seed_points", min_seed_points, "points",
@@ -104,6 +121,10 @@ struct SegmentBasedConfig {
             "adaptive grouping: recognition fails below this threshold", 3, 100000);
     v.field("grouping_threshold_step", grouping_threshold_step, "",
             "adaptive grouping: decrement of the threshold", 1, 1000);
+    v.field("compete_thresholds", compete_thresholds, "",
+            "adaptive grouping: hypotheses of this many thresholds below the stopping one are "
+            "verified together with its own (0 = off)",
+            0, 100);
     v.field("large_patch_points", large_patch_points, "points",
             "patches with at least this many points are verified with the relaxed thresholds", 1,
             10000000);
@@ -112,8 +133,12 @@ struct SegmentBasedConfig {
     v.field("relaxed_min_inlier_fraction", relaxed_min_inlier_fraction, "",
             "verification.min_inlier_fraction for large patches", 0.0, 1.0);
     v.field("coverage_radius_fraction", coverage_radius_fraction, "",
-            "coverage search radius as a fraction of the model diameter", 0.0, 1.0);
-    v.field("min_coverage_radius", min_coverage_radius, "m", "smallest coverage search radius",
+            "coverage radius: the part proportional to the model diameter (pose error), added to "
+            "min_coverage_radius",
+            0.0, 1.0);
+    v.field("min_coverage_radius", min_coverage_radius, "m",
+            "coverage radius: the part common to all models (sensor noise); the radius is this "
+            "plus coverage_radius_fraction x diameter",
             0.0, 0.5);
     v.field("take_whole_fraction", take_whole_fraction, "",
             "a segment covered by at least this fraction is explained whole (1 = never)", 0.0,
@@ -125,11 +150,19 @@ struct SegmentBasedConfig {
   }
 };
 
+/// What the method did, for tests and diagnostics.
+struct SegmentBasedTrace {
+  std::vector<std::uint8_t> support;     ///< per point: on a support piece after the split
+  std::vector<std::vector<int>> seeds;   ///< per patch attempt: the seed's points
+  std::vector<std::vector<int>> patches; ///< per patch attempt: the points its features saw
+};
+
 /// Runs the method on one scene; input.segments must hold one id per point. Timings: "scene
-/// normals", "scene keypoints", "scene SHOT", "matching", "patches", "grouping", "icp",
-/// "verification", "coverage" (summed over patches). std::invalid_argument without a cloud or
-/// without a segmentation of the right size.
+/// normals", "support split", "patches", "patch keypoints", "patch SHOT", "matching",
+/// "grouping", "icp", "verification", "coverage" (summed over patches). std::invalid_argument
+/// without a cloud or without a segmentation of the right size. `trace`, when given, is filled.
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
-                               const SegmentBasedConfig& config);
+                               const SegmentBasedConfig& config,
+                               SegmentBasedTrace* trace = nullptr);
 
 }  // namespace modelseg

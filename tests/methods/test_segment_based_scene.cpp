@@ -9,6 +9,8 @@
 #include <iostream>
 #include <map>
 
+#include <omp.h>
+
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -35,6 +37,7 @@ class SimpleScene : public ::testing::Test {
     input_->cloud = load_scene_cloud(root / "scenes" / "simple" / "simple_01.pcd");
     input_->camera = truth_->camera;
     input_->segments = segment_scene(*input_->cloud, SegmentationConfig{});
+    omp_set_num_threads(2);
     result_ = new MethodResult(run_segment_based(*input_, **library_, config()));
   }
   static void TearDownTestSuite() {
@@ -92,14 +95,20 @@ TEST_F(SimpleScene, ValidLabelsRecognisedPartsAndDeterminism) {
   EXPECT_GE(found, 8);
   EXPECT_LE(int(r.hypotheses.size()) - found, 3);
 
-  // Determinism.
-  const MethodResult again = run_segment_based(*input_, **library_, config());
-  ASSERT_EQ(again.hypotheses.size(), result_->hypotheses.size());
-  for (std::size_t i = 0; i < again.hypotheses.size(); ++i) {
-    EXPECT_EQ(again.hypotheses[i].model, result_->hypotheses[i].model);
-    EXPECT_TRUE(again.hypotheses[i].pose.isApprox(result_->hypotheses[i].pose, 0.0));
+  // Determinism: the same again, and with 1 thread instead of 2 (the patch features, matching,
+  // ICP and verification run in parallel).
+  const int threads = omp_get_max_threads();
+  for (int n : {2, 1}) {
+    omp_set_num_threads(n);
+    const MethodResult again = run_segment_based(*input_, **library_, config());
+    ASSERT_EQ(again.hypotheses.size(), result_->hypotheses.size()) << n << " threads";
+    for (std::size_t i = 0; i < again.hypotheses.size(); ++i) {
+      EXPECT_EQ(again.hypotheses[i].model, result_->hypotheses[i].model);
+      EXPECT_TRUE(again.hypotheses[i].pose.isApprox(result_->hypotheses[i].pose, 0.0));
+    }
+    EXPECT_EQ(again.labels, result_->labels) << n << " threads";
   }
-  EXPECT_EQ(again.labels, result_->labels);
+  omp_set_num_threads(threads);
 }
 
 }  // namespace
