@@ -72,7 +72,7 @@ struct SegmentBasedConfig {
   int grouping_threshold_step = 1;
   /// Once a threshold yields an accepted hypothesis, the hypotheses of this many next lower
   /// thresholds are verified together with its own (0 = stop at the first threshold).
-  int compete_thresholds = 2;
+  int compete_thresholds = 0;
 
   // Relaxed verification for large patches (section 4.1).
   int large_patch_points = 6000;
