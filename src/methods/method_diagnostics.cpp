@@ -17,12 +17,14 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
   return d;
 }
 
-PatchDiagnosticsRecorder::PatchDiagnosticsRecorder(const ModelLibrary& library,
-                                                   const SceneMatches& matches,
-                                                   const SceneFeatures& features)
+PatchDiagnosticsRecorder::PatchDiagnosticsRecorder(const ModelLibrary& library)
     : library_(library), d_(start_diagnostics(library)) {
-  d_.correspondences = correspondence_positions(matches, features, library);
   d_.patch_based = true;
+}
+
+void PatchDiagnosticsRecorder::matched(const SceneMatches& matches, const SceneFeatures& features) {
+  const auto c = correspondence_positions(matches, features, library_);
+  d_.correspondences.insert(d_.correspondences.end(), c.begin(), c.end());
 }
 
 void PatchDiagnosticsRecorder::begin_patch(std::uint32_t seed, const std::vector<int>& points) {

@@ -19,14 +19,15 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
                                                const SceneFeatures& features,
                                                const ModelLibrary& library);
 
-/// The segment-based method's diagnostics, recorded as it goes: the scene's matches, then per
-/// surface patch its points, each verification's hypotheses (poses before and after ICP; one
+/// The segment-based method's diagnostics, recorded as it goes: per surface patch its points, its
+/// own matches (each patch is described on its own points), each verification's hypotheses (poses before and after ICP; one
 /// entry per distinct initial pose of a model) and verdicts, dropped hypotheses and the outcome.
 class PatchDiagnosticsRecorder {
  public:
-  PatchDiagnosticsRecorder(const ModelLibrary& library, const SceneMatches& matches,
-                           const SceneFeatures& features);
+  explicit PatchDiagnosticsRecorder(const ModelLibrary& library);
   void begin_patch(std::uint32_t seed, const std::vector<int>& points);
+  /// The current patch's matches; `features` are the patch's (keypoints index the scene).
+  void matched(const SceneMatches& matches, const SceneFeatures& features);
   /// One verification in the current patch: `hypotheses` (refined poses), their poses before ICP
   /// (same order) and the result.
   void verified(const std::vector<Hypothesis>& hypotheses, const std::vector<Pose>& initial,
