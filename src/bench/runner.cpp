@@ -13,6 +13,7 @@
 #include "core/io.hpp"
 #include "core/timer.hpp"
 #include "report/csv.hpp"
+#include "report/gallery.hpp"
 #include "report/panels.hpp"
 #include "report/paper_tables.hpp"
 #include "report/tables.hpp"
@@ -75,7 +76,8 @@ std::function<Rgb(std::uint32_t)> hypothesis_colours(const std::vector<Hypothesi
   return [colour](std::uint32_t l) { return l < colour.size() ? colour[l] : Rgb{255, 255, 255}; };
 }
 
-/// The Figure-7 panel of one scene: colour, ground truth, model-free segments, each method.
+/// The Figure-7 panel of one scene: colour, ground truth, model-free segments, each method,
+/// cropped to the ground-truth objects (report/panels.hpp), misses outlined on the method columns.
 void draw_panel(const BenchPlan& plan, const BenchConfig& config, const DatasetScene& s,
                 const LoadedScene& scene, const std::map<std::string, std::vector<std::uint32_t>>& labels,
                 const std::map<std::string, const SceneRecord*>& records, const fs::path& file) {
@@ -105,14 +107,25 @@ void draw_panel(const BenchPlan& plan, const BenchConfig& config, const DatasetS
       panels.push_back(RgbImage{w, h, std::vector<std::uint8_t>(3 * std::size_t(w) * h, 0)});
       continue;
     }
-    if (m == kModelFreeMethod)
+    if (m == kModelFreeMethod) {
       panels.push_back(colour_labels(l->second, scene.valid, w, h, palette_colour));
-    else
-      panels.push_back(colour_labels(
-          l->second, scene.valid, w, h,
-          hypothesis_colours(r != records.end() ? r->second->hypotheses : std::vector<Hypothesis>{},
-                             plan.models)));
+      continue;
+    }
+    const bool has_record = r != records.end();
+    panels.push_back(colour_labels(
+        l->second, scene.valid, w, h,
+        hypothesis_colours(has_record ? r->second->hypotheses : std::vector<Hypothesis>{},
+                           plan.models)));
+    // The instance each point was explained as (0: unexplained or by an unmatched hypothesis).
+    const auto assignment = has_record ? label_assignment(r->second->matching)
+                                       : std::map<std::uint32_t, std::uint32_t>{};
+    std::vector<std::uint32_t> explained(l->second.size(), 0);
+    for (std::size_t p = 0; p < explained.size(); ++p)
+      if (auto a = assignment.find(l->second[p]); a != assignment.end()) explained[p] = a->second;
+    paint_mask(panels.back(), miss_outline(scene.truth_labels, explained, w, h), Rgb{255, 255, 255});
   }
+  const PixelBox box = label_box(scene.truth_labels, w, h, kPanelMargin);
+  for (auto& p : panels) p = crop(p, box);
   write_panel_png(file, panels, config.panel_subsample);
 }
 
@@ -122,6 +135,7 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
                    Progress& progress) {
   BenchRun run;
   const double t0 = wall_seconds();
+  std::map<std::string, std::map<std::string, int>> gallery_taken;  // method -> stage -> crops
   std::vector<std::string> steps = plan.methods;
   steps.push_back(kModelFreeMethod);
 
@@ -222,6 +236,10 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
               StageTimer timer;
               try {
                 score_method(result, scene, pipeline.scoring_models, config.evaluation, r);
+                if (config.figures)
+                  add_gallery_entries(plan.out, r, result.diagnostics, scene.rgb, scene.truth,
+                                      scene.truth_labels, pipeline.scoring_models,
+                                      gallery_taken[m], run.gallery);
                 labels[m] = std::move(result.labels);
               } catch (const std::exception& e) {
                 fail(r, std::string("scoring failed: ") + e.what(), &scene);
@@ -345,7 +363,13 @@ std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig&
   }
   figures.insert(figures.end(), run.figures.begin(), run.figures.end());
   plan.run["warnings"] = run.warnings;
-  text("report.md", report_markdown(a, paper, plan.run, figures));
+  std::string legend;
+  if (config.figures) {
+    write_legend_swatches(plan.out / "panels" / "legend", plan.models);
+    legend = panel_legend_markdown(plan.models, "panels/legend");
+  }
+  text("report.md", report_markdown(a, paper, plan.run, figures, legend) +
+                        gallery_markdown(run.gallery, plan.methods));
 
   json results = to_json(a);
   results["run"] = plan.run;

@@ -31,6 +31,7 @@
 #include "evaluation/scoring_model.hpp"
 #include "methods/method.hpp"
 #include "report/aggregate.hpp"
+#include "report/gallery.hpp"
 #include "report/paper.hpp"
 #include "report/records.hpp"
 
@@ -91,6 +92,7 @@ struct BenchRun {
   double wall_s = 0.0;               ///< the whole run, set-up included
   double scoring_wall_s = 0.0;       ///< scoring in this run
   std::vector<std::string> figures;  ///< figure files relative to the output folder
+  std::vector<GalleryEntry> gallery; ///< the gallery of misses (report/gallery.hpp)
   std::vector<std::string> warnings;
   Aggregates aggregates;             ///< set by write_bench_outputs
 };

@@ -179,7 +179,7 @@ std::string figure6_csv(const Aggregates& a, const PaperResults* paper) {
 }
 
 std::string report_markdown(const Aggregates& a, const PaperResults* paper, const json& run,
-                            const std::vector<std::string>& figures) {
+                            const std::vector<std::string>& figures, const std::string& legend) {
   std::ostringstream md;
   const auto methods = real_methods(a);
   md << "# modelseg benchmark report\n\n";
@@ -435,9 +435,21 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
   bool panels = false;
   for (const auto& f : figures)
     if (f.find("figure6") == std::string::npos) {
-      if (!panels)
-        md << "## Scenes (the paper's Figure 7)\n\nLeft to right: colour, ground truth, "
-              "model-free segmentation, then each method's labels; unexplained points black.\n\n";
+      if (!panels) {
+        std::string columns = "colour, ground truth, model-free segmentation";
+        for (const auto& m : methods) columns += ", " + m;
+        md << "## Scenes (the paper's Figure 7)\n\nColumns, left to right: " << columns
+           << ". Each panel is cropped to the ground-truth objects' bounding box (plus a margin) "
+              "at full resolution, the same crop in every column. Unexplained points are black; "
+              "on the method columns a white outline marks the ground-truth boundary pixels the "
+              "method did not explain as that instance, so a missed instance is outlined whole "
+              "and a found one not at all.\n\n";
+        if (!legend.empty())
+          md << "Colours (the same in every scene; one colour per model in catalogue order, "
+                "its instances as darker shades; the model-free segments have arbitrary "
+                "colours):\n\n"
+             << legend << "\n";
+      }
       panels = true;
       md << "![" << f << "](" << f << ")\n\n";
     }
