@@ -4,7 +4,7 @@
 // results.json stores it, and `modelseg config --reference` lists every key.
 //
 //   {"dataset": "", "methods": ["point-based", "segment-based"], "categories": [], "scenes": [],
-//    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 2,
+//    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 1,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
 //    "evaluation": {"matching": {...}, "segmentation": {...}}}
 
@@ -60,7 +60,7 @@ struct BenchConfig {
   int threads = 0;                      ///< OpenMP threads; 0 = all cores
   std::string paper_results;            ///< paper_results.json; "" = the default place
   bool figures = true;                  ///< draw figure6.png and the per-scene panels
-  int panel_subsample = 2;              ///< panels keep every n-th pixel (2: 320 x 240 each)
+  int panel_subsample = 1;              ///< panels keep every n-th pixel of the crop (1: full resolution)
 
   ModelLibraryConfig library;
   SegmentationConfig segmentation;
@@ -82,7 +82,7 @@ struct BenchConfig {
             "the paper's numbers; empty = $MODELSEG_PAPER_RESULTS or "
             "<repo>/../shared/paper/paper_results.json when present");
     v.field("figures", figures, "", "draw figure6.png (python3-matplotlib) and per-scene panels");
-    v.field("panel_subsample", panel_subsample, "", "panels keep every n-th pixel", 1, 8);
+    v.field("panel_subsample", panel_subsample, "", "panels keep every n-th pixel of their crop (1: full resolution)", 1, 8);
     v.section("library", library, "model library (sampling, keypoints, SHOT, cache)");
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
