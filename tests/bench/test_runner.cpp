@@ -268,3 +268,45 @@ TEST(Runner, PanelsShowEveryMethodSideBySide) {
   EXPECT_NE(read(root / "out" / "report.md").find("panels/simple_a.png"), std::string::npos);
   fs::remove_all(root);
 }
+
+TEST(Runner, PanelsKeepModelColoursAcrossScenesAndOutlineOnlyMisses) {
+  const fs::path root = test::make_mini_dataset("panel_outline");
+  BenchConfig c = mini_config(root);
+  c.figures = true;
+  std::ostringstream log;
+  const Outcome o = run_once(c, root / "out", false, std::make_shared<test::FakeState>(), log);
+  ASSERT_GE(o.plan.scenes.size(), 2u);
+  const auto idx = [&](const std::string& m) {
+    return int(std::find(o.plan.models.begin(), o.plan.models.end(), m) - o.plan.models.begin());
+  };
+  const Rgb shaft = model_colour(idx("shaft"), 0), faceplate = model_colour(idx("faceplate"), 0);
+  const std::array<int, 3> white{255, 255, 255};
+  for (const auto& s : o.plan.scenes) {
+    const Rgb8Image img = read_png_rgb8(root / "out" / "panels" / (s.name + ".png"));
+    // The objects' box (x 4..35, y 5..24) plus the 16-pixel margin is the whole 40 x 30 frame.
+    ASSERT_EQ(img.width, 5 * test::kW + 4 * 4) << s.name;
+    auto px = [&](int panel, int x, int y) {
+      const std::size_t i = 3 * (std::size_t(y) * img.width + panel * (test::kW + 4) + x);
+      return std::array<int, 3>{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
+    };
+    auto as = [](Rgb c) { return std::array<int, 3>{c[0], c[1], c[2]}; };
+    // The same model colour (catalogue order) in the ground truth of every scene.
+    EXPECT_EQ(px(1, 30, 10), as(shaft)) << s.name;
+    EXPECT_EQ(px(1, 10, 10), as(faceplate)) << s.name;
+    // point-based found both: no outline, its boundary pixels keep the model colour.
+    EXPECT_EQ(px(3, 24, 5), as(shaft)) << s.name;
+    EXPECT_EQ(px(3, 4, 5), as(faceplate)) << s.name;
+    // segment-based missed the shaft: its boundary white, its inside black; the faceplate not.
+    EXPECT_EQ(px(4, 24, 5), white) << s.name;
+    EXPECT_EQ(px(4, 35, 24), white) << s.name;
+    EXPECT_EQ(px(4, 30, 10), (std::array<int, 3>{0, 0, 0})) << s.name;
+    EXPECT_EQ(px(4, 4, 5), as(faceplate)) << s.name;
+  }
+  const std::string md = read(root / "out" / "report.md");
+  EXPECT_NE(md.find("Columns, left to right: colour, ground truth, model-free segmentation, "
+                    "point-based, segment-based"),
+            std::string::npos);
+  EXPECT_NE(md.find("| shaft | ![" + hex_colour(shaft) + "](panels/legend/shaft-1.png)"), std::string::npos);
+  EXPECT_TRUE(fs::exists(root / "out" / "panels" / "legend" / "shaft-1.png"));
+  fs::remove_all(root);
+}
