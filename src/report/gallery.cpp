@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 #include "dataset/png_io.hpp"
@@ -10,12 +11,13 @@
 namespace modelseg {
 
 std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken,
-                               int per_stage) {
+                               int per_stage, const std::function<bool(int)>& shown) {
   std::vector<int> picks;
   for (int id : record.matching.missed) {
     const auto a = record.attribution.find(id);
     if (a == record.attribution.end() || a->second.stage.empty() || a->second.stage == "found")
       continue;
+    if (shown && !shown(id)) continue;
     int& n = taken[a->second.stage];
     if (n >= per_stage) continue;
     ++n;
@@ -85,7 +87,11 @@ void add_gallery_entries(const std::filesystem::path& out_dir, const SceneRecord
                          const std::vector<std::uint8_t>& colour, const GroundTruth& truth,
                          const LabelImage& truth_labels, const ScoringModels& models,
                          std::map<std::string, int>& taken, std::vector<GalleryEntry>& entries) {
-  const std::vector<int> picks = gallery_picks(record, taken, kGalleryPerStage);
+  std::set<int> labelled;
+  for (std::uint32_t l : truth_labels)
+    if (l != 0) labelled.insert(int(l));
+  const std::vector<int> picks = gallery_picks(record, taken, kGalleryPerStage,
+                                               [&](int id) { return labelled.count(id) > 0; });
   if (picks.empty()) return;
   const auto& cam = truth.camera;
   const RgbImage image{cam.width, cam.height, colour};

@@ -8,6 +8,7 @@
 // scene order (the first scenes of the run), so a run draws a few dozen small PNGs.
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -33,9 +34,11 @@ struct GalleryEntry {
 };
 
 /// The missed instances of `record` to show: ids in record.matching.missed whose attribution
-/// stage is known and not "found", ascending, while taken[stage] < per_stage (updated).
+/// stage is known and not "found", ascending, while taken[stage] < per_stage (updated); with
+/// `shown`, only the ids it accepts (the runner: instances with at least one labelled pixel,
+/// since a fully hidden one has nothing to crop).
 std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken,
-                               int per_stage);
+                               int per_stage, const std::function<bool(int)>& shown = {});
 
 struct PosedModel {
   std::string model;

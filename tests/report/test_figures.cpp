@@ -170,6 +170,10 @@ TEST(Figures, GalleryListsOnlyMissedInstancesWithTheStagesOfInstancesCsv) {
   const std::vector<std::pair<std::string, int>> expected{{"s1", 2}, {"s1", 3}, {"s2", 1}};
   EXPECT_EQ(picked, expected);
   EXPECT_EQ(taken["rejected"], 2);
+  // An instance the filter hides (no labelled pixel) takes no place.
+  std::map<std::string, int> taken2;
+  EXPECT_EQ(gallery_picks(records[0], taken2, 2, [](int id) { return id != 2; }), std::vector<int>{3});
+  EXPECT_EQ(taken2.count("rejected"), 0u);
 
   // Every pick is missed, and its stage is the one instances.csv gives it.
   const std::string csv = instances_csv(records);
