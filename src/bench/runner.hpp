@@ -9,7 +9,8 @@
 //      ground truth, computes the model-free segmentation, runs each method, scores it and
 //      writes its record (DIR/scenes/<scene>.<method>.json) and labels (…labels.png) at once,
 //      so --resume can skip what is done. A failing scene is recorded (error) and the run goes
-//      on;
+//      on; with figures on, it draws the scene's cropped panel (report/panels.hpp) and the
+//      gallery crops of its first missed instances per stage (report/gallery.hpp);
 //   3. write_bench_outputs writes results.json, the CSVs, the paper tables, report.md and the
 //      figures, every file atomically.
 //
