@@ -9,7 +9,8 @@
 //      ground truth, computes the model-free segmentation, runs each method, scores it and
 //      writes its record (DIR/scenes/<scene>.<method>.json) and labels (…labels.png) at once,
 //      so --resume can skip what is done. A failing scene is recorded (error) and the run goes
-//      on;
+//      on; with figures on, it draws the scene's cropped panel (report/panels.hpp) and the
+//      gallery crops of its first missed instances per stage (report/gallery.hpp);
 //   3. write_bench_outputs writes results.json, the CSVs, the paper tables, report.md and the
 //      figures, every file atomically.
 //
@@ -31,6 +32,7 @@
 #include "evaluation/scoring_model.hpp"
 #include "methods/method.hpp"
 #include "report/aggregate.hpp"
+#include "report/gallery.hpp"
 #include "report/paper.hpp"
 #include "report/records.hpp"
 
@@ -94,6 +96,7 @@ struct BenchRun {
   double wall_s = 0.0;               ///< the whole run, set-up included
   double scoring_wall_s = 0.0;       ///< scoring in this run
   std::vector<std::string> figures;  ///< figure files relative to the output folder
+  std::vector<GalleryEntry> gallery; ///< the gallery of misses (report/gallery.hpp)
   std::vector<std::string> warnings;
   Aggregates aggregates;             ///< set by write_bench_outputs
 };
