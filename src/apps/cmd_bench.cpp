@@ -32,13 +32,8 @@ const bool registered = modelseg::register_command(
                       "K/N: run only scenes K, K+N, ... (records and shard.json; combine the "
                       "shards with `modelseg merge`)");
        sub.callback([opt] {
-<<<<<<< HEAD
          modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
          if (!opt->dataset.empty()) config.dataset = opt->dataset;
-         const int code = modelseg::bench_command(config, opt->out, opt->resume, std::cout,
-                                                  std::cerr, modelseg::Progress::stderr_is_terminal());
-=======
-         const modelseg::BenchConfig config = modelseg::load_bench_config(opt->config);
          const bool terminal = modelseg::Progress::stderr_is_terminal();
          const int code =
              opt->shard.empty()
@@ -46,7 +41,6 @@ const bool registered = modelseg::register_command(
                  : modelseg::bench_shard_command(config, opt->out, opt->resume,
                                                  modelseg::parse_shard(opt->shard), std::cout,
                                                  std::cerr, terminal);
->>>>>>> sweep
          if (code != 0)
            throw modelseg::ExitCode(code, "some scenes failed; their errors are in " + opt->out +
                                               "/results.json");
