@@ -111,7 +111,7 @@ fs::path make_bop_folder() {
 }
 
 /// Point-based places every model at its true pose; segment-based turns the shaft about its
-/// axis by 37 degrees (a symmetry: still right) and puts the faceplate 30 cm off (wrong).
+/// axis by 90 degrees (a symmetry of its square collar: still right) and puts the faceplate 30 cm off (wrong).
 Pipeline true_pose_pipeline(const fs::path& root) {
   Pipeline p;
   const Catalog catalog = load_catalog(root / "models" / "models.json");
@@ -129,7 +129,7 @@ Pipeline true_pose_pipeline(const fs::path& root) {
       h.pose = inst.pose;
       h.score = 10.0 - inst.id;
       if (method == "segment-based" && inst.model == "obj_000002")
-        h.pose.linear() = inst.pose.linear() * Eigen::AngleAxisd(37 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        h.pose.linear() = inst.pose.linear() * Eigen::AngleAxisd(90 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       if (method == "segment-based" && inst.model == "obj_000001") h.pose.translation().x() += 0.3;
       r.hypotheses.push_back(h);
     }
@@ -214,7 +214,7 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
     EXPECT_NEAR(tv[1], truth.translation().y() * 1000.0, 1e-5) << "t in millimetres";
     if (obj_id == 2) {  // the shaft as segment-based turned it: R row-major, element (1, 2)
       const Eigen::Matrix3d turned =
-          truth.linear() * Eigen::AngleAxisd(37 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          truth.linear() * Eigen::AngleAxisd(90 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       EXPECT_NEAR(rv[5], turned(1, 2), 1e-8);
       EXPECT_NEAR(rv[3], turned(1, 0), 1e-8);
     }

@@ -56,10 +56,13 @@ TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTrut
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "test" / "000005"));
   const json info = read_json(d / "models" / "models_info.json");
-  // The shaft (obj 4) has a continuous symmetry about z; diameters are in mm.
+  // The shaft (obj 4) has the 7 discrete symmetries of its square collar, the round peg (obj 6)
+  // a continuous one about z; diameters are in mm.
   EXPECT_NEAR(info["4"]["diameter"].get<double>(), 65.80, 0.01);
-  ASSERT_TRUE(info["4"].contains("symmetries_continuous"));
-  EXPECT_EQ(info["4"]["symmetries_continuous"][0]["axis"], json({0.0, 0.0, 1.0}));
+  ASSERT_TRUE(info["4"].contains("symmetries_discrete"));
+  EXPECT_EQ(info["4"]["symmetries_discrete"].size(), 7u);
+  ASSERT_TRUE(info["6"].contains("symmetries_continuous"));
+  EXPECT_EQ(info["6"]["symmetries_continuous"][0]["axis"], json({0.0, 0.0, 1.0}));
   const json gt = read_json(d / "test" / "000001" / "scene_gt.json");
   const GroundTruth truth = read_groundtruth(fs::path(source_dir()) / "groundtruth" / "simple_01.json");
   ASSERT_EQ(gt["1"].size(), truth.instances.size());

@@ -110,25 +110,25 @@ TEST(BopMspdMssd, OffByKnownAmounts) {
   EXPECT_NEAR(mspd(turned, at(0, 0, 1), camera(), m.vertices, syms), 0.0, 1e-9);
 }
 
-TEST(BopSymmetric, ShaftTurnedAboutItsAxis) {
+TEST(BopSymmetric, RoundPegTurnedAboutItsAxis) {
   const Catalog catalog = load_catalog(default_catalog_path());
-  const ModelInfo& shaft = catalog.at("shaft");
-  ASSERT_EQ(shaft.symmetries_continuous.size(), 1u);
-  const Mesh mesh = load_mesh(shaft.file, shaft.units);
+  const ModelInfo& peg = catalog.at("bolt sensor");  // the round peg: continuous about z
+  ASSERT_EQ(peg.symmetries_continuous.size(), 1u);
+  const Mesh mesh = load_mesh(peg.file, peg.units);
   const ModelRenderer r(mesh);
   Pose gt = at(0.02, -0.01, 0.8);
   gt.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   Pose est = gt;
   est.linear() = gt.linear() * Eigen::AngleAxisd(37.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  const std::vector<Pose> syms = symmetry_transformations(shaft);
+  const std::vector<Pose> syms = symmetry_transformations(peg);
   // Without the symmetry the turn is a large error; with it, at most the discretisation step
   // (0.01 x diameter) plus the polygonal mesh's deviation from a true surface of revolution.
   EXPECT_GT(mssd(est, gt, mesh.vertices, {}), 0.005);
-  EXPECT_LT(mssd(est, gt, mesh.vertices, syms), 0.01 * shaft.diameter);
+  EXPECT_LT(mssd(est, gt, mesh.vertices, syms), 0.01 * peg.diameter);
   EXPECT_LT(mspd(est, gt, camera(), mesh.vertices, syms), 0.5);
   const DistanceImage dg = render_distance(r, gt, camera()), de = render_distance(r, est, camera());
   const BopThresholds th;
-  const auto e = vsd(de, dg, dg.distance, th.vsd_delta, th.vsd_taus, shaft.diameter);
+  const auto e = vsd(de, dg, dg.distance, th.vsd_delta, th.vsd_taus, peg.diameter);
   EXPECT_LT(e[0], 0.02) << "only silhouette pixels of the polygonal mesh may differ";
   EXPECT_EQ(e[0], e[9]) << "no distance differs by 5 % of the diameter";
 }
