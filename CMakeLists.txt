@@ -92,7 +92,7 @@ if(MODELSEG_BUILD_TESTS)
   # One test program per area: tests/<area>/*.cpp -> test_<area>, linked to modelseg_<area>
   # and to the extra libraries listed here (e.g. a renderer to make test scenes).
   set(MODELSEG_TEST_DEPS_recognition modelseg_synthesis modelseg_evaluation)
-  set(MODELSEG_TEST_DEPS_methods modelseg_evaluation ${PCL_IO_LIBRARIES})
+  set(MODELSEG_TEST_DEPS_methods modelseg_evaluation modelseg_synthesis ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_evaluation ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_segmentation ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_synthesis "")

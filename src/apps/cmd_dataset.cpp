@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct DatasetArgs {
-  std::string dataset = source_dir();
+  std::string dataset = modelseg::source_dir();
   std::string models = default_catalog_path().string();
   bool deep = false;
 };

@@ -13,7 +13,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct ModelsArgs {
-  std::string out = (fs::path(source_dir()) / "models").string();
+  std::string out = (fs::path(modelseg::source_dir()) / "models").string();
   std::string models = modelseg::default_catalog_path().string();
 };
 

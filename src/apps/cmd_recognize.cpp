@@ -13,17 +13,18 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
-#include "dataset/scene_cloud.hpp"
+#include "dataset/scene_io.hpp"
+#include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
 #include "models/model_cloud.hpp"
-#include "recognition/camera_fit.hpp"
 #include "segmentation/label_cloud.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
 struct RecognizeArgs {
-  std::string scene, out, config, labels, units = "m";
+  std::string scene, out, config, labels, units = "m", scene_units;
+  std::vector<float> viewpoint;
   std::vector<std::string> models;
 };
 
@@ -52,6 +53,34 @@ std::vector<modelseg::ModelInfo> resolve_models(const std::vector<std::string>& 
   return out;
 }
 
+modelseg::SceneReadOptions scene_options(const RecognizeArgs& a) {
+  modelseg::SceneReadOptions o;
+  o.units = a.scene_units;
+  if (a.viewpoint.size() == 3) o.viewpoint = Eigen::Vector3f(a.viewpoint[0], a.viewpoint[1], a.viewpoint[2]);
+  return o;
+}
+
+/// How the scene file was read and which grid the method ran on.
+nlohmann::json scene_json(const modelseg::SceneGrid& g) {
+  const auto& f = g.file;
+  nlohmann::json j{{"points", f.cloud->size()},
+                   {"valid_points", f.finite_points},
+                   {"implausible_points", f.implausible_points},
+                   {"organized", f.organized},
+                   {"colour", f.has_colour},
+                   {"normals", f.has_normals},
+                   {"units", f.units},
+                   {"units_source", f.units_source},
+                   {"viewpoint", {f.viewpoint.x(), f.viewpoint.y(), f.viewpoint.z()}},
+                   {"viewpoint_source", f.viewpoint_source}};
+  if (g.virtual_camera) {
+    j["virtual_camera"] = {{"camera_from_scene", modelseg::pose_to_json(g.virtual_camera->camera_from_scene)},
+                           {"point_spacing", g.virtual_camera->point_spacing},
+                           {"unprojected_points", g.virtual_camera->unprojected}};
+  }
+  return j;
+}
+
 nlohmann::json timing_json(const modelseg::StageTiming& t) {
   return {{"stage", t.stage}, {"wall_s", t.wall_s}, {"cpu_s", t.cpu_s}};
 }
@@ -61,7 +90,18 @@ const bool registered = modelseg::register_command(
      "Point-based baseline (recognition on the whole scene, k-nearest labelling) on one scene",
      [](CLI::App& sub) {
        auto args = std::make_shared<RecognizeArgs>();
-       sub.add_option("--scene", args->scene, "Organized scene PCD (XYZRGBA, metres)")->required();
+       sub.add_option("--scene", args->scene,
+                      "Scene file: PCD or PLY (ASCII or binary), organized or not, with or without "
+                      "colour")
+           ->required();
+       sub.add_option("--scene-units", args->scene_units,
+                      "Units of the scene file: m, cm or mm (default: the PLY's \"comment units\", "
+                      "else m)")
+           ->check(CLI::IsMember({"m", "cm", "mm"}));
+       sub.add_option("--viewpoint", args->viewpoint,
+                      "Sensor position X Y Z in the scene's frame and units, for unorganized scenes "
+                      "(default: the PCD VIEWPOINT, else the origin)")
+           ->expected(3);
        sub.add_option("--models", args->models,
                       "A catalogue folder (with models.json) or mesh / point files, each named by "
                       "its file name without extension")
@@ -75,23 +115,25 @@ const bool registered = modelseg::register_command(
            ->required();
        sub.add_option("--labels", args->labels,
                       "Also write a PCD with one label per scene point (0 = unexplained, k = "
-                      "hypothesis k), organized like the scene, atomically");
+                      "hypothesis k), in the scene file's order (organized like it), atomically");
        sub.callback([args] {
          using namespace modelseg;
          const BenchConfig config = load_bench_config(args->config);
          const std::vector<ModelInfo> models = resolve_models(args->models, args->units);
-         const SceneCloudPtr cloud = load_scene_cloud(args->scene);
+         const SceneGrid scene = make_scene_grid(read_scene(args->scene, scene_options(*args)),
+                                                 config.virtual_camera);
          StageTimer timer;
          const ModelLibraryPtr library = build_model_library(models, config.library);
          const StageTiming library_time = timer.lap("model library");
 
          SceneInput input;
          input.name = fs::path(args->scene).stem().string();
-         input.cloud = cloud;
-         const auto fitted = fit_intrinsics(*cloud);
-         input.camera = fitted.value_or(CameraIntrinsics{});
+         input.cloud = scene.grid;
+         input.camera = scene.camera;
          MethodResult result = run_point_based(input, *library, config.point_based);
-         if (!fitted) result.warnings.push_back("camera intrinsics could not be fitted to the scene; Kinect v1 defaults used");
+         result.warnings.insert(result.warnings.begin(), scene.warnings.begin(), scene.warnings.end());
+         for (auto& h : result.hypotheses) h.pose = scene.to_file_frame(h.pose);
+         result.labels = scene.to_points(result.labels);
 
          nlohmann::json j;
          j["scene"] = args->scene;
@@ -101,8 +143,11 @@ const bool registered = modelseg::register_command(
            j["models"].push_back({{"name", library->name(i)}, {"file", library->info(i).file.string()},
                                   {"keypoints", library->keypoint_count(i)},
                                   {"from_cache", library->from_cache(i)}});
+         j["scene_file"] = scene_json(scene);
          j["camera"] = {{"fx", input.camera.fx}, {"fy", input.camera.fy}, {"cx", input.camera.cx},
-                        {"cy", input.camera.cy}, {"fitted", fitted.has_value()}};
+                        {"cy", input.camera.cy}, {"width", input.camera.width},
+                        {"height", input.camera.height}, {"fitted", scene.camera_fitted},
+                        {"virtual", scene.virtual_camera.has_value()}};
          j["hypotheses"] = nlohmann::json::array();
          for (std::size_t i = 0; i < result.hypotheses.size(); ++i) {
            const Hypothesis& h = result.hypotheses[i];
@@ -122,8 +167,9 @@ const bool registered = modelseg::register_command(
          j["scene_wall_s"] = total;
          j["warnings"] = result.warnings;
          j["config"] = {{"library", modelseg::to_json(config.library)},
+                        {"virtual_camera", modelseg::to_json(config.virtual_camera)},
                         {"point_based", modelseg::to_json(config.point_based)}};
-         if (!args->labels.empty()) save_label_cloud(args->labels, *cloud, result.labels);
+         if (!args->labels.empty()) save_label_cloud(args->labels, *scene.file.cloud, result.labels);
          write_json_atomic(args->out, j);
          for (const auto& w : result.warnings) std::cerr << "modelseg: warning: " << w << "\n";
          std::cout << args->out << ": " << result.hypotheses.size() << " hypotheses accepted";

@@ -11,14 +11,16 @@
 #include "bench/bench_config.hpp"
 #include "core/timer.hpp"
 #include "dataset/png_io.hpp"
-#include "dataset/scene_cloud.hpp"
+#include "dataset/scene_io.hpp"
+#include "methods/scene_grid.hpp"
 #include "segmentation/colour_segmentation.hpp"
 #include "segmentation/label_cloud.hpp"
 
 namespace {
 
 struct SegmentArgs {
-  std::string scene, out, config, preview;
+  std::string scene, out, config, preview, units;
+  std::vector<float> viewpoint;
 };
 
 // A distinct, stable colour per segment id (0 black).
@@ -34,8 +36,18 @@ const bool registered = modelseg::register_command(
      "Model-free colour segmentation of a scene: a segment id per point (0 = invalid or too small)",
      [](CLI::App& sub) {
        auto args = std::make_shared<SegmentArgs>();
-       sub.add_option("--scene", args->scene, "Organized scene PCD (XYZRGBA, metres)")
+       sub.add_option("--scene", args->scene,
+                      "Scene file: PCD or PLY (ASCII or binary), organized or not, with or without "
+                      "colour (without: depth-only segmentation)")
            ->required();
+       sub.add_option("--units", args->units,
+                      "Units of the scene file: m, cm or mm (default: the PLY's \"comment units\", "
+                      "else m)")
+           ->check(CLI::IsMember({"m", "cm", "mm"}));
+       sub.add_option("--viewpoint", args->viewpoint,
+                      "Sensor position X Y Z in the scene's frame and units, for unorganized scenes "
+                      "(default: the PCD VIEWPOINT, else the origin)")
+           ->expected(3);
        sub.add_option("--out", args->out,
                       "Output PCD: the scene's points with fields x y z label, written atomically")
            ->required();
@@ -46,11 +58,19 @@ const bool registered = modelseg::register_command(
        sub.callback([args] {
          using namespace modelseg;
          const BenchConfig config = load_bench_config(args->config);
-         const SceneCloudPtr cloud = load_scene_cloud(args->scene);
+         SceneReadOptions options;
+         options.units = args->units;
+         if (args->viewpoint.size() == 3)
+           options.viewpoint = Eigen::Vector3f(args->viewpoint[0], args->viewpoint[1], args->viewpoint[2]);
+         const SceneGrid scene = make_scene_grid(read_scene(args->scene, options), config.virtual_camera);
+         std::vector<std::string> warnings = scene.warnings;
          StageTimer timer;
-         const auto labels = segment_scene(*cloud, config.segmentation);
+         const auto grid_labels = segment_scene(*scene.grid, config.segmentation, &warnings);
+         const auto labels = scene.to_points(grid_labels);
          const StageTiming t = timer.lap("segmentation");
+         const SceneCloudPtr cloud = scene.file.cloud;
          save_label_cloud(args->out, *cloud, labels);
+         for (const auto& w : warnings) std::cerr << "modelseg: warning: " << w << "\n";
          std::map<std::uint32_t, std::size_t> sizes;
          std::size_t invalid = 0, unlabelled = 0;
          for (std::size_t i = 0; i < labels.size(); ++i) {
@@ -63,12 +83,13 @@ const bool registered = modelseg::register_command(
              ++unlabelled;
          }
          if (!args->preview.empty()) {
-           std::vector<std::uint8_t> rgb(3 * labels.size());
-           for (std::size_t i = 0; i < labels.size(); ++i) {
-             const auto c = segment_colour(labels[i]);
+           // The grid the segmentation ran on (an unorganized scene's virtual image).
+           std::vector<std::uint8_t> rgb(3 * grid_labels.size());
+           for (std::size_t i = 0; i < grid_labels.size(); ++i) {
+             const auto c = segment_colour(grid_labels[i]);
              for (int k = 0; k < 3; ++k) rgb[3 * i + k] = c[k];
            }
-           write_png_rgb8(args->preview, int(cloud->width), int(cloud->height), rgb);
+           write_png_rgb8(args->preview, int(scene.grid->width), int(scene.grid->height), rgb);
          }
          std::cout << args->out << ": " << sizes.size() << " segments, " << invalid
                    << " invalid points, " << unlabelled << " valid points without a segment, "

@@ -22,7 +22,7 @@ namespace fs = std::filesystem;
 using namespace modelseg;
 
 struct SynthArgs {
-  std::string root = source_dir();
+  std::string root = modelseg::source_dir();
   std::string specs;  // default: <root>/scenes/specs
   std::vector<std::string> spec_files;
   std::string models = default_catalog_path().string();

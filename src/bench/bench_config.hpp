@@ -16,6 +16,7 @@
 #include "methods/point_based.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/model_library.hpp"
+#include "recognition/virtual_camera.hpp"
 #include "segmentation/colour_segmentation.hpp"
 
 namespace modelseg {
@@ -60,6 +61,7 @@ struct BenchConfig {
   int panel_subsample = 2;              ///< panels keep every n-th pixel (2: 320 x 240 each)
 
   ModelLibraryConfig library;
+  VirtualCameraConfig virtual_camera;
   SegmentationConfig segmentation;
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
@@ -81,6 +83,8 @@ struct BenchConfig {
     v.field("figures", figures, "", "draw figure6.png (python3-matplotlib) and per-scene panels");
     v.field("panel_subsample", panel_subsample, "", "panels keep every n-th pixel", 1, 8);
     v.section("library", library, "model library (sampling, keypoints, SHOT, cache)");
+    v.section("virtual_camera", virtual_camera,
+              "unorganized scenes: the virtual camera whose image the methods work on");
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");

@@ -10,22 +10,42 @@
 #include "bench/runner.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
-#include "dataset/scene_cloud.hpp"
+#include "dataset/scene_io.hpp"
+#include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
 
-LoadedScene load_scene(const DatasetScene& s) {
+LoadedScene load_scene(const DatasetScene& s, const VirtualCameraConfig& virtual_camera) {
   LoadedScene out;
   out.truth = read_groundtruth(s.groundtruth_file);
-  out.truth_labels = read_labels(out.truth.labels_file, out.truth.camera);
-  SceneCloudPtr cloud = load_scene_cloud(s.cloud_file);
-  const auto& cam = out.truth.camera;
-  if (int(cloud->width) != cam.width || int(cloud->height) != cam.height)
-    throw InputError(s.cloud_file, "cloud is " + std::to_string(cloud->width) + " x " +
-                                       std::to_string(cloud->height) + ", its ground truth's camera " +
-                                       std::to_string(cam.width) + " x " + std::to_string(cam.height));
+  SceneFile file = read_scene(s.cloud_file);
+  out.warnings = file.warnings;
+  SceneCloudConstPtr cloud;
+  if (file.organized) {
+    out.truth_labels = read_labels(out.truth.labels_file, out.truth.camera);
+    const auto& cam = out.truth.camera;
+    if (int(file.cloud->width) != cam.width || int(file.cloud->height) != cam.height)
+      throw InputError(s.cloud_file, "cloud is " + std::to_string(file.cloud->width) + " x " +
+                                         std::to_string(file.cloud->height) + ", its ground truth's camera " +
+                                         std::to_string(cam.width) + " x " + std::to_string(cam.height));
+    cloud = file.cloud;
+  } else {
+    // Unorganized: everything on the virtual camera's grid (ground truth included).
+    if (!is_point_label_file(out.truth.labels_file))
+      throw InputError(out.truth.labels_file, "is a label image, but the scene " + s.cloud_file.string() +
+                                                  " is unorganized (give per-point labels, .txt)");
+    const auto point_labels = read_point_labels(out.truth.labels_file, file.cloud->size());
+    const SceneGrid grid = make_scene_grid(std::move(file), virtual_camera);
+    out.warnings = grid.warnings;
+    out.truth.camera = grid.camera;
+    out.truth.camera_to_world = out.truth.camera_to_world * grid.to_file_frame(Pose::Identity());
+    for (auto& i : out.truth.instances) i.pose = grid.to_grid_frame(i.pose);
+    out.truth_labels = grid.to_grid(point_labels);
+    cloud = grid.grid;
+  }
+  if (!scene_has_colour(*cloud)) out.warnings.push_back("the scene has no colour: depth-only segmentation");
   const std::size_t n = cloud->size();
   out.valid.resize(n);
   out.rgb.resize(3 * n);
@@ -82,7 +102,8 @@ Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   const double t1 = wall_seconds();
   p.scoring_models = scoring_models(*library, config.evaluation);
   p.scoring_setup_wall_s = wall_seconds() - t1;
-  p.load = load_scene;
+  const VirtualCameraConfig virtual_camera = config.virtual_camera;
+  p.load = [virtual_camera](const DatasetScene& s) { return load_scene(s, virtual_camera); };
   const SegmentationConfig seg = config.segmentation;
   p.segment = [seg](const LoadedScene& s) {
     if (!s.cloud) throw std::invalid_argument("no scene cloud to segment");

@@ -239,6 +239,7 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
               r.warnings.push_back(std::string("labels not stored: ") + e.what());
             }
           }
+          r.warnings.insert(r.warnings.begin(), scene.warnings.begin(), scene.warnings.end());
           records[m] = std::move(r);
           finish(records[m], seconds);
         }

@@ -64,10 +64,13 @@ struct LoadedScene {
   SceneCloudConstPtr cloud;       ///< may be null in tests that do not need it
   std::vector<std::uint8_t> valid;  ///< 1 = finite point
   std::vector<std::uint8_t> rgb;    ///< colour image, 3 bytes per point (for the panels)
+  std::vector<std::string> warnings;  ///< about the scene file (every record of the scene gets them)
 };
 
 /// Reads a scene's cloud, ground truth and labels (InputError naming the file on a problem).
-LoadedScene load_scene(const DatasetScene& scene);
+/// An unorganized scene is given as its virtual camera's image (methods/scene_grid.hpp): the
+/// cloud, camera, labels and poses of the result are those of that grid.
+LoadedScene load_scene(const DatasetScene& scene, const VirtualCameraConfig& virtual_camera = {});
 
 struct Pipeline {
   std::function<LoadedScene(const DatasetScene&)> load;

@@ -38,6 +38,24 @@ bool scene_less(const DatasetScene& a, const DatasetScene& b) {
 void check_scene_files(const DatasetScene& s, const GroundTruth& gt, std::vector<std::string>& problems) {
   try {
     const SceneCloudPtr cloud = load_scene_cloud(s.cloud_file);
+    if (cloud->height <= 1 || is_point_label_file(gt.labels_file)) {
+      // An unorganized scene: one label per point, in the file's order.
+      if (cloud->height > 1 || !is_point_label_file(gt.labels_file)) {
+        problems.push_back(gt.labels_file.string() + ": " +
+                           (cloud->height > 1 ? "per-point labels for an organized scene (give a label image)"
+                                              : "a label image for an unorganized scene (give per-point labels, .txt)"));
+        return;
+      }
+      const auto labels = read_point_labels(gt.labels_file, cloud->size());
+      std::set<int> ids;
+      for (const auto& i : gt.instances) ids.insert(i.id);
+      std::size_t unknown = 0;
+      for (auto l : labels) unknown += l != 0 && !ids.count(static_cast<int>(l));
+      if (unknown)
+        problems.push_back(gt.labels_file.string() + ": " + std::to_string(unknown) +
+                           " points carry an id that no instance has");
+      return;
+    }
     if (static_cast<int>(cloud->width) != gt.camera.width || static_cast<int>(cloud->height) != gt.camera.height) {
       problems.push_back(s.cloud_file.string() + ": cloud is " + std::to_string(cloud->width) + " x " +
                          std::to_string(cloud->height) + ", the ground truth camera is " +
@@ -103,7 +121,7 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
     const std::string category = cat.path().filename().string();
     if (category == "specs" || category == "previews") continue;  // the generator's own files
     for (const auto& f : fs::directory_iterator(cat.path())) {
-      if (f.path().extension() != ".pcd") continue;
+      if (f.path().extension() != ".pcd" && f.path().extension() != ".ply") continue;
       DatasetScene s{f.path().stem().string(), category, f.path(), gt_dir / (f.path().stem().string() + ".json")};
       auto [it, fresh] = by_name.emplace(s.name, s);
       if (!fresh) problem(f.path(), "scene name also used by " + it->second.cloud_file.string());
@@ -132,7 +150,7 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
         problem(s.groundtruth_file, "category \"" + gt.category + "\" but the scene is in scenes/" + s.category);
       for (const auto& i : gt.instances)
         if (!known.count(i.model)) problem(s.groundtruth_file, "instance " + std::to_string(i.id) + " names unknown model \"" + i.model + "\"");
-      if (!fs::exists(gt.labels_file)) problem(gt.labels_file, "label image missing");
+      if (!fs::exists(gt.labels_file)) problem(gt.labels_file, "label file missing");
       else if (options.deep) check_scene_files(s, gt, problems);
     } catch (const InputError& e) {
       problems.push_back(e.what());

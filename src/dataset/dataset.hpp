@@ -2,8 +2,10 @@
 // A dataset directory (the committed one, or real captures laid out the same way):
 //
 //   <root>/scenes/<category>/<scene>.pcd      organized XYZRGBA scene, metres, no ground truth
+//                                  (or .ply; or unorganized: see dataset/scene_io.hpp)
 //   <root>/groundtruth/<scene>.json           see dataset/groundtruth.hpp
-//   <root>/groundtruth/<scene>.labels.png     instance id per pixel (16-bit grey)
+//   <root>/groundtruth/<scene>.labels.png     instance id per pixel (16-bit grey); for an
+//                                  unorganized scene <scene>.labels.txt, one id per point
 //
 // load_dataset checks that every scene has ground truth and every ground truth a scene, that
 // the ground truth's category matches the scene's folder, that every model name is in the

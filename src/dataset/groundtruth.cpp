@@ -1,5 +1,8 @@
 #include "dataset/groundtruth.hpp"
 
+#include <cstdlib>
+#include <sstream>
+
 #include <set>
 #include <stdexcept>
 
@@ -127,6 +130,31 @@ LabelImage read_labels(const fs::path& png_file, const CameraIntrinsics& camera)
                                    std::to_string(img.height) + ", the camera is " +
                                    std::to_string(camera.width) + " x " + std::to_string(camera.height));
   return LabelImage(img.pixels.begin(), img.pixels.end());
+}
+
+bool is_point_label_file(const fs::path& file) { return file.extension() == ".txt"; }
+
+std::vector<std::uint32_t> read_point_labels(const fs::path& file, std::size_t points) {
+  std::istringstream in(read_text_file(file));
+  std::vector<std::uint32_t> out;
+  out.reserve(points);
+  std::string line;
+  std::size_t number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    char* end = nullptr;
+    const long v = std::strtol(line.c_str(), &end, 10);
+    if (end == line.c_str() || *end != '\0' || v < 0 || v > 65535)
+      throw InputError(file, "line " + std::to_string(number) + ": expected an instance id 0..65535, got \"" +
+                                 line.substr(0, 40) + "\"");
+    out.push_back(static_cast<std::uint32_t>(v));
+  }
+  if (out.size() != points)
+    throw InputError(file, std::to_string(out.size()) + " labels for a scene of " + std::to_string(points) +
+                               " points (one label per point, in the scene file's order)");
+  return out;
 }
 
 void write_labels(const fs::path& png_file, const LabelImage& labels, const CameraIntrinsics& camera) {

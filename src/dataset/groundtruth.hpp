@@ -63,6 +63,14 @@ nlohmann::json groundtruth_to_json(const GroundTruth& gt);
 /// Reads a label image (16-bit grey PNG) and checks its size against the camera.
 LabelImage read_labels(const std::filesystem::path& png_file, const CameraIntrinsics& camera);
 
+/// Unorganized scenes have per-point labels instead of an image: a text file (`.txt`) with one
+/// instance id per line, one line per point of the scene file, in its order (0 = no instance).
+bool is_point_label_file(const std::filesystem::path& file);
+
+/// Reads a per-point label file holding exactly `points` ids in 0..65535; InputError naming the
+/// file and the line otherwise.
+std::vector<std::uint32_t> read_point_labels(const std::filesystem::path& file, std::size_t points);
+
 /// Writes a label image as a 16-bit grey PNG, atomically (ids must be <= 65535).
 void write_labels(const std::filesystem::path& png_file, const LabelImage& labels,
                   const CameraIntrinsics& camera);

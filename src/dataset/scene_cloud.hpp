@@ -1,6 +1,7 @@
 #pragma once
-// Reading and writing scene clouds: organized pcl::PointXYZRGBA PCD files in metres with NaN
-// for invalid pixels, as a Kinect v1 (through OpenNI) gives them.
+// Reading and writing scene clouds: pcl::PointXYZRGBA in metres with NaN for invalid points,
+// organized as a Kinect v1 (through OpenNI) gives them, or unorganized (dataset/scene_io.hpp
+// reads any PCD or PLY and says which).
 
 #include <filesystem>
 
@@ -8,10 +9,10 @@
 
 namespace modelseg {
 
-/// Reads a scene PCD and checks it. InputError naming the file when it is missing, unreadable
-/// or truncated, not organized (height 1), without x/y/z fields, without a single finite
-/// point, or in implausible units (median depth outside 0.2..20 m, e.g. millimetres).
-SceneCloudPtr load_scene_cloud(const std::filesystem::path& pcd_file);
+/// read_scene(file).cloud (dataset/scene_io.hpp): a PCD or PLY scene, organized or not, in
+/// metres. InputError naming the file when it is missing, unreadable or truncated, without
+/// x/y/z fields, without a single valid point, or in implausible units.
+SceneCloudPtr load_scene_cloud(const std::filesystem::path& file);
 
 /// Writes a scene cloud as binary_compressed PCD, atomically. The bytes depend only on the
 /// cloud's contents.

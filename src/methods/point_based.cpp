@@ -13,7 +13,8 @@ MethodResult run_point_based(const SceneInput& input, const ModelLibrary& librar
   if (!input.cloud) throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
   MethodResult result;
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, config.scene, library.config().descriptor);
+      compute_scene_features(input.cloud, config.scene, library.config().descriptor,
+                             largest_model_diameter(library));
   result.timings = features->timings();
   result.warnings = features->warnings();
   result.labels.assign(input.cloud->size(), 0);

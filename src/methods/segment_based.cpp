@@ -243,7 +243,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   Timings timings;
 
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, config.scene, library.config().descriptor);
+      compute_scene_features(input.cloud, config.scene, library.config().descriptor,
+                             largest_model_diameter(library));
   for (const auto& t : features->timings()) timings.add(t);
   result.warnings = features->warnings();
   StageTimer timer;

@@ -45,7 +45,10 @@ std::optional<CameraIntrinsics> fit_intrinsics(const SceneCloud& cloud) {
       const double du = c.fx * p.x / p.z + c.cx - u, dv = c.fy * p.y / p.z + c.cy - v;
       sq += du * du + dv * dv;
     }
-  if (std::sqrt(sq / n) > 0.5) return std::nullopt;
+  // Sensor clouds put each point on its pixel's ray (residual ~0); a virtual camera's image
+  // (recognition/virtual_camera.hpp) keeps the true points, up to half a pixel off the centres
+  // (RMS 0.41 px).
+  if (std::sqrt(sq / n) > 0.6) return std::nullopt;
   return c;
 }
 

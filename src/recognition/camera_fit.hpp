@@ -10,7 +10,7 @@
 namespace modelseg {
 
 /// Least-squares fit over the finite points; nullopt when the cloud is not organized or has
-/// fewer than 100 finite points, or the fit is implausible (residual over 0.5 px).
+/// fewer than 100 finite points, or the fit is implausible (RMS residual over 0.6 px).
 std::optional<CameraIntrinsics> fit_intrinsics(const SceneCloud& cloud);
 
 }  // namespace modelseg

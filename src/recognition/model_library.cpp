@@ -32,6 +32,12 @@ ModelLibrary::~ModelLibrary() = default;
 int ModelLibrary::size() const { return static_cast<int>(models_.size()); }
 const ModelInfo& ModelLibrary::info(int i) const { return models_.at(i)->info; }
 const std::string& ModelLibrary::name(int i) const { return models_.at(i)->info.name; }
+double largest_model_diameter(const ModelLibrary& library) {
+  double d = 0.0;
+  for (int m = 0; m < library.size(); ++m) d = std::max(d, library.info(m).diameter);
+  return d;
+}
+
 int ModelLibrary::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i)
     if (models_[i]->info.name == name) return i;

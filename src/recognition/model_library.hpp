@@ -124,6 +124,9 @@ class ModelLibrary {
 
 using ModelLibraryPtr = std::shared_ptr<const ModelLibrary>;
 
+/// The largest diameter of the library's models (m; 0 for an empty library).
+double largest_model_diameter(const ModelLibrary& library);
+
 /// The named models of a catalogue (empty `names`: all, in catalogue order). InputError for an
 /// unknown name, an unreadable model file or a model too small to describe.
 ModelLibraryPtr build_model_library(const Catalog& catalog, const std::vector<std::string>& names,

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
 #include <pcl/features/integral_image_normal.h>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
+#include "core/knn_normals.hpp"
+#include "dataset/scene_io.hpp"
 #include "recognition/camera_fit.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
@@ -32,6 +35,9 @@ int SceneFeatures::keypoint_candidates() const { return data_->candidates; }
 int SceneFeatures::plane_points() const { return data_->plane_points; }
 
 namespace {
+
+/// Share of the off-plane points that must lie on the camera's side of a supporting plane.
+constexpr double kMinSupportedFraction = 0.1;
 
 /// Whether the surface around organized point `o` has relief (see SceneFeatureConfig): scene
 /// points sampled on a pixel grid (about 11 x 11 samples) within the support radius.
@@ -61,7 +67,8 @@ bool has_relief(const SceneCloud& cloud, const pcl::PointCloud<pcl::Normal>& nor
 
 /// Marks the points of the largest plane (see SceneFeatureConfig::remove_plane); false if none
 /// holds plane_min_fraction of the finite points.
-bool find_plane(const detail::SceneData& d, const SceneFeatureConfig& config, std::vector<char>& on_plane) {
+bool find_plane(const detail::SceneData& d, const SceneFeatureConfig& config, double min_extent,
+                std::vector<char>& on_plane) {
   const auto& finite = *d.finite;
   const std::vector<int> sample = detail::uniform_sample_indices(finite, 0.01);
   if (sample.size() < 50) return false;
@@ -84,12 +91,48 @@ bool find_plane(const detail::SceneData& d, const SceneFeatureConfig& config, st
   plane /= plane.head<3>().norm();
   on_plane.assign(d.cloud->size(), 0);
   int count = 0;
-  for (std::size_t i = 0; i < finite.size(); ++i)
-    if (std::abs(plane.head<3>().dot(finite[i].getVector3fMap()) + plane[3]) <= config.plane_distance) {
+  // Off-plane points on the camera's side (the camera is at the origin) and on the far side.
+  int near_side = 0, far_side = 0;
+  const float camera_side = plane[3] >= 0.f ? 1.f : -1.f;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> plane_points;
+  for (std::size_t i = 0; i < finite.size(); ++i) {
+    const float dist = plane.head<3>().dot(finite[i].getVector3fMap()) + plane[3];
+    if (std::abs(dist) <= config.plane_distance) {
       on_plane[d.finite_to_organized[i]] = 1;
       ++count;
+      plane_points.push_back(finite[i].getVector3fMap().cast<double>());
+      mean += plane_points.back();
+    } else if (std::abs(dist) > 2 * config.plane_distance) {
+      (dist * camera_side > 0.f ? near_side : far_side) += 1;
     }
-  return count >= config.plane_min_fraction * double(finite.size());
+  }
+  if (count < config.plane_min_fraction * double(finite.size())) return false;
+  // A support holds the objects on the camera's side (a flat part scanned alone has its other
+  // points behind its face) ...
+  if (near_side + far_side > 0 && near_side < kMinSupportedFraction * double(near_side + far_side))
+    return false;
+  // ... and is wider than the largest model (a flat part's face is not).
+  if (min_extent > 0) {
+    mean /= double(plane_points.size());
+    const Eigen::Vector3d n = plane.head<3>().cast<double>();
+    const Eigen::Vector3d a = n.unitOrthogonal(), b = n.cross(a);
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (const auto& p : plane_points) {
+      const Eigen::Vector2d q((p - mean).dot(a), (p - mean).dot(b));
+      cov += q * q.transpose();
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    const Eigen::Vector2d e0 = eig.eigenvectors().col(0), e1 = eig.eigenvectors().col(1);
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
+    for (const auto& p : plane_points) {
+      const Eigen::Vector2d q((p - mean).dot(a), (p - mean).dot(b));
+      const Eigen::Vector2d r(q.dot(e0), q.dot(e1));
+      lo = lo.cwiseMin(r), hi = hi.cwiseMax(r);
+    }
+    if ((hi - lo).norm() <= min_extent) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -99,7 +142,7 @@ const std::vector<StageTiming>& SceneFeatures::timings() const { return data_->t
 const std::vector<std::string>& SceneFeatures::warnings() const { return data_->warnings; }
 
 SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
-                                        const DescriptorConfig& descriptor) {
+                                        const DescriptorConfig& descriptor, double min_plane_extent) {
   auto d = std::make_shared<detail::SceneData>();
   d->cloud = scene;
   d->descriptor = descriptor;
@@ -123,7 +166,7 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
   } else {
     std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
     const float median = depths[depths.size() / 2];
-    if (median > 20.f || median < 0.05f) {
+    if (median > max_plausible_depth || median < min_plausible_depth) {
       d->warnings.push_back("scene median depth is " + std::to_string(median) +
                             " \"metres\" (millimetres or another unit?): nothing recognised; "
                             "scenes must be in metres");
@@ -131,8 +174,8 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
     }
   }
   if (scene->height <= 1 && usable) {
-    d->warnings.push_back("scene is not organized (height 1): integral-image normals need a "
-                          "640 x 480 grid; nothing recognised");
+    d->warnings.push_back("scene is not organized (height 1): project it into a virtual camera "
+                          "first (recognition/virtual_camera.hpp); nothing recognised");
     usable = false;
   }
 
@@ -142,7 +185,11 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
     d->tree->setInputCloud(d->finite);
   }
   d->normals.reset(new pcl::PointCloud<pcl::Normal>);
-  if (usable) {
+  if (usable && scene->header.frame_id == virtual_camera_frame) {
+    // A virtual camera's grid has holes between the points: normals from the k nearest
+    // neighbours (PCL's OpenMP estimation), oriented towards the camera at the origin.
+    knn_normals(*scene, config.normal_neighbours, descriptor.threads, *d->normals);
+  } else if (usable) {
     pcl::IntegralImageNormalEstimation<ScenePoint, pcl::Normal> ne;
     ne.setNormalEstimationMethod(ne.AVERAGE_3D_GRADIENT);
     ne.setMaxDepthChangeFactor(static_cast<float>(config.normal_max_depth_change));
@@ -155,7 +202,7 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
   // The supporting plane, left out of the SHOT surface and the keypoints.
   std::vector<char> on_plane;
   SceneCloudConstPtr surface = scene;
-  if (usable && config.remove_plane && find_plane(*d, config, on_plane)) {
+  if (usable && config.remove_plane && find_plane(*d, config, min_plane_extent, on_plane)) {
     auto copy = std::make_shared<SceneCloud>(*scene);
     for (std::size_t i = 0; i < copy->size(); ++i)
       if (on_plane[i]) {

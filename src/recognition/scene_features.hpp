@@ -26,6 +26,8 @@ struct SceneFeatureConfig {
   /// Integral-image normals: depth change (m) that marks an edge, and smoothing window (pixels).
   double normal_max_depth_change = 0.02;
   double normal_smoothing = 10.0;
+  /// Unorganized scenes (seen through a virtual camera): normals from this many neighbours.
+  int normal_neighbours = 20;
   /// Points farther than this from the camera get no keypoint (0 = no limit), m.
   double max_keypoint_depth = 0.0;
   /// Flat keypoints are dropped: a keypoint is flat when fewer than min_relief_fraction of the
@@ -36,7 +38,9 @@ struct SceneFeatureConfig {
   double min_relief_fraction = 0.05;
   /// The supporting plane (the table) is no model: the largest plane (RANSAC over a 1 cm
   /// subsample) holding at least plane_min_fraction of the points is left out of the SHOT
-  /// support and gets no keypoints (points within plane_distance of it). The model views have
+  /// support and gets no keypoints (points within plane_distance of it), if it is a support:
+  /// wider than the largest model (see compute_scene_features) and with the objects on the
+  /// camera's side (a flat part scanned alone is the dominant plane, and is kept). The model views have
   /// no table either: on a rendered faceplate, 9 correct correspondences without this and 30
   /// with it. Verification and labelling still see the whole scene.
   bool remove_plane = true;
@@ -51,6 +55,8 @@ struct SceneFeatureConfig {
             "integral-image normals: depth change treated as an edge", 0.001, 1.0);
     v.field("normal_smoothing", normal_smoothing, "px", "integral-image normals: smoothing size",
             1.0, 100.0);
+    v.field("normal_neighbours", normal_neighbours, "points",
+            "unorganized scenes: nearest neighbours a normal is estimated from", 3, 200);
     v.field("max_keypoint_depth", max_keypoint_depth, "m",
             "no keypoints beyond this distance from the camera (0 = no limit)", 0.0, 100.0);
     v.field("relief_distance", relief_distance, "m",
@@ -104,10 +110,13 @@ class SceneFeatures {
 
 using SceneFeaturesPtr = std::shared_ptr<const SceneFeatures>;
 
-/// Computes normals, keypoints and descriptors of an organized scene in metres. A scene with
-/// no finite points, or whose depths look like millimetres (median depth over 20 "metres"),
-/// yields no keypoints and a warning rather than an error.
+/// Computes normals, keypoints and descriptors of an organized scene in metres (a depth image,
+/// or an unorganized scene's virtual-camera image: recognition/virtual_camera.hpp). A scene
+/// with no finite points, or whose depths look like millimetres (median depth over 50
+/// "metres"), yields no keypoints and a warning rather than an error. The plane is removed
+/// only when its extent (diagonal of its points' bounding rectangle) exceeds
+/// `min_plane_extent` (m; the methods pass the largest model diameter; 0 = no extent test).
 SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
-                                        const DescriptorConfig& descriptor);
+                                        const DescriptorConfig& descriptor, double min_plane_extent = 0.0);
 
 }  // namespace modelseg

@@ -11,6 +11,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "core/knn_normals.hpp"
 #include "segmentation/region_merging.hpp"
 
 namespace modelseg {
@@ -49,11 +50,27 @@ float distance2(const Lab& a, const Lab& b) {
 
 }  // namespace
 
-std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const SegmentationConfig& config) {
+bool scene_has_colour(const SceneCloud& cloud) {
+  for (const auto& p : cloud.points)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && (p.r || p.g || p.b)) return true;
+  return false;
+}
+
+std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const SegmentationConfig& colour_config,
+                                         std::vector<std::string>* warnings) {
   const int w = int(cloud.width), h = int(cloud.height);
   if (cloud.empty() || h < 2 || std::size_t(w) * std::size_t(h) != cloud.size())
     throw std::invalid_argument("segment_scene: the scene must be an organized cloud (height > 1)");
   const std::size_t n = cloud.size();
+  // Without colour every point is black: the colour tests always pass, and depth continuity
+  // with the normal test is what separates the regions.
+  SegmentationConfig config = colour_config;
+  if (!scene_has_colour(cloud)) {
+    config.max_normal_angle = config.depth_only_normal_angle;
+    if (warnings)
+      warnings->push_back("the scene has no colour: depth-only segmentation (depth continuity and "
+                          "normals within " + std::to_string(config.depth_only_normal_angle) + " rad)");
+  }
 
   // Step 1: CIELAB colour, median-filtered over depth-continuous neighbours.
   std::vector<float> z(n);
@@ -99,7 +116,9 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
 
   // Optional normals for the normal-discontinuity test.
   pcl::PointCloud<pcl::Normal> normals;
-  if (config.max_normal_angle > 0.0) {
+  if (config.max_normal_angle > 0.0 && cloud.header.frame_id == virtual_camera_frame) {
+    knn_normals(cloud, 20, 0, normals);  // the grid has holes: see core/knn_normals.hpp
+  } else if (config.max_normal_angle > 0.0) {
     pcl::IntegralImageNormalEstimation<ScenePoint, pcl::Normal> ne;
     ne.setNormalEstimationMethod(ne.AVERAGE_3D_GRADIENT);
     ne.setMaxDepthChangeFactor(0.02f);

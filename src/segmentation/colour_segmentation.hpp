@@ -37,6 +37,10 @@ struct SegmentationConfig {
   int min_boundary_pixels = 3;    ///< shared depth-continuous border needed to merge regions
   int min_segment_size = 150;     ///< points; smaller regions are merged or dropped
   std::string small_segments = "merge";  ///< "merge" into a neighbour, or "drop" (label 0)
+  /// A scene without colour (every valid point black, as a file with x y z only reads) is
+  /// segmented by depth alone: depth continuity plus this normal test (rad) between neighbours,
+  /// so that parts come apart from the table where they touch it.
+  double depth_only_normal_angle = 0.5;
   DepthContinuity depth;
 
   template <class V>
@@ -64,11 +68,23 @@ struct SegmentationConfig {
     v.choice("small_segments", small_segments, {"merge", "drop"},
              "what happens to regions below min_segment_size: merged into the most similar "
              "depth-continuous neighbour (dropped if none), or dropped (label 0)");
+    v.field("depth_only_normal_angle", depth_only_normal_angle, "rad",
+            "scenes without colour: largest angle between neighbouring normals of one region "
+            "(depth-only segmentation)",
+            0.01, 3.2);
     v.section("depth", depth, "depth discontinuity test between neighbouring pixels");
   }
 };
 
-/// Segments an organized scene. Throws std::invalid_argument for an unorganized or empty cloud.
-std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const SegmentationConfig& config);
+/// Segments an organized scene (an unorganized one through its virtual camera's image, see
+/// methods/scene_grid.hpp). A scene without colour falls back to the depth-only segmentation
+/// (see depth_only_normal_angle) and says so in `warnings` (if given). Throws
+/// std::invalid_argument for an unorganized or empty cloud.
+std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const SegmentationConfig& config,
+                                         std::vector<std::string>* warnings = nullptr);
+
+/// True when some valid point has a colour other than black (a file without colour fields
+/// reads as black points).
+bool scene_has_colour(const SceneCloud& cloud);
 
 }  // namespace modelseg

@@ -133,7 +133,10 @@ TEST(SceneCloud, BadFilesNameTheFileAndTheProblem) {
   flat.width = static_cast<std::uint32_t>(flat.size());
   flat.height = 1;
   save_scene_cloud(d / "flat.pcd", flat);
-  EXPECT_NE(error_of([&] { load_scene_cloud(d / "flat.pcd"); }).find("not an organized cloud"), std::string::npos);
+  // Unorganized scenes are read as they are (the methods see them through a virtual camera).
+  const SceneCloudPtr unorganized = load_scene_cloud(d / "flat.pcd");
+  EXPECT_EQ(unorganized->height, 1u);
+  EXPECT_EQ(unorganized->size(), flat.size());
 
   save_scene_cloud(d / "mm.pcd", plane_cloud(800.0f));
   const std::string mm = error_of([&] { load_scene_cloud(d / "mm.pcd"); });

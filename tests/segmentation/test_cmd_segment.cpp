@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
@@ -86,13 +87,18 @@ TEST(SegmentCommand, BadInputFailsAndWritesNothing) {
   EXPECT_EQ(run("segment --scene " + (dir.path / "missing.pcd").string() + " --out " +
                 out.string()),
             2);
-  // Not organized.
+  // Not organized: segmented through a virtual camera, one label per point of the file.
   SceneCloud flat = two_colour_scene();
   flat.width = flat.size();
   flat.height = 1;
-  const fs::path unorganized = dir.path / "flat.pcd";
+  const fs::path unorganized = dir.path / "flat.pcd", flat_out = dir.path / "flat_labels.pcd";
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(unorganized.string(), flat), 0);
-  EXPECT_EQ(run("segment --scene " + unorganized.string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run("segment --scene " + unorganized.string() + " --out " + flat_out.string()), 0);
+  const LabelCloud flat_labels = load_label_cloud(flat_out);
+  ASSERT_EQ(flat_labels.labels.size(), flat.size());
+  std::set<std::uint32_t> ids(flat_labels.labels.begin(), flat_labels.labels.end());
+  ids.erase(0);
+  EXPECT_GE(ids.size(), 2u);  // the red and the blue half (the blue one cut by the NaN stripe)
   // Corrupt file.
   const fs::path corrupt = dir.path / "corrupt.pcd";
   std::ofstream(corrupt) << "# .PCD v0.7\nFIELDS x y\nnonsense\n";
