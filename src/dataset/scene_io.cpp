@@ -110,6 +110,9 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
         unsigned int data_idx = 0;
         if (reader.readHeader(file.string(), header, origin, orientation, version, data_type, data_idx) < 0)
           throw InputError(file, "not a readable PCD or PLY file (bad header)");
+        // PCDReader::read crashes on a header without fields: check them first.
+        if (!has_field(header, "x") || !has_field(header, "y") || !has_field(header, "z"))
+          throw InputError(file, "has no x, y, z fields");
         rc = reader.read(file.string(), blob, origin, orientation, version);
         if (rc >= 0 && blob.width * blob.height != header.width * header.height)
           throw InputError(file, "truncated PCD: fewer points than the header declares");

@@ -229,9 +229,9 @@ TEST(UnorganizedNoColour, SegmentationFallsBackToDepthAndSegmentBasedRuns) {
   in.cloud = g.grid;
   in.camera = g.camera;
   in.segments = grid_segments;
-  const MethodResult r = run_segment_based(in, *library, SegmentBasedConfig{});
+  const MethodResult result = run_segment_based(in, *library, SegmentBasedConfig{});
   int found = 0;
-  for (const auto& h : r.hypotheses) {
+  for (const auto& h : result.hypotheses) {
     const int part = h.model == "pendulum head" ? 0 : 1;
     const auto syms = symmetry_transformations(catalog.at(h.model));
     const Pose pose = g.to_file_frame(h.pose);
@@ -240,7 +240,7 @@ TEST(UnorganizedNoColour, SegmentationFallsBackToDepthAndSegmentBasedRuns) {
     found += te < 0.01;
   }
   EXPECT_GE(found, 1);
-  EXPECT_EQ(g.to_points(r.labels).size(), cloud.size());
+  EXPECT_EQ(g.to_points(result.labels).size(), cloud.size());
   fs::remove_all(dir);
 }
 
