@@ -18,7 +18,9 @@
 
 namespace modelseg {
 
-inline void knn_normals(const SceneCloud& cloud, int neighbours, int threads,
+/// `radius` > 0: the neighbours within it (at least `neighbours` of them are not guaranteed);
+/// `radius` 0: the `neighbours` nearest.
+inline void knn_normals(const SceneCloud& cloud, int neighbours, double radius, int threads,
                         pcl::PointCloud<pcl::Normal>& out) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
   std::vector<int> index;
@@ -36,7 +38,10 @@ inline void knn_normals(const SceneCloud& cloud, int neighbours, int threads,
   if (xyz->size() < 4) return;
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
   ne.setNumberOfThreads(static_cast<unsigned>(std::max(0, threads)));
-  ne.setKSearch(std::min<int>(neighbours, static_cast<int>(xyz->size()) - 1));
+  if (radius > 0)
+    ne.setRadiusSearch(radius);
+  else
+    ne.setKSearch(std::min<int>(neighbours, static_cast<int>(xyz->size()) - 1));
   ne.setViewPoint(0.f, 0.f, 0.f);
   ne.setInputCloud(xyz);
   pcl::PointCloud<pcl::Normal> dense;

@@ -188,7 +188,11 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
   if (usable && scene->header.frame_id == virtual_camera_frame) {
     // A virtual camera's grid has holes between the points: normals from the k nearest
     // neighbours (PCL's OpenMP estimation), oriented towards the camera at the origin.
-    knn_normals(*scene, config.normal_neighbours, descriptor.threads, *d->normals);
+    // The neighbourhood spans normal_radius, or normal_neighbours grid spacings where the
+    // points are sparser: a few nearest neighbours of a dense, noisy scan give noise, not normals.
+    const double spacing = double(depths[depths.size() / 2]) / std::max(1.0, d->camera.fx);
+    const double radius = std::max(config.normal_radius, std::sqrt(double(config.normal_neighbours)) * spacing);
+    knn_normals(*scene, config.normal_neighbours, radius, descriptor.threads, *d->normals);
   } else if (usable) {
     pcl::IntegralImageNormalEstimation<ScenePoint, pcl::Normal> ne;
     ne.setNormalEstimationMethod(ne.AVERAGE_3D_GRADIENT);

@@ -26,7 +26,9 @@ struct SceneFeatureConfig {
   /// Integral-image normals: depth change (m) that marks an edge, and smoothing window (pixels).
   double normal_max_depth_change = 0.02;
   double normal_smoothing = 10.0;
-  /// Unorganized scenes (seen through a virtual camera): normals from this many neighbours.
+  /// Unorganized scenes (seen through a virtual camera): normals from the neighbours within
+  /// normal_radius (m), or within sqrt(normal_neighbours) grid spacings where that is larger.
+  double normal_radius = 0.005;
   int normal_neighbours = 20;
   /// Points farther than this from the camera get no keypoint (0 = no limit), m.
   double max_keypoint_depth = 0.0;
@@ -55,8 +57,12 @@ struct SceneFeatureConfig {
             "integral-image normals: depth change treated as an edge", 0.001, 1.0);
     v.field("normal_smoothing", normal_smoothing, "px", "integral-image normals: smoothing size",
             1.0, 100.0);
+    v.field("normal_radius", normal_radius, "m",
+            "unorganized scenes: neighbourhood radius of the normals", 0.0005, 0.1);
     v.field("normal_neighbours", normal_neighbours, "points",
-            "unorganized scenes: nearest neighbours a normal is estimated from", 3, 200);
+            "unorganized scenes: the normals' neighbourhood spans at least sqrt(this) grid "
+            "spacings",
+            3, 400);
     v.field("max_keypoint_depth", max_keypoint_depth, "m",
             "no keypoints beyond this distance from the camera (0 = no limit)", 0.0, 100.0);
     v.field("relief_distance", relief_distance, "m",

@@ -65,8 +65,8 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
   // Without colour every point is black: the colour tests always pass, and depth continuity
   // with the normal test is what separates the regions.
   SegmentationConfig config = colour_config;
-  if (!scene_has_colour(cloud)) {
-    config.max_normal_angle = config.depth_only_normal_angle;
+  const bool depth_only = !scene_has_colour(cloud);
+  if (depth_only) {
     if (warnings)
       warnings->push_back("the scene has no colour: depth-only segmentation (depth continuity and "
                           "normals within " + std::to_string(config.depth_only_normal_angle) + " rad)");
@@ -116,9 +116,10 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
 
   // Optional normals for the normal-discontinuity test.
   pcl::PointCloud<pcl::Normal> normals;
-  if (config.max_normal_angle > 0.0 && cloud.header.frame_id == virtual_camera_frame) {
-    knn_normals(cloud, 20, 0, normals);  // the grid has holes: see core/knn_normals.hpp
-  } else if (config.max_normal_angle > 0.0) {
+  const bool need_normals = config.max_normal_angle > 0.0 || depth_only;
+  if (need_normals && cloud.header.frame_id == virtual_camera_frame) {
+    knn_normals(cloud, 20, 0.005, 0, normals);  // the grid has holes: see core/knn_normals.hpp
+  } else if (need_normals) {
     pcl::IntegralImageNormalEstimation<ScenePoint, pcl::Normal> ne;
     ne.setNormalEstimationMethod(ne.AVERAGE_3D_GRADIENT);
     ne.setMaxDepthChangeFactor(0.02f);
@@ -126,6 +127,20 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
     ne.setDepthDependentSmoothing(true);
     ne.setInputCloud(std::shared_ptr<const SceneCloud>(&cloud, [](const SceneCloud*) {}));
     ne.compute(normals);  // NaN where the neighbourhood is invalid
+  }
+
+  // Without colour, the normal takes its place: scaled so that depth_only_normal_angle between
+  // a pixel and its region's mean is region_colour_threshold apart, the region growing and
+  // merging below then separate surfaces of different orientation (a part and the table it
+  // stands on) with the same region-mean test that stops colour chaining. Pixels without a
+  // normal stay black (far from every normal): they end up in small regions that are absorbed.
+  if (depth_only) {
+    const float scale = float(config.region_colour_threshold / config.depth_only_normal_angle);
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& nm = normals[i];
+      lab[i] = std::isfinite(nm.normal_x) ? Lab{scale * nm.normal_x, scale * nm.normal_y, scale * nm.normal_z}
+                                          : Lab{0.0f, 0.0f, 0.0f};
+    }
   }
 
   // Step 2: colour region growing with depth support. A pixel joins a neighbour's region when
@@ -140,7 +155,7 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
   const float pixel2 = float(config.pixel_colour_threshold * config.pixel_colour_threshold);
   const double mean2 = config.region_colour_threshold * config.region_colour_threshold;
   const float cos_normal = float(std::cos(config.max_normal_angle));
-  const bool use_normals = config.max_normal_angle > 0.0;
+  const bool use_normals = config.max_normal_angle > 0.0 && !depth_only;
   auto normals_agree = [&](int i, int j) {
     if (!use_normals) return true;
     const auto& a = normals[i];

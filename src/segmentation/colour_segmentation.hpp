@@ -38,8 +38,9 @@ struct SegmentationConfig {
   int min_segment_size = 150;     ///< points; smaller regions are merged or dropped
   std::string small_segments = "merge";  ///< "merge" into a neighbour, or "drop" (label 0)
   /// A scene without colour (every valid point black, as a file with x y z only reads) is
-  /// segmented by depth alone: depth continuity plus this normal test (rad) between neighbours,
-  /// so that parts come apart from the table where they touch it.
+  /// segmented by depth and normals: the normal takes the colour's place, scaled so that this
+  /// angle (rad) is region_colour_threshold, so that parts come apart from the table where
+  /// they touch it.
   double depth_only_normal_angle = 0.5;
   DepthContinuity depth;
 
@@ -69,8 +70,8 @@ struct SegmentationConfig {
              "what happens to regions below min_segment_size: merged into the most similar "
              "depth-continuous neighbour (dropped if none), or dropped (label 0)");
     v.field("depth_only_normal_angle", depth_only_normal_angle, "rad",
-            "scenes without colour: largest angle between neighbouring normals of one region "
-            "(depth-only segmentation)",
+            "scenes without colour: angle between a normal and its region's mean normal that "
+            "counts as region_colour_threshold (depth-only segmentation)",
             0.01, 3.2);
     v.section("depth", depth, "depth discontinuity test between neighbouring pixels");
   }
