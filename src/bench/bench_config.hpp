@@ -19,6 +19,7 @@
 #include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/model_library.hpp"
+#include "recognition/virtual_camera.hpp"
 #include "segmentation/colour_segmentation.hpp"
 
 namespace modelseg {
@@ -66,6 +67,7 @@ struct BenchConfig {
   int panel_subsample = 1;              ///< panels keep every n-th pixel of the crop (1: full resolution)
 
   ModelLibraryConfig library;
+  VirtualCameraConfig virtual_camera;
   SegmentationConfig segmentation;
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
@@ -88,6 +90,8 @@ struct BenchConfig {
     v.field("figures", figures, "", "draw figure6.png (python3-matplotlib) and per-scene panels");
     v.field("panel_subsample", panel_subsample, "", "panels keep every n-th pixel of their crop (1: full resolution)", 1, 8);
     v.section("library", library, "model library (sampling, keypoints, SHOT, cache)");
+    v.section("virtual_camera", virtual_camera,
+              "unorganized scenes: the virtual camera whose image the methods work on");
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");

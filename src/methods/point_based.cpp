@@ -16,7 +16,8 @@ PointBasedRecognition recognize_point_based(const SceneInput& input, const Model
   if (!input.cloud) throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
   PointBasedRecognition out;
   out.features = features ? std::move(features)
-                          : compute_scene_features(input.cloud, config.scene, library.config().descriptor);
+                          : compute_scene_features(input.cloud, config.scene, library.config().descriptor,
+                                                 largest_model_diameter(library));
   out.timings = out.features->timings();
   out.warnings = out.features->warnings();
 

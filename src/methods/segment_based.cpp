@@ -245,7 +245,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   surface_only.max_keypoint_depth = 1e-9;
   surface_only.remove_plane = false;
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, surface_only, library.config().descriptor);
+      compute_scene_features(input.cloud, surface_only, library.config().descriptor,
+                             largest_model_diameter(library));
   for (const auto& t : features->timings())
     if (t.stage == "scene normals") timings.add(t);
   result.warnings = features->warnings();
