@@ -147,7 +147,8 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
             const SceneFeaturesPtr features =
                 through(c.features, input.name + "/" + features_key, "scene features", stats, [&] {
                   return compute_scene_features(input.cloud, point_based.scene,
-                                                library->config().descriptor);
+                                                library->config().descriptor,
+                                                largest_model_diameter(*library));
                 });
             return recognize_point_based(input, *library, point_based, features);
           });

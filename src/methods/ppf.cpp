@@ -19,7 +19,8 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
   SceneFeatureConfig scene = config.scene;
   scene.keypoint_spacing = 0.2;
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, scene, library.config().descriptor);
+      compute_scene_features(input.cloud, scene, library.config().descriptor,
+                             largest_model_diameter(library));
   result.timings = features->timings();
   result.warnings = features->warnings();
   result.labels.assign(input.cloud->size(), 0);
