@@ -110,8 +110,11 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   p.scoring_setup_wall_s = wall_seconds() - t1;
   p.setup_wall_s = wall_seconds() - t0;
 
-  p.load = [&c, &stats](const DatasetScene& s) {
-    return through(c.scenes, s.name, "load", stats, [&] { return load_scene(s); });
+  const std::string load_key = stage_key(keyed, {"/virtual_camera"});
+  const VirtualCameraConfig virtual_camera = config.virtual_camera;
+  p.load = [&c, &stats, load_key, virtual_camera](const DatasetScene& s) {
+    return through(c.scenes, s.name + "/" + load_key, "load", stats,
+                   [&] { return load_scene(s, virtual_camera); });
   };
   const std::string segmentation_key = stage_key(keyed, {"/segmentation"});
   const SegmentationConfig seg = config.segmentation;

@@ -99,7 +99,7 @@ inline Pipeline fake_pipeline(const fs::path& root, std::shared_ptr<FakeState> s
     for (int k = 0; k < 8; ++k) pts.emplace_back(k & 1 ? r : -r, k & 2 ? r : -r, k & 4 ? r / 4 : -r / 4);
     p.scoring_models.emplace(info.name, make_scoring_model(info, pts));
   }
-  p.load = load_scene;
+  p.load = [](const DatasetScene& s) { return load_scene(s); };
   p.segment = [state](const LoadedScene& s) {
     ++state->segments;
     return std::vector<std::uint32_t>(s.truth_labels.begin(), s.truth_labels.end());

@@ -117,7 +117,7 @@ Pipeline true_pose_pipeline(const fs::path& root) {
   const Catalog catalog = load_catalog(root / "models" / "models.json");
   for (const auto& info : catalog.models)
     p.scoring_models.emplace(info.name, make_scoring_model(info, load_mesh(info.file, info.units, false).vertices));
-  p.load = load_scene;
+  p.load = [](const DatasetScene& s) { return load_scene(s); };
   p.segment = [](const LoadedScene& s) { return std::vector<std::uint32_t>(s.truth_labels.begin(), s.truth_labels.end()); };
   p.run = [root](const std::string& method, const SceneInput& in) {
     const GroundTruth gt = read_groundtruth(root / "groundtruth" / (in.name + ".json"));
