@@ -74,6 +74,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   if (!fs::exists(file)) throw InputError(file, "file not found");
   if (fs::is_directory(file)) throw InputError(file, "is a directory, expected a PCD or PLY scene file");
   SceneFile out;
+  out.path = file;
 
   // Units: the option, else the PLY's comment, else metres.
   const bool is_ply = read_file_head(file, 3) == "ply";

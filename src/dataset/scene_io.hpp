@@ -40,6 +40,7 @@ struct SceneReadOptions {
 };
 
 struct SceneFile {
+  std::filesystem::path path;  ///< the file it was read from (for messages)
   SceneCloudPtr cloud;  ///< metres, invalid points NaN, in file order
   bool organized = false;   ///< height > 1: a depth image
   bool has_colour = false;  ///< the file has rgb / rgba / red-green-blue fields

@@ -26,7 +26,7 @@ SceneGrid make_scene_grid(SceneFile file, const VirtualCameraConfig& config) {
     try {
       g.virtual_camera = make_virtual_camera(*file.cloud, file.viewpoint, config);
     } catch (const std::invalid_argument& e) {
-      throw InputError(e.what());
+      throw InputError(file.path, e.what());
     }
     const VirtualCamera& vc = *g.virtual_camera;
     g.grid = vc.image;

@@ -250,13 +250,15 @@ TEST_F(BadInputCli, CatalogueEntriesStayInsideTheirFolder) {
 
 // Item 10: PCL's console stays at errors; the program's own message says what is wrong.
 TEST_F(BadInputCli, PclWarningsStayQuiet) {
-  // No HEIGHT line: PCL's reader warns "no HEIGHT given, setting to 1 (unorganized)".
+  // No HEIGHT line: PCL's reader warns "no HEIGHT given, setting to 1 (unorganized)"; an
+  // unorganized scene is accepted, but two points make no virtual camera.
   write_text_atomic(dir_ / "flat.pcd",
                     "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 1 0\n0 0 1 0\n");
   const Cli c = run("segment --scene " + (dir_ / "flat.pcd").string() + " --out " + (dir_ / "l.pcd").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "flat.pcd").string() + ": is not an organized cloud")) << c.err;
+  EXPECT_TRUE(has(c.err, (dir_ / "flat.pcd").string() + ": virtual camera: the scene has 2 valid points"))
+      << c.err;
   EXPECT_FALSE(has(c.err, "[pcl::")) << c.err;
 }
 

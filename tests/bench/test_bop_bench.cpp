@@ -58,6 +58,12 @@ fs::path make_bop_folder() {
     fs::copy_file(m.file, d / "models" / ("obj_00000" + std::to_string(k + 1) + ".ply"));
     json e{{"diameter", m.diameter * 1000.0}};
     if (!m.symmetries_continuous.empty()) e["symmetries_continuous"] = json::array({{{"axis", {0, 0, 1}}, {"offset", {0, 0, 0}}}});
+    for (const Pose& sym : m.symmetries_discrete) {  // BOP: 4x4 row-major, t in mm
+      json flat = json::array();
+      for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) flat.push_back(sym.matrix()(r, c) * (c == 3 && r < 3 ? 1000.0 : 1.0));
+      e["symmetries_discrete"].push_back(flat);
+    }
     info[std::to_string(k + 1)] = e;
     renderers.push_back(std::make_unique<ModelRenderer>(load_mesh(m.file, m.units)));
   }
@@ -129,7 +135,7 @@ Pipeline true_pose_pipeline(const fs::path& root) {
       h.pose = inst.pose;
       h.score = 10.0 - inst.id;
       if (method == "segment-based" && inst.model == "obj_000002")
-        h.pose.linear() = inst.pose.linear() * Eigen::AngleAxisd(90 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        h.pose.linear() = inst.pose.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       if (method == "segment-based" && inst.model == "obj_000001") h.pose.translation().x() += 0.3;
       r.hypotheses.push_back(h);
     }
@@ -214,7 +220,7 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
     EXPECT_NEAR(tv[1], truth.translation().y() * 1000.0, 1e-5) << "t in millimetres";
     if (obj_id == 2) {  // the shaft as segment-based turned it: R row-major, element (1, 2)
       const Eigen::Matrix3d turned =
-          truth.linear() * Eigen::AngleAxisd(90 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+          truth.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       EXPECT_NEAR(rv[5], turned(1, 2), 1e-8);
       EXPECT_NEAR(rv[3], turned(1, 0), 1e-8);
     }
