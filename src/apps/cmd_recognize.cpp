@@ -9,6 +9,7 @@
 #include <pcl/point_types.h>
 
 #include "apps/command.hpp"
+#include "apps/scene_file_options.hpp"
 #include "bench/bench_config.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -25,8 +26,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct RecognizeArgs {
-  std::string scene, out, config, labels, units = "m", scene_units, method = "point-based";
-  std::vector<float> viewpoint;
+  std::string scene, out, config, labels, units = "m", method = "point-based";
+  modelseg::SceneFileArgs scene_file;
   std::vector<std::string> models;
 };
 
@@ -53,13 +54,6 @@ std::vector<modelseg::ModelInfo> resolve_models(const std::vector<std::string>& 
         throw InputError(out[j].file, "model name \"" + out[j].name + "\" given twice (also " +
                                           out[i].file.string() + ")");
   return out;
-}
-
-modelseg::SceneReadOptions scene_options(const RecognizeArgs& a) {
-  modelseg::SceneReadOptions o;
-  o.units = a.scene_units;
-  if (a.viewpoint.size() == 3) o.viewpoint = Eigen::Vector3f(a.viewpoint[0], a.viewpoint[1], a.viewpoint[2]);
-  return o;
 }
 
 /// How the scene file was read and which grid the method ran on.
@@ -96,14 +90,7 @@ const bool registered = modelseg::register_command(
                       "Scene file: PCD or PLY (ASCII or binary), organized or not, with or without "
                       "colour")
            ->required();
-       sub.add_option("--scene-units", args->scene_units,
-                      "Units of the scene file: m, cm or mm (default: the PLY's \"comment units\", "
-                      "else m)")
-           ->check(CLI::IsMember({"m", "cm", "mm"}));
-       sub.add_option("--viewpoint", args->viewpoint,
-                      "Sensor position X Y Z in the scene's frame and units, for unorganized scenes "
-                      "(default: the PCD VIEWPOINT, else the origin)")
-           ->expected(3);
+       modelseg::add_scene_file_options(sub, args->scene_file, "--scene-units");
        sub.add_option("--models", args->models,
                       "A catalogue folder (with models.json) or mesh / point files, each named by "
                       "its file name without extension")
@@ -127,7 +114,7 @@ const bool registered = modelseg::register_command(
          if (!args->labels.empty()) check_output_file(args->labels);
          const BenchConfig config = load_bench_config(args->config);
          const std::vector<ModelInfo> models = resolve_models(args->models, args->units);
-         const SceneGrid scene = make_scene_grid(read_scene(args->scene, scene_options(*args)),
+         const SceneGrid scene = make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)),
                                                  config.virtual_camera);
          StageTimer timer;
          const ModelLibraryPtr library = build_model_library(models, config.library);

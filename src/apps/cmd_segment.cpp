@@ -8,6 +8,7 @@
 #include <pcl/point_types.h>
 
 #include "apps/command.hpp"
+#include "apps/scene_file_options.hpp"
 #include "bench/bench_config.hpp"
 #include "core/output_set.hpp"
 #include "core/timer.hpp"
@@ -20,8 +21,8 @@
 namespace {
 
 struct SegmentArgs {
-  std::string scene, out, config, preview, units;
-  std::vector<float> viewpoint;
+  std::string scene, out, config, preview;
+  modelseg::SceneFileArgs scene_file;
 };
 
 // A distinct, stable colour per segment id (0 black).
@@ -41,14 +42,7 @@ const bool registered = modelseg::register_command(
                       "Scene file: PCD or PLY (ASCII or binary), organized or not, with or without "
                       "colour (without: depth-only segmentation)")
            ->required();
-       sub.add_option("--units", args->units,
-                      "Units of the scene file: m, cm or mm (default: the PLY's \"comment units\", "
-                      "else m)")
-           ->check(CLI::IsMember({"m", "cm", "mm"}));
-       sub.add_option("--viewpoint", args->viewpoint,
-                      "Sensor position X Y Z in the scene's frame and units, for unorganized scenes "
-                      "(default: the PCD VIEWPOINT, else the origin)")
-           ->expected(3);
+       modelseg::add_scene_file_options(sub, args->scene_file, "--units");
        sub.add_option("--out", args->out,
                       "Output PCD: the scene's points with fields x y z label, written atomically")
            ->required();
@@ -61,11 +55,8 @@ const bool registered = modelseg::register_command(
          check_output_file(args->out);  // before the work
          if (!args->preview.empty()) check_output_file(args->preview);
          const BenchConfig config = load_bench_config(args->config);
-         SceneReadOptions options;
-         options.units = args->units;
-         if (args->viewpoint.size() == 3)
-           options.viewpoint = Eigen::Vector3f(args->viewpoint[0], args->viewpoint[1], args->viewpoint[2]);
-         const SceneGrid scene = make_scene_grid(read_scene(args->scene, options), config.virtual_camera);
+         const SceneGrid scene =
+             make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)), config.virtual_camera);
          std::vector<std::string> warnings = scene.warnings;
          StageTimer timer;
          const auto grid_labels = segment_scene(*scene.grid, config.segmentation, &warnings);
