@@ -6,7 +6,6 @@
 //   MODELSEG_BENCH_SCENES=simple_01,dense_02 build/bench_recognition
 //   MODELSEG_BENCH_CONFIG=my.json build/bench_recognition   ("library", "point_based" sections)
 #include <benchmark/benchmark.h>
-#include "core/source_dir.hpp"
 
 #include <algorithm>
 #include <cstdlib>
@@ -19,6 +18,7 @@
 #include <pcl/point_types.h>
 
 #include "bench/bench_config.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/dataset.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"

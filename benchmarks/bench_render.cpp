@@ -2,11 +2,11 @@
 //   build/bench_render [--benchmark_filter=...]
 // Renders the committed specifications scenes/specs/<category>_01.json on one thread.
 #include <benchmark/benchmark.h>
-#include "core/source_dir.hpp"
 #include <omp.h>
 
 #include <filesystem>
 
+#include "core/source_dir.hpp"
 #include "models/catalog.hpp"
 #include "synthesis/synth.hpp"
 

@@ -2,7 +2,6 @@
 // ($MODELSEG_REALDATA/mosd/test55.pcd, the most cluttered one) or, without it, on a bundled scene.
 //   build/bench_segmentation [--benchmark_repetitions=5]
 #include <benchmark/benchmark.h>
-#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "core/source_dir.hpp"
 #include "segmentation/colour_segmentation.hpp"
 
 namespace {

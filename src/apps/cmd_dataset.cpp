@@ -1,11 +1,11 @@
 // `modelseg dataset list|check`: list a dataset folder by category, or check it (every scene
 // has ground truth and vice versa, model names known, camera given; --deep reads every file).
 #include <iomanip>
-#include "core/source_dir.hpp"
 #include <iostream>
 #include <memory>
 
 #include "apps/command.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/dataset.hpp"
 #include "models/catalog.hpp"
 

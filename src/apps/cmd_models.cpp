@@ -1,11 +1,11 @@
 // `modelseg models build|list`: regenerate the seven part meshes and models.json, or print a
 // model catalogue.
 #include <iomanip>
-#include "core/source_dir.hpp"
 #include <iostream>
 #include <memory>
 
 #include "apps/command.hpp"
+#include "core/source_dir.hpp"
 #include "models/build_models.hpp"
 #include "models/catalog.hpp"
 

@@ -2,7 +2,6 @@
 // truth JSON, label PNG), optionally with previews; `modelseg synth generate`: write the
 // specifications of the 24 scenes (a separate, slower step; its output is committed).
 #include <omp.h>
-#include "core/source_dir.hpp"
 
 #include <algorithm>
 #include <iostream>
@@ -11,6 +10,7 @@
 #include "apps/command.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
+#include "core/source_dir.hpp"
 #include "core/timer.hpp"
 #include "dataset/dataset.hpp"
 #include "models/catalog.hpp"

@@ -1,6 +1,5 @@
 // plan_bench: every check of a benchmark run's inputs, before any work starts.
 #include <algorithm>
-#include "core/source_dir.hpp"
 #include <set>
 
 #include "bench/run_info.hpp"
@@ -8,6 +7,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "models/catalog.hpp"
 
 namespace modelseg {

@@ -4,7 +4,6 @@
 // the right, plus a fake pipeline whose "methods" place their hypotheses at the true poses.
 
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 #include <unistd.h>
 
 #include <atomic>
@@ -18,6 +17,7 @@
 #include <pcl/point_types.h>
 
 #include "bench/runner.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "models/catalog.hpp"
 
@@ -134,6 +134,16 @@ inline Pipeline fake_pipeline(const fs::path& root, std::shared_ptr<FakeState> s
     return r;
   };
   return p;
+}
+
+/// A bench configuration for the mini dataset at `root`: no figures (the panels are tested on
+/// their own; keeps the tests fast), the test copy of the paper's numbers.
+inline BenchConfig mini_config(const fs::path& root) {
+  BenchConfig c;
+  c.dataset = root.string();
+  c.figures = false;
+  c.paper_results = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();
+  return c;
 }
 
 }  // namespace modelseg::test

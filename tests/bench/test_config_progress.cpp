@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <filesystem>
 #include <sstream>
@@ -12,6 +11,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 
 using namespace modelseg;
 namespace fs = std::filesystem;

@@ -3,7 +3,6 @@
 // and fails against a deliberately worse copy; --resume reuses every record; one scene run with
 // one thread gives the same records as the run with all threads; bad input fails before work.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;

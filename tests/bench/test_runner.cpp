@@ -1,5 +1,4 @@
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <fstream>
 #include <sstream>
@@ -10,6 +9,7 @@
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/png_io.hpp"
 #include "mini_dataset.hpp"
 
@@ -18,14 +18,6 @@ using nlohmann::json;
 namespace fs = std::filesystem;
 
 namespace {
-
-BenchConfig mini_config(const fs::path& root) {
-  BenchConfig c;
-  c.dataset = root.string();
-  c.figures = false;  // the panels are tested on their own; keeps the test fast
-  c.paper_results = (fs::path(modelseg::source_dir()) / "tests" / "bench" / "paper_results.json").string();
-  return c;
-}
 
 struct Outcome {
   BenchPlan plan;
@@ -64,7 +56,7 @@ TEST(Runner, RunsEveryScenePlusModelFreeAndRecordsAFailureWithoutStopping) {
   auto state = std::make_shared<test::FakeState>();
   state->failing_scenes = {"simple_b"};
   std::ostringstream log;
-  const Outcome o = run_once(mini_config(root), out, false, state, log);
+  const Outcome o = run_once(test::mini_config(root), out, false, state, log);
 
   ASSERT_EQ(o.plan.scenes.size(), 3u);
   EXPECT_EQ(o.plan.scenes[0].name, "simple_a");  // dataset order: simple first
@@ -124,7 +116,7 @@ TEST(Runner, RunsEveryScenePlusModelFreeAndRecordsAFailureWithoutStopping) {
 
 TEST(Runner, ResumeRerunsOnlyWhatIsMissingOrFailedAndGivesTheSameResults) {
   const fs::path root = test::make_mini_dataset("resume");
-  const BenchConfig c = mini_config(root);
+  const BenchConfig c = test::mini_config(root);
   std::ostringstream log;
   // Reference: everything in one go.
   auto full = std::make_shared<test::FakeState>();
@@ -163,7 +155,7 @@ TEST(Runner, ResumeRerunsOnlyWhatIsMissingOrFailedAndGivesTheSameResults) {
 
 TEST(Runner, FiltersSelectScenesAndModels) {
   const fs::path root = test::make_mini_dataset("filters");
-  BenchConfig c = mini_config(root);
+  BenchConfig c = test::mini_config(root);
   c.categories = {"simple"};
   EXPECT_EQ(plan_bench(c, root / "out", false).scenes.size(), 2u);
   c.categories = {};
@@ -191,7 +183,7 @@ std::string error_of(const BenchConfig& c, const fs::path& out) {
 
 TEST(Runner, BadInputIsAClearErrorBeforeAnyWork) {
   const fs::path root = test::make_mini_dataset("bad");
-  const BenchConfig good = mini_config(root);
+  const BenchConfig good = test::mini_config(root);
   auto has = [](const std::string& msg, const std::string& part) {
     return msg.find(part) != std::string::npos;
   };
@@ -231,7 +223,7 @@ TEST(Runner, BadInputIsAClearErrorBeforeAnyWork) {
 
 TEST(Runner, WithoutThePaperFileTablesHaveNoPaperColumns) {
   const fs::path root = test::make_mini_dataset("nopaper");
-  BenchConfig c = mini_config(root);
+  BenchConfig c = test::mini_config(root);
   c.paper_results.clear();
   ::setenv("MODELSEG_PAPER_RESULTS", (root / "absent.json").c_str(), 1);
   std::ostringstream log;
@@ -246,7 +238,7 @@ TEST(Runner, WithoutThePaperFileTablesHaveNoPaperColumns) {
 
 TEST(Runner, PanelsShowEveryMethodSideBySide) {
   const fs::path root = test::make_mini_dataset("panels");
-  BenchConfig c = mini_config(root);
+  BenchConfig c = test::mini_config(root);
   c.figures = true;
   c.panel_subsample = 1;
   c.scenes = {"simple_a"};
@@ -271,7 +263,7 @@ TEST(Runner, PanelsShowEveryMethodSideBySide) {
 
 TEST(Runner, PanelsKeepModelColoursAcrossScenesAndOutlineOnlyMisses) {
   const fs::path root = test::make_mini_dataset("panel_outline");
-  BenchConfig c = mini_config(root);
+  BenchConfig c = test::mini_config(root);
   c.figures = true;
   std::ostringstream log;
   const Outcome o = run_once(c, root / "out", false, std::make_shared<test::FakeState>(), log);

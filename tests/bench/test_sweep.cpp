@@ -25,14 +25,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-BenchConfig mini_config(const fs::path& root) {
-  BenchConfig c;
-  c.dataset = root.string();
-  c.figures = false;
-  c.paper_results = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();
-  return c;
-}
-
 /// A grid whose settings change real scoring: segment-based's false positive counts or not as
 /// a confusion depending on the distance; te_re vs mssd matching.
 const json kGrid = json::parse(R"({
@@ -228,7 +220,7 @@ TEST(StageCache, KeysDependOnlyOnTheKeysAStageReads) {
 
 TEST(Merge, BenchShardsMergeToExactlyTheSingleProcessOutputForN1To3) {
   const fs::path root = test::make_mini_dataset("merge_bench");
-  const BenchConfig c = mini_config(root);
+  const BenchConfig c = test::mini_config(root);
   bench(c, root / "single");
   for (int n = 1; n <= 3; ++n) {
     SCOPED_TRACE("N = " + std::to_string(n));
@@ -244,7 +236,7 @@ TEST(Merge, BenchShardsMergeToExactlyTheSingleProcessOutputForN1To3) {
 
 TEST(Merge, SweepShardsMergeToExactlyTheSingleProcessSweepForN1To3) {
   const fs::path root = test::make_mini_dataset("merge_sweep");
-  const BenchConfig c = mini_config(root);
+  const BenchConfig c = test::mini_config(root);
   const fs::path grid = write_grid(root, kGrid);
   ASSERT_EQ(sweep(c, grid, root / "single", std::nullopt), 0);
 
@@ -278,7 +270,7 @@ TEST(Merge, SweepShardsMergeToExactlyTheSingleProcessSweepForN1To3) {
 
 TEST(SweepCommand, ResumeReusesEveryRecordOfTheSameSettings) {
   const fs::path root = test::make_mini_dataset("sweep_resume");
-  const BenchConfig c = mini_config(root);
+  const BenchConfig c = test::mini_config(root);
   const fs::path grid = write_grid(root, kGrid);
   ASSERT_EQ(sweep(c, grid, root / "out", std::nullopt), 0);
   const std::string before = read_text_file(root / "out" / "sweep_recognition.csv");
@@ -298,7 +290,7 @@ struct TwoShards {
   fs::path root;
   BenchConfig config;
   std::vector<fs::path> dirs;
-  explicit TwoShards(const std::string& tag) : root(test::make_mini_dataset(tag)), config(mini_config(root)) {
+  explicit TwoShards(const std::string& tag) : root(test::make_mini_dataset(tag)), config(test::mini_config(root)) {
     dirs = run_shards(2, [&](const Shard& s, const fs::path& d) { bench_shard(config, d, s); }, root);
   }
   ~TwoShards() { fs::remove_all(root); }
@@ -320,7 +312,7 @@ TEST(Merge, ShardsOfDifferentDatasetsAreRefused) {
   TwoShards t("merge_data");
   const fs::path other_root = test::make_mini_dataset("merge_data_other");
   test::write_scene(other_root, "dense", "dense_b");  // one scene more
-  BenchConfig other = mini_config(other_root);
+  BenchConfig other = test::mini_config(other_root);
   bench_shard(other, t.root / "other2", Shard{2, 2});
   const std::string e = error_of([&] { merge({t.dirs[0], t.root / "other2"}, t.root / "merged"); });
   EXPECT_NE(e.find("other2/shard.json"), std::string::npos) << e;
@@ -361,7 +353,7 @@ TEST(SweepCommand, BadGridOrShardExitsTwoAndOverwritesNothing) {
   if (!binary()) GTEST_SKIP() << "MODELSEG_BINARY not set: the CLI is not built";
   const fs::path root = test::make_mini_dataset("sweep_cli");
   const fs::path cfg = root / "base.json";
-  write_json_atomic(cfg, to_json(mini_config(root)));
+  write_json_atomic(cfg, to_json(test::mini_config(root)));
   const fs::path out = root / "out";
   fs::create_directories(out);
   write_text_atomic(out / "sweep.json", "earlier\n");

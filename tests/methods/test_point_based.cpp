@@ -1,7 +1,6 @@
 // The point-based baseline (paper section 3.3) on the bundled synthetic scene simple_01 (seven
 // Cranfield parts, two instances each): recognised parts, labels, timings, determinism.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -11,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "core/source_dir.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "evaluation/pose_error.hpp"

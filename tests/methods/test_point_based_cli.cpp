@@ -1,7 +1,6 @@
 // `modelseg recognize` end to end: PCL's milk scene with the carton given as a point file, and
 // bad input.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include <pcl/point_types.h>
 
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;

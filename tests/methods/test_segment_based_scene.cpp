@@ -2,7 +2,6 @@
 // Cranfield parts, two instances of each, spread over a table): its output invariants, and that
 // it recognises parts of the scene.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <cmath>
 #include <filesystem>
@@ -14,6 +13,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "core/source_dir.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "methods/segment_based.hpp"

@@ -1,6 +1,5 @@
 // models/models.json: reading, reproducing it with `models build`, and its error cases.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -9,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "models/build_models.hpp"
 #include "models/catalog.hpp"
 #include "models/test_util.hpp"

@@ -1,7 +1,6 @@
 // Loading models as clouds: meshes (sampled) and point-cloud models (a scanned model), and
 // the bad-input cases of both.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +12,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "models/catalog.hpp"
 #include "models/test_util.hpp"
 #include "models/mesh_check.hpp"

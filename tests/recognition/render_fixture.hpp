@@ -3,11 +3,11 @@
 // the committed catalogue placed on the table at known poses.
 
 #include <filesystem>
-#include "core/source_dir.hpp"
 #include <string>
 #include <vector>
 
 #include "core/pose.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/groundtruth.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_io.hpp"

@@ -1,6 +1,5 @@
 // Bad input to the synthesis: a clear error naming the file and the problem, and no files.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "models/catalog.hpp"
 #include "synthesis/synth.hpp"

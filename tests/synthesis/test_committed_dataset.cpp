@@ -2,7 +2,6 @@
 // its specifications byte for byte, physically plausible, and its labels consistent with
 // its poses.
 #include <gtest/gtest.h>
-#include "core/source_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +14,7 @@
 #include <pcl/point_types.h>
 
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "dataset/dataset.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "models/catalog.hpp"
