@@ -299,9 +299,12 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     // The current pieces: sizes, centroids, adjacency.
     const auto sizes = piece_sizes(pieces);
     std::map<std::uint32_t, Eigen::Vector3d> centroid;
+    // try_emplace with an explicit zero: map::operator[] would default-construct the Eigen
+    // vector, which Eigen leaves uninitialised (results then depended on the heap's history).
     for (std::size_t i = 0; i < cloud.size(); ++i)
       if (pieces.piece[i])
-        centroid[pieces.piece[i]] += Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z);
+        centroid.try_emplace(pieces.piece[i], Eigen::Vector3d::Zero()).first->second +=
+            Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z);
     for (auto& [id, c] : centroid) c /= double(sizes.at(id));
     // Seed: the largest segment that may still be recognised (ties: the smaller id); support
     // surfaces seed no patch, join none and are covered by no model.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstring>
 #include <fstream>
 
 #include <pcl/point_cloud.h>
@@ -44,9 +45,18 @@ bool same_model(const detail::LibraryModel& a, const detail::LibraryModel& b) {
     for (int k = 0; k < kDescriptorLength; ++k)
       if ((*a.descriptors)[i].descriptor[k] != (*b.descriptors)[i].descriptor[k]) return false;
   }
-  for (std::size_t i = 0; i < a.cloud->size(); ++i)
-    if ((*a.cloud)[i].getVector3fMap() != (*b.cloud)[i].getVector3fMap()) return false;
-  return true;
+  // Every field the methods read, bit for bit: a run that builds the models must give the same
+  // results as one that reads them from the cache.
+  auto same_points = [](const ModelCloud& x, const ModelCloud& y) {
+    for (std::size_t i = 0; i < x.size(); ++i)
+      if (std::memcmp(x[i].data, y[i].data, sizeof(x[i].data)) != 0 ||
+          std::memcmp(x[i].data_n, y[i].data_n, sizeof(x[i].data_n)) != 0 || x[i].curvature != y[i].curvature)
+        return false;
+    return true;
+  };
+  if (!same_points(*a.cloud, *b.cloud) || !same_points(*a.sparse, *b.sparse)) return false;
+  if (a.info.diameter != b.info.diameter) return false;
+  return a.descriptor_matrix == b.descriptor_matrix && a.descriptor_norms2 == b.descriptor_norms2;
 }
 
 TEST_F(LibraryCache, SecondBuildReadsTheCache) {
