@@ -87,7 +87,7 @@ add_library(modelseg_bullet INTERFACE)
 target_include_directories(modelseg_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(modelseg_bullet INTERFACE ${BULLET_LIBRARIES})
 modelseg_area(synthesis DEPS modelseg_dataset OpenMP::OpenMP_CXX embree modelseg_bullet ${PCL_KDTREE_LIBRARIES})
-modelseg_area(segmentation DEPS modelseg_core ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_IO_LIBRARIES}
+modelseg_area(segmentation DEPS modelseg_dataset ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_IO_LIBRARIES}
               ${PCL_FILTERS_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(recognition DEPS modelseg_models ${PCL_FEATURES_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
               ${PCL_RECOGNITION_LIBRARIES} ${PCL_REGISTRATION_LIBRARIES} ${PCL_FILTERS_LIBRARIES}

@@ -1,4 +1,5 @@
-// `modelseg segment`: the model-free colour segmentation of one scene (paper section 3.2).
+// `modelseg segment`: the model-free segmentation of one scene (paper section 3.2), by the
+// configured segmenter (segmentation.method: colour, lccp or file).
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -15,7 +16,7 @@
 #include "dataset/png_io.hpp"
 #include "dataset/scene_io.hpp"
 #include "methods/scene_grid.hpp"
-#include "segmentation/colour_segmentation.hpp"
+#include "segmentation/segmenter.hpp"
 #include "segmentation/label_cloud.hpp"
 
 namespace {
@@ -35,7 +36,7 @@ std::array<std::uint8_t, 3> segment_colour(std::uint32_t id) {
 
 const bool registered = modelseg::register_command(
     {"segment",
-     "Model-free colour segmentation of a scene: a segment id per point (0 = invalid or too small)",
+     "Model-free segmentation of a scene (segmentation.method: colour, lccp, file): a segment id per point (0 = invalid or too small)",
      [](CLI::App& sub) {
        auto args = std::make_shared<SegmentArgs>();
        sub.add_option("--scene", args->scene,
@@ -59,7 +60,7 @@ const bool registered = modelseg::register_command(
              make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)), config.virtual_camera);
          std::vector<std::string> warnings = scene.warnings;
          StageTimer timer;
-         const auto grid_labels = segment_scene(*scene.grid, config.segmentation, &warnings);
+         const auto grid_labels = run_segmenter(*scene.grid, args->scene, config.segmentation, &warnings);
          const auto labels = scene.to_points(grid_labels);
          const StageTiming t = timer.lap("segmentation");
          const SceneCloudPtr cloud = scene.file.cloud;

@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/config.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace modelseg {
 
@@ -24,7 +25,10 @@ void check_methods(const BenchConfig& config, const std::string& source) {
 BenchConfig load_bench_config(const std::string& file) {
   BenchConfig config;
   if (!file.empty()) load_config_file(file, config);
-  check_methods(config, file.empty() ? "default configuration" : file);
+  const std::string source = file.empty() ? "default configuration" : file;
+  check_methods(config, source);
+  if (const std::string problem = segmentation_config_problem(config.segmentation); !problem.empty())
+    throw ConfigError(source + ": " + problem);
   return config;
 }
 

@@ -14,6 +14,7 @@
 #include "dataset/scene_io.hpp"
 #include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -59,6 +60,7 @@ LoadedScene load_scene(const DatasetScene& s, const VirtualCameraConfig& virtual
     out.rgb[3 * i + 2] = ok ? p.b : 0;
   }
   out.cloud = cloud;
+  out.cloud_file = s.cloud_file;
   return out;
 }
 
@@ -104,7 +106,7 @@ Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   const SegmentationConfig seg = config.segmentation;
   p.segment = [seg](const LoadedScene& s) {
     if (!s.cloud) throw std::invalid_argument("no scene cloud to segment");
-    return segment_scene(*s.cloud, seg);
+    return run_segmenter(*s.cloud, s.cloud_file, seg);
   };
   const PointBasedConfig point_based = config.point_based;
   const SegmentBasedConfig segment_based = config.segment_based;

@@ -8,7 +8,10 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "dataset/groundtruth.hpp"
+#include "dataset/scene_io.hpp"
 #include "models/catalog.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -60,6 +63,25 @@ void check_resumable(const BenchPlan& plan) {
     }
 }
 
+/// The segmenter's own inputs: a usable LCCP configuration; with segmentation.method "file",
+/// every planned scene's label file, readable and of the scene's size (an unorganized scene's
+/// grid size is known only once it is projected: there only that the file exists).
+void check_segmentation_inputs(const SegmentationConfig& config, const std::vector<DatasetScene>& scenes) {
+  if (const std::string problem = segmentation_config_problem(config); !problem.empty())
+    throw ConfigError("configuration: " + problem);
+  if (config.method != "file") return;
+  for (const auto& s : scenes) {
+    const fs::path file = label_file_path(s.cloud_file, config.file);
+    const GroundTruth truth = read_groundtruth(s.groundtruth_file);
+    if (is_point_label_file(truth.labels_file)) {
+      if (!fs::is_regular_file(file))
+        throw InputError(file, "file not found (the segment labels of segmentation.method \"file\")");
+    } else {
+      read_label_file(file, truth.camera.width, truth.camera.height);
+    }
+  }
+}
+
 }  // namespace
 
 BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume) {
@@ -107,6 +129,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   }
   if (plan.scenes.empty())
     throw ConfigError("configuration: the scenes and categories filters select no scene");
+  check_segmentation_inputs(config.segmentation, plan.scenes);
 
   plan.paper = find_paper_results(config.paper_results);
   check_output_dir(out);

@@ -67,6 +67,7 @@ struct LoadedScene {
   std::vector<std::uint8_t> valid;  ///< 1 = finite point
   std::vector<std::uint8_t> rgb;    ///< colour image, 3 bytes per point (for the panels)
   std::vector<std::string> warnings;  ///< about the scene file (every record of the scene gets them)
+  std::filesystem::path cloud_file;   ///< the scene's file (segmentation.method "file" reads beside it)
 };
 
 /// Reads a scene's cloud, ground truth and labels (InputError naming the file on a problem).

@@ -11,6 +11,7 @@
 #include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "models/catalog.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -121,7 +122,7 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   p.segment = [&c, &stats, seg, segmentation_key](const LoadedScene& s) {
     if (!s.cloud) throw std::invalid_argument("no scene cloud to segment");
     return through(c.segments, s.truth.scene + "/" + segmentation_key, "segmentation", stats,
-                   [&] { return segment_scene(*s.cloud, seg); });
+                   [&] { return run_segmenter(*s.cloud, s.cloud_file, seg); });
   };
 
   const std::string features_key = stage_key(keyed, {"/library/descriptor", "/point_based/scene"});

@@ -25,10 +25,18 @@
 
 #include "core/cloud.hpp"
 #include "segmentation/depth_continuity.hpp"
+#include "segmentation/label_file.hpp"
+#include "segmentation/lccp_segmentation.hpp"
 
 namespace modelseg {
 
+/// The model-free segmentation's configuration (section "segmentation"): which segmenter runs
+/// (`method`, dispatched by segmentation/segmenter.hpp), the colour segmenter's parameters (the
+/// top-level keys, the default method), and the sections of the alternatives.
 struct SegmentationConfig {
+  /// "colour" (this file, the paper's), "lccp" (supervoxels + LCCP, lccp_segmentation.hpp) or
+  /// "file" (labels read per scene, label_file.hpp).
+  std::string method = "colour";
   int smoothing_radius = 1;  ///< pixels; colour median over a (2r+1)^2 window
   double pixel_colour_threshold = 4.0;   ///< CIELAB distance between neighbouring pixels
   double region_colour_threshold = 12.0; ///< CIELAB distance to a region's mean colour
@@ -43,9 +51,15 @@ struct SegmentationConfig {
   /// they touch it.
   double depth_only_normal_angle = 0.5;
   DepthContinuity depth;
+  LccpConfig lccp;       ///< method "lccp"
+  LabelFileConfig file;  ///< method "file"
 
   template <class V>
   void visit(V& v) {
+    v.choice("method", method, {"colour", "lccp", "file"},
+             "the model-free segmenter: colour (region growing, paper section 3.2; the keys "
+             "below), lccp (PCL supervoxels + LCCP, section lccp) or file (labels read per "
+             "scene, section file)");
     v.field("smoothing_radius", smoothing_radius, "px",
             "colour median filter radius (over depth-continuous pixels); 0 = none", 0, 5);
     v.field("pixel_colour_threshold", pixel_colour_threshold, "CIELAB",
@@ -73,7 +87,9 @@ struct SegmentationConfig {
             "scenes without colour: angle between a normal and its region's mean normal that "
             "counts as region_colour_threshold (depth-only segmentation)",
             0.01, 3.2);
-    v.section("depth", depth, "depth discontinuity test between neighbouring pixels");
+    v.section("depth", depth, "depth discontinuity test between neighbouring pixels (colour; lccp's small-segment merge)");
+    v.section("lccp", lccp, "method lccp: PCL supervoxels + LCCP");
+    v.section("file", file, "method file: segment labels read per scene");
   }
 };
 
