@@ -36,10 +36,15 @@
 namespace modelseg {
 
 /// Parameters of the supervoxels and of LCCP. Defaults: PCL's LCCP example
-/// (examples/segmentation/example_lccp_segmentation.cpp), which are the values Stein et al.
-/// used on the Object Segmentation Database (Kinect table tops at about 1 m, as here): 7.5 mm
-/// voxels, 3 cm seeds, colour ignored, normals weighted 4 against 1 for distance, 10 degrees of
-/// concavity tolerance, smoothness check at 0.1 voxel, no extended convexity, no sanity check.
+/// (examples/segmentation/example_lccp_segmentation.cpp, after Stein et al. on the Object
+/// Segmentation Database: Kinect table tops at about 1 m, as here): 7.5 mm voxels, 3 cm seeds,
+/// colour ignored, normals weighted 4 against 1 for distance, 10 degrees of concavity
+/// tolerance, smoothness check at 0.1 voxel, no extended convexity; and the sanity criterion
+/// on (the example's -sc switch). Why: seen from one camera, an occlusion edge joins a near
+/// surface to the one behind it through a step, a "singular" connection whose convexity the
+/// criterion declares undefined. Without it such steps read as convex and on three of the six
+/// real mOSD frames the objects merged with the table (object-level F_us 6.4, 9.2 and 12.5 on
+/// test24, test31, test43; mean 4.7 against 0.006 with it).
 struct LccpConfig {
   double voxel_resolution = 0.0075;  ///< m, octree voxel edge
   double seed_resolution = 0.03;     ///< m, spacing of the supervoxel seeds
@@ -51,7 +56,7 @@ struct LccpConfig {
   bool smoothness_check = true;      ///< invalidate steps between parallel supervoxels
   double smoothness_threshold = 0.1; ///< of the voxel resolution (PCL's unit)
   bool extended_convexity = false;   ///< k = 1: a convex edge needs a common convex neighbour
-  bool sanity_check = false;         ///< invalidate singular connections (LCCP's sanity criterion)
+  bool sanity_check = true;          ///< steps (undefined convexity) do not join
   int min_segment_size = 150;        ///< points; smaller segments are merged or dropped
   std::string small_segments = "merge";  ///< "merge" into a neighbour, or "drop" (label 0)
 
@@ -84,7 +89,8 @@ struct LccpConfig {
     v.field("extended_convexity", extended_convexity, "",
             "LCCP: a convex connection also needs a common neighbour convex to both (k = 1)");
     v.field("sanity_check", sanity_check, "",
-            "LCCP: invalidate singular (one-point) connections (the sanity criterion)");
+            "LCCP: connections whose convexity is undefined (steps, as at occlusion edges) do not "
+            "join (the sanity criterion)");
     v.field("min_segment_size", min_segment_size, "points",
             "segments with fewer points are merged into a neighbour or dropped", 1, 1000000);
     v.choice("small_segments", small_segments, {"merge", "drop"},
