@@ -11,8 +11,10 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "dataset/png_io.hpp"
 #include "segmentation/colour_segmentation.hpp"
 #include "segmentation/label_cloud.hpp"
+#include "segmentation/label_file.hpp"
 
 namespace fs = std::filesystem;
 using namespace modelseg;
@@ -111,4 +113,27 @@ TEST(SegmentCommand, BadInputFailsAndWritesNothing) {
                 config.string()),
             2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+// segmentation.method "file": the labels beside the scene are what the CLI writes back; a
+// missing or wrong-sized label file fails with exit 2 and writes nothing.
+TEST(SegmentCommand, FileMethodReadsTheLabelsBesideTheScene) {
+  if (!binary()) GTEST_SKIP() << "MODELSEG_BINARY not set: the CLI is not built";
+  TempDir dir;
+  const SceneCloud scene = two_colour_scene();
+  const fs::path in = dir.path / "scene.pcd", out = dir.path / "labels.pcd",
+                 config = dir.path / "file.json";
+  ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(in.string(), scene), 0);
+  std::ofstream(config) << R"({"segmentation": {"method": "file"}})";
+  const std::string args = "segment --scene " + in.string() + " --out " + out.string() +
+                           " --config " + config.string();
+  EXPECT_EQ(run(args), 2);  // no scene.segments.png yet
+  EXPECT_FALSE(fs::exists(out));
+  write_png_gray16(dir.path / "scene.segments.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 1));
+  EXPECT_EQ(run(args), 2);  // wrong size
+  EXPECT_FALSE(fs::exists(out));
+  const auto colour = segment_scene(scene, {});
+  write_label_file(dir.path / "scene.segments.png", scene, colour);
+  ASSERT_EQ(run(args), 0);
+  EXPECT_EQ(load_label_cloud(out).labels, colour);
 }
