@@ -50,8 +50,12 @@ std::vector<std::uint32_t> segment_lccp(const SceneCloud& cloud, const LccpConfi
     valid->width = std::uint32_t(valid->size());
     valid->height = 1;
     valid->is_dense = true;
-    const pcl::console::VERBOSITY_LEVEL verbosity = pcl::console::getVerbosityLevel();
-    pcl::console::setVerbosityLevel(pcl::console::L_ERROR);  // PCL's console stays quiet
+    // PCL's console stays quiet (restored on every way out).
+    struct Quiet {
+      pcl::console::VERBOSITY_LEVEL before = pcl::console::getVerbosityLevel();
+      Quiet() { pcl::console::setVerbosityLevel(pcl::console::L_ERROR); }
+      ~Quiet() { pcl::console::setVerbosityLevel(before); }
+    } quiet;
 
     pcl::SupervoxelClustering<pcl::PointXYZRGBA> supervoxels(float(config.voxel_resolution),
                                                              float(config.seed_resolution));
@@ -79,7 +83,6 @@ std::vector<std::uint32_t> segment_lccp(const SceneCloud& cloud, const LccpConfi
       lccp.segment();
       lccp.relabelCloud(*labelled);  // supervoxel label 0 stays 0
     }
-    pcl::console::setVerbosityLevel(verbosity);
     if (labelled->size() != valid->size())
       throw std::logic_error("segment_lccp: PCL returned " + std::to_string(labelled->size()) +
                              " labels for " + std::to_string(valid->size()) + " points");
