@@ -14,6 +14,7 @@
 #include "dataset/scene_io.hpp"
 #include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
+#include "recognition/scene_feature_cache.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -113,7 +114,11 @@ Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   PpfModelsPtr ppf_models;
   if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
     ppf_models = train_ppf_models(*library, ppf.generator);
-  p.run = [=](const std::string& method, const SceneInput& input) -> MethodResult {
+  // The methods of a scene share its features (recognition/scene_feature_cache.hpp).
+  const auto current = std::make_shared<CurrentSceneFeatures>();
+  p.run = [=](const std::string& method, const SceneInput& given) -> MethodResult {
+    SceneInput input = given;
+    if (!input.features && input.cloud) input.features = current->for_cloud(input.cloud);
     if (method == "point-based") return run_point_based(input, *library, point_based);
     if (method == "segment-based") return run_segment_based(input, *library, segment_based);
     if (method == "ppf" && ppf_models) return run_ppf(input, *library, *ppf_models, ppf);

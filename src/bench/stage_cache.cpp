@@ -11,6 +11,7 @@
 #include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "models/catalog.hpp"
+#include "recognition/scene_feature_cache.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -52,6 +53,9 @@ struct StageCache::Impl {
   std::map<std::string, LoadedScene> scenes;
   std::map<std::string, std::vector<std::uint32_t>> segments;
   std::map<std::string, SceneFeaturesPtr> features;
+  /// The layers of the scene's features, shared by every method and setting (by scene cloud;
+  /// recognition/scene_feature_cache.hpp).
+  std::map<const void*, SceneFeatureCachePtr> shared_features;
   std::map<std::string, PointBasedRecognition> recognitions;
   std::map<std::string, MethodResult> segment_based;
   std::map<std::string, MethodResult> ppf;
@@ -64,6 +68,7 @@ void StageCache::next_scene() {
   impl_->scenes.clear();
   impl_->segments.clear();
   impl_->features.clear();
+  impl_->shared_features.clear();
   impl_->recognitions.clear();
   impl_->segment_based.clear();
   impl_->ppf.clear();
@@ -141,7 +146,13 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   const PpfConfig ppf = config.ppf;
   p.run = [&c, &stats, library, point_based, segment_based, ppf, ppf_models, features_key,
            recognition_key, segment_based_key,
-           ppf_key](const std::string& method, const SceneInput& input) -> MethodResult {
+           ppf_key](const std::string& method, const SceneInput& given) -> MethodResult {
+    SceneInput input = given;
+    if (!input.features && input.cloud) {
+      auto& shared = c.shared_features[input.cloud.get()];
+      if (!shared) shared = std::make_shared<SceneFeatureCache>(input.cloud);
+      input.features = shared;
+    }
     if (method == "point-based") {
       const auto& recognition =
           through(c.recognitions, input.name + "/" + recognition_key, "point-based recognition", stats, [&] {
@@ -149,9 +160,9 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
               throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
             const SceneFeaturesPtr features =
                 through(c.features, input.name + "/" + features_key, "scene features", stats, [&] {
-                  return compute_scene_features(input.cloud, point_based.scene,
-                                                library->config().descriptor,
-                                                largest_model_diameter(*library));
+                  return shared_scene_features(input.features, input.cloud, point_based.scene,
+                                               library->config().descriptor,
+                                               largest_model_diameter(*library));
                 });
             return recognize_point_based(input, *library, point_based, features);
           });

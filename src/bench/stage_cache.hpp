@@ -8,7 +8,8 @@
 //   model library    library, models (+ the on-disk cache, as bench)          same library keys
 //   scoring models   library, models, evaluation                              same keys
 //   segmentation     segmentation                                             model-free + segment-based input
-//   scene features   library.descriptor, point_based.scene                    point-based
+//   scene features   library.descriptor, point_based.scene                    point-based; its layers
+//                    (normals, plane) shared with the other methods: recognition/scene_feature_cache.hpp
 //   recognition      library, models, point_based minus labeling              point-based: only kNN labelling reruns
 //   segment-based    library, models, segmentation, segment_based             the whole method result
 //

@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 
 #include "methods/method_diagnostics.hpp"
+#include "recognition/scene_feature_cache.hpp"
 
 namespace modelseg {
 
@@ -16,8 +17,9 @@ PointBasedRecognition recognize_point_based(const SceneInput& input, const Model
   if (!input.cloud) throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
   PointBasedRecognition out;
   out.features = features ? std::move(features)
-                          : compute_scene_features(input.cloud, config.scene, library.config().descriptor,
-                                                 largest_model_diameter(library));
+                          : shared_scene_features(input.features, input.cloud, config.scene,
+                                                  library.config().descriptor,
+                                                  largest_model_diameter(library));
   out.timings = out.features->timings();
   out.warnings = out.features->warnings();
 

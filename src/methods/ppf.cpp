@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "methods/verify_and_label.hpp"
+#include "recognition/scene_feature_cache.hpp"
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -19,8 +20,8 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
   SceneFeatureConfig scene = config.scene;
   scene.keypoint_spacing = 0.2;
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, scene, library.config().descriptor,
-                             largest_model_diameter(library));
+      shared_scene_features(input.features, input.cloud, scene, library.config().descriptor,
+                            largest_model_diameter(library));
   result.timings = features->timings();
   result.warnings = features->warnings();
   result.labels.assign(input.cloud->size(), 0);

@@ -18,6 +18,7 @@
 #include "methods/support_split.hpp"
 #include "recognition/descriptor_matching.hpp"
 #include "recognition/icp_refinement.hpp"
+#include "recognition/scene_feature_cache.hpp"
 #include "recognition/subset_features.hpp"
 
 namespace modelseg {
@@ -239,14 +240,11 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
 
   // The scene's normals, kd-tree and camera (for ICP, verification and the patches' features);
   // no whole-scene keypoints or SHOT: each patch is described on its own points (section 4.1,
-  // recognition/subset_features.hpp), so the scene stage is asked for no keypoints at all
-  // (max_keypoint_depth below any point) and no plane (the support split finds the table).
-  SceneFeatureConfig surface_only = config.scene;
-  surface_only.max_keypoint_depth = 1e-9;
-  surface_only.remove_plane = false;
+  // recognition/subset_features.hpp), so only the scene's normals layer is computed (or shared
+  // with the other methods: recognition/scene_feature_cache.hpp), no plane (the support split
+  // finds the table).
   const SceneFeaturesPtr features =
-      compute_scene_features(input.cloud, surface_only, library.config().descriptor,
-                             largest_model_diameter(library));
+      shared_scene_normals(input.features, input.cloud, config.scene, library.config().descriptor);
   for (const auto& t : features->timings())
     if (t.stage == "scene normals") timings.add(t);
   result.warnings = features->warnings();

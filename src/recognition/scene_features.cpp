@@ -141,10 +141,15 @@ const DescriptorConfig& SceneFeatures::descriptor_config() const { return data_-
 const std::vector<StageTiming>& SceneFeatures::timings() const { return data_->timings; }
 const std::vector<std::string>& SceneFeatures::warnings() const { return data_->warnings; }
 
-SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
-                                        const DescriptorConfig& descriptor, double min_plane_extent) {
+// The three layers of compute_scene_features (see scene_features.hpp). Each layer copies the
+// SceneData of the one before (its clouds, normals and tree are shared pointers) and appends its
+// own timings, so a layer computed once can be continued with different later settings.
+
+SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
+                                       const DescriptorConfig& descriptor) {
   auto d = std::make_shared<detail::SceneData>();
   d->cloud = scene;
+  d->surface = scene;
   d->descriptor = descriptor;
   d->finite.reset(new pcl::PointCloud<pcl::PointXYZ>);
   d->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
@@ -178,6 +183,7 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
                           "first (recognition/virtual_camera.hpp); nothing recognised");
     usable = false;
   }
+  d->usable = usable;
 
   if (usable) d->camera = fit_intrinsics(*scene).value_or(CameraIntrinsics{});
   if (usable) {
@@ -202,11 +208,17 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
     ne.compute(*d->normals);
   }
   d->timings.push_back(timer.lap("scene normals"));
+  return std::make_shared<SceneFeatures>(d);
+}
 
+SceneFeaturesPtr remove_scene_plane(const SceneFeatures& normals, const SceneFeatureConfig& config,
+                                    double min_plane_extent) {
+  auto d = std::make_shared<detail::SceneData>(normals.data());
+  StageTimer timer;
   // The supporting plane, left out of the SHOT surface and the keypoints.
   std::vector<char> on_plane;
-  SceneCloudConstPtr surface = scene;
-  if (usable && config.remove_plane && find_plane(*d, config, min_plane_extent, on_plane)) {
+  const SceneCloudConstPtr& scene = d->cloud;
+  if (d->usable && config.remove_plane && find_plane(*d, config, min_plane_extent, on_plane)) {
     auto copy = std::make_shared<SceneCloud>(*scene);
     for (std::size_t i = 0; i < copy->size(); ++i)
       if (on_plane[i]) {
@@ -215,15 +227,28 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
         ++d->plane_points;
       }
     copy->is_dense = false;
-    surface = copy;
+    d->surface = copy;
   } else {
     on_plane.clear();
   }
   d->on_plane = on_plane;
   d->timings.push_back(timer.lap("scene plane"));
+  return std::make_shared<SceneFeatures>(d);
+}
 
+SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureConfig& config,
+                                const DescriptorConfig& descriptor) {
+  auto d = std::make_shared<detail::SceneData>(plane.data());
+  d->descriptor = descriptor;
+  d->keypoints.clear();
+  d->keypoint_positions.clear();
+  d->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
+  d->candidates = 0;
+  StageTimer timer;
+  const SceneCloudConstPtr& scene = d->cloud;
+  const SceneCloudConstPtr& surface = d->surface;
   std::vector<int> candidates;
-  if (usable) {
+  if (d->usable) {
     // Uniform sampling over the finite points (NaN pixels are skipped).
     for (int o : detail::uniform_sample_indices(*surface, config.keypoint_spacing)) {
       const auto& n = (*d->normals)[o];
@@ -258,6 +283,12 @@ SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFea
   }
   d->timings.push_back(timer.lap("scene SHOT"));
   return std::make_shared<SceneFeatures>(d);
+}
+
+SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
+                                        const DescriptorConfig& descriptor, double min_plane_extent) {
+  const SceneFeaturesPtr normals = compute_scene_normals(std::move(scene), config, descriptor);
+  return describe_scene(*remove_scene_plane(*normals, config, min_plane_extent), config, descriptor);
 }
 
 }  // namespace modelseg

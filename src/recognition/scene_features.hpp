@@ -125,4 +125,19 @@ using SceneFeaturesPtr = std::shared_ptr<const SceneFeatures>;
 SceneFeaturesPtr compute_scene_features(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
                                         const DescriptorConfig& descriptor, double min_plane_extent = 0.0);
 
+/// compute_scene_features in its three layers, so that a layer can be computed once and shared
+/// by every caller whose keys for it are equal (recognition/scene_feature_cache.hpp):
+///   compute_scene_features = describe_scene(remove_scene_plane(compute_scene_normals(...))).
+/// Each layer keeps the results and timings of the one it continues and adds its own.
+/// Normals, kd-tree, camera ("scene normals"): reads the normal_* keys only.
+SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeatureConfig& config,
+                                       const DescriptorConfig& descriptor);
+/// The supporting plane ("scene plane"): reads remove_plane, plane_distance, plane_min_fraction.
+SceneFeaturesPtr remove_scene_plane(const SceneFeatures& normals, const SceneFeatureConfig& config,
+                                    double min_plane_extent = 0.0);
+/// Keypoints and SHOT ("scene keypoints", "scene SHOT"): reads keypoint_spacing,
+/// max_keypoint_depth, relief_distance, min_relief_fraction and `descriptor`.
+SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureConfig& config,
+                                const DescriptorConfig& descriptor);
+
 }  // namespace modelseg

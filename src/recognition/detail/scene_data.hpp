@@ -18,6 +18,10 @@ namespace modelseg::detail {
 
 struct SceneData {
   SceneCloudConstPtr cloud;                   ///< organized input
+  /// What SHOT describes: `cloud`, or a copy with the removed plane's points NaN.
+  SceneCloudConstPtr surface;
+  /// False for a scene without finite points, in millimetres or unorganized (see warnings).
+  bool usable = false;
   pcl::PointCloud<pcl::Normal>::Ptr normals;  ///< organized, oriented to the camera
   /// The finite scene points, densely packed, and their organized indices.
   pcl::PointCloud<pcl::PointXYZ>::Ptr finite;
