@@ -6,6 +6,7 @@
 
 #include "recognition/detail/library_data.hpp"
 #include "recognition/detail/scene_data.hpp"
+#include "recognition/projected_matching.hpp"
 
 namespace modelseg {
 
@@ -30,8 +31,9 @@ void keep_nearest(const float* dist, int n, int k, float cutoff, int scene_keypo
 
 SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library,
                          const std::vector<int>* scene_point_subset, const DescriptorMatchingConfig& config) {
-  if (config.method != "brute_force" && config.method != "flann")
-    throw std::invalid_argument("matching method must be brute_force or flann, not " + config.method);
+  if (config.method != "brute_force" && config.method != "flann" && config.method != "projected")
+    throw std::invalid_argument("matching method must be brute_force, flann or projected, not " +
+                                config.method);
   const auto& sd = scene.data();
   const int n_kp = static_cast<int>(sd.keypoints.size());
   // Which scene keypoints take part.
@@ -57,7 +59,7 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
   // Scene descriptors as columns, for the matrix product.
   Eigen::MatrixXf scene_matrix;
   Eigen::VectorXf scene_norms2;
-  if (config.method == "brute_force") {
+  if (config.method == "brute_force" || config.method == "projected") {
     scene_matrix.resize(kDescriptorLength, n_active);
     for (int a = 0; a < n_active; ++a)
       scene_matrix.col(a) =
@@ -71,13 +73,18 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
     const auto& model = library.model(m);
     const int n_model = static_cast<int>(model.descriptors->size());
     const int k = std::min(config.neighbours, n_model);
+    const detail::DescriptorProjection* projection =
+        config.method == "projected" ? &detail::descriptor_projection(model, config.projected_dimensions)
+                                     : nullptr;
     // One slot per active keypoint, filled in parallel, concatenated in order: the result does
     // not depend on the number of threads.
     std::vector<std::vector<Correspondence>> found(n_active);
 #pragma omp parallel for schedule(dynamic, 1)
     for (int b = 0; b < n_blocks; ++b) {
       const int a0 = b * kBlock, a1 = std::min(n_active, a0 + kBlock);
-      if (config.method == "brute_force") {
+      if (projection) {
+        detail::match_projected(model, *projection, scene_matrix, active, k, cutoff, a0, a1, found);
+      } else if (config.method == "brute_force") {
         // d(i, j) = |m_i|^2 + |s_j|^2 - 2 m_i . s_j, for the block's scene keypoints j.
         Eigen::MatrixXf d = model.descriptor_matrix.transpose() * scene_matrix.middleCols(a0, a1 - a0);
         for (int a = a0; a < a1; ++a) {

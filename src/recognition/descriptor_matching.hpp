@@ -20,15 +20,20 @@ namespace modelseg {
 struct DescriptorMatchingConfig {
   double max_squared_distance = 0.25;  ///< squared SHOT distance cut-off (SHOT is unit length)
   int neighbours = 2;                  ///< model descriptors tried per scene descriptor
-  std::string method = "brute_force";  ///< "brute_force" or "flann" (same result)
+  std::string method = "brute_force";  ///< "brute_force" or "flann" (same result), or "projected"
+  /// "projected" (recognition/projected_matching.hpp): principal axes per model for the bounds.
+  int projected_dimensions = 32;
 
   template <class V>
   void visit(V& v) {
-    v.choice("method", method, {"brute_force", "flann"},
-             "exact nearest-neighbour search: matrix product or FLANN kd-tree");
+    v.choice("method", method, {"brute_force", "flann", "projected"},
+             "nearest-neighbour search: matrix product or FLANN kd-tree (exact), or PCA lower "
+             "bounds with a full re-rank (exact up to float rounding, opt-in)");
     v.field("max_squared_distance", max_squared_distance, "",
             "squared SHOT distance below which a match is a correspondence", 0.0, 4.0);
     v.field("neighbours", neighbours, "", "nearest model descriptors per scene descriptor", 1, 10);
+    v.field("projected_dimensions", projected_dimensions, "",
+            "projected: principal axes of each model's descriptors used for the distance bounds", 1, 352);
   }
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of the model library (PCL types), for the recognition area's own code.
 
+#include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -15,6 +16,8 @@
 
 namespace modelseg::detail {
 
+struct DescriptorProjection;  // recognition/projected_matching.hpp
+
 struct LibraryModel {
   ModelInfo info;
   ModelCloudPtr cloud;   ///< dense, with normals
@@ -26,8 +29,13 @@ struct LibraryModel {
   Eigen::MatrixXf descriptor_matrix;  ///< 352 x keypoints, column i = descriptor i
   Eigen::VectorXf descriptor_norms2;  ///< squared norms of the columns
   bool from_cache = false;
+  /// Principal-axis projections of `descriptors` ("projected" matcher), by number of axes,
+  /// computed on first use (recognition/projected_matching.cpp).
+  const DescriptorProjection& projection(int dimensions) const;
 
  private:
+  mutable std::mutex projection_mutex_;
+  mutable std::map<int, std::shared_ptr<const DescriptorProjection>> projections_;
   mutable std::once_flag index_once_;
   mutable std::shared_ptr<pcl::KdTreeFLANN<pcl::SHOT352>> index_;
 };
