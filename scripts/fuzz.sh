@@ -30,7 +30,7 @@ cmake --build "$build" -j "$jobs" --target "${targets[@]}"
 seeds() {
   case "$1" in
     fuzz_pcd_scene) ls "$here"/scenes/simple/simple_01.pcd "$here"/scenes/clutter/clutter_01.pcd ;;
-    fuzz_mesh_ply) ls "$here"/models/*.ply ;;
+    fuzz_mesh_ply) ls "$here"/models/*.ply "$here"/fuzz/known_crashes/*.ply ;;
     fuzz_models_json) ls "$here"/models/models.json ;;
     fuzz_groundtruth) ls "$here"/groundtruth/*.json ;;
     fuzz_config) ls "$here"/benchmarks/*.json ;;

@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/pcd_header_check.hpp"
+#include "core/ply_header_check.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_io.hpp"
 
@@ -103,6 +104,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     QuietConsole quiet;
     try {
       if (is_ply) {
+        check_ply_header_sizes(file);  // before PCL allocates what the header claims
         rc = pcl::PLYReader().read(file.string(), blob, origin, orientation, version);
       } else {
         // PCDReader checks the body against the header and fails when the file is shorter.

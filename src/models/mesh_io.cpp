@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/io.hpp"
+#include "core/ply_header_check.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_check.hpp"
 
@@ -109,9 +110,23 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
     throw InputError(file, "contains no triangles: it holds points (PCD, or PLY without faces); load it as a "
                            "point-cloud model");
 
+  if (read_file_head(file, 3) == "ply") check_ply_header_sizes(file);  // before assimp allocates what it claims
+
   Assimp::Importer importer;
   // No vertex joining by assimp (it also compares normals); positions are welded below.
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure | aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  // Imported first without post-processing, so the faces can be checked before assimp's own steps
+  // see them: a face with an empty vertex list (a PLY `0` list, e.g. a corrupt body) is marked
+  // as a polygon, and Triangulate's consistency assertion then calls abort() (Debian's libassimp
+  // 5.2 keeps its assertions), taking the whole process down.
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
+      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
+        throw InputError(file, "corrupt mesh: face " + std::to_string(f) +
+                                   (scene->mNumMeshes > 1 ? " of mesh " + std::to_string(m) : std::string()) +
+                                   " has no vertices (an empty index list)");
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
   if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
 
   Mesh mesh;

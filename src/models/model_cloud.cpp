@@ -17,6 +17,7 @@
 
 #include "core/error.hpp"
 #include "core/pcd_header_check.hpp"
+#include "core/ply_header_check.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
 
@@ -47,7 +48,11 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity();
   const bool is_ply = read_file_head(file, 3) == "ply";
   int rc = -1, version = 0;
-  if (!is_ply) check_pcd_header_sizes(file);  // before PCL allocates what the header claims
+  // Before PCL allocates what the header claims.
+  if (is_ply)
+    check_ply_header_sizes(file);
+  else
+    check_pcd_header_sizes(file);
   try {
     rc = is_ply ? pcl::PLYReader().read(file.string(), raw, origin, orientation, version)
                 : pcl::PCDReader().read(file.string(), raw, origin, orientation, version);

@@ -15,6 +15,7 @@
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/pcd_header_check.hpp"
+#include "core/ply_header_check.hpp"
 
 namespace {
 namespace fs = std::filesystem;
@@ -148,6 +149,48 @@ TEST(ReliablePcdHeader, ClaimedSizesAreCheckedAgainstTheFile) {
   // A plausible header passes (PCL reads and checks the body itself).
   EXPECT_EQ(check("ok.pcd", pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n"), "(no error)");
   EXPECT_EQ(check("okbin.pcd", pcd_header("2", "1", "2", "binary") + std::string(32, '\0')), "(no error)");
+  fs::remove_all(d);
+}
+
+std::string ply_header(const std::string& format, const std::string& vertices, const std::string& faces) {
+  return "ply\nformat " + format + " 1.0\ncomment units mm\nelement vertex " + vertices +
+         "\nproperty float x\nproperty float y\nproperty double z\nelement face " + faces +
+         "\nproperty list uchar int vertex_indices\nend_header\n";
+}
+
+TEST(ReliablePlyHeader, ClaimedElementCountsAreCheckedAgainstTheFile) {
+  const fs::path d = fresh("ply");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_ply_header_sizes(d / name); });
+  };
+  // Binary: a vertex takes 4 + 4 + 8 bytes, a face at least its 1-byte count.
+  const std::string body(2 * 16 + 3, '\0');
+  EXPECT_EQ(check("ok.ply", ply_header("binary_little_endian", "2", "3") + body), "(no error)");
+  std::string e = check("short.ply", ply_header("binary_big_endian", "2", "4") + body);
+  EXPECT_NE(e.find("short.ply: truncated PLY: the header's elements (up to face: 4) need at least 36 bytes, the "
+                   "file holds 35 after the header"), std::string::npos) << e;
+  e = check("huge.ply", ply_header("binary_little_endian", "99999999999", "1") + body);
+  EXPECT_NE(e.find("huge.ply: truncated PLY: the header's elements (up to vertex: 99999999999) need at least "
+                   "1599999999984 bytes"), std::string::npos) << e;
+  e = check("overflow.ply", ply_header("binary_little_endian", "9999999999999999999", "1") + body);
+  EXPECT_NE(e.find("overflow.ply: implausible PLY header: element vertex claims 9999999999999999999"),
+            std::string::npos) << e;
+  // ASCII: at least a digit and a separator per value; the last newline may be missing.
+  EXPECT_EQ(check("ok_ascii.ply", ply_header("ascii", "1", "1") + "1 2 3\n0"), "(no error)");
+  e = check("short_ascii.ply", ply_header("ascii", "2", "1") + "1 2 3\n0\n");
+  EXPECT_NE(e.find("short_ascii.ply: truncated PLY"), std::string::npos) << e;
+  // Headers the readers would misread.
+  e = check("noend.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n1\n");
+  EXPECT_NE(e.find("noend.ply: PLY header has no end_header line"), std::string::npos) << e;
+  e = check("type.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty quad x\nend_header\n1\n");
+  EXPECT_NE(e.find("type.ply: PLY header line \"property quad x\": unknown property type \"quad\""),
+            std::string::npos) << e;
+  e = check("format.ply", "ply\nformat binary 1.0\nelement vertex 0\nend_header\n");
+  EXPECT_NE(e.find("format.ply: PLY header: unknown format \"binary\""), std::string::npos) << e;
+  e = check("count.ply", "ply\nformat ascii 1.0\nelement vertex -1\nend_header\n");
+  EXPECT_NE(e.find("count.ply: PLY header line \"element vertex -1\" needs a whole-number count"),
+            std::string::npos) << e;
   fs::remove_all(d);
 }
 

@@ -1,0 +1,95 @@
+// Meshes that used to take the process down inside assimp, or take minutes and gigabytes there,
+// now give an InputError naming the file (issue 15; fuzz/known_crashes/README.md).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.hpp"
+#include "core/io.hpp"
+#include "core/source_dir.hpp"
+#include "models/mesh_io.hpp"
+#include "models/test_util.hpp"
+
+namespace {
+namespace fs = std::filesystem;
+using namespace modelseg;
+using namespace modelseg_test;
+
+const fs::path kRoot = modelseg::source_dir();
+
+// An ASCII PLY with a tetrahedron's vertices (mm) and `faces` face lines to follow.
+std::string tet_header(int faces) {
+  return "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+         "element face " + std::to_string(faces) +
+         "\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n20 0 0\n0 20 0\n0 0 20\n";
+}
+
+// Found by fuzz_mesh_ply: a bundled binary PLY whose face records from face 37 on have an empty
+// vertex list. assimp marks such faces as polygons and its Triangulate step then aborts.
+TEST(MeshGuards, FuzzedPlyWithEmptyFacesIsAnInputError) {
+  const fs::path file = kRoot / "fuzz" / "known_crashes" / "assimp_ply_abort.ply";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  const std::string msg = input_error([&] { load_mesh(file, "mm", true); });
+  EXPECT_TRUE(contains(msg, "assimp_ply_abort.ply: corrupt mesh: face 37 has no vertices")) << msg;
+}
+
+TEST(MeshGuards, AsciiFaceWithoutVerticesIsAnInputError) {
+  const fs::path dir = temp_dir("guards_empty_face");
+  // Three triangles and one empty face; the same with a quadrilateral (assimp then has a real
+  // polygon to triangulate) must be refused too, not only the case that aborted.
+  write_text_atomic(dir / "empty_face.ply", tet_header(4) + "3 0 2 1\n3 0 1 3\n3 0 3 2\n0\n");
+  std::string msg = input_error([&] { load_mesh(dir / "empty_face.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "empty_face.ply: corrupt mesh: face 3 has no vertices")) << msg;
+  write_text_atomic(dir / "quad_and_empty.ply", tet_header(4) + "3 0 2 1\n4 0 1 3 2\n0\n3 1 2 3\n");
+  msg = input_error([&] { load_mesh(dir / "quad_and_empty.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "quad_and_empty.ply: corrupt mesh: face 2 has no vertices")) << msg;
+  // Still read: a quadrilateral is triangulated (after the check, by assimp).
+  write_text_atomic(dir / "quad.ply", tet_header(3) + "3 0 2 1\n4 0 1 3 2\n3 1 2 3\n");
+  const Mesh quad = load_mesh(dir / "quad.ply", "mm", false);
+  EXPECT_EQ(quad.triangles.size(), 4u);
+  EXPECT_EQ(quad.vertices.size(), 4u);
+  fs::remove_all(dir);
+}
+
+// A binary PLY whose header claims a billion faces: assimp reserved them first (about 2
+// minutes and 15 GB here) before saying "File corrupted"; the header check refuses at once.
+TEST(MeshGuards, HugeElementCountIsRefusedBeforeAssimpAllocates) {
+  const fs::path dir = temp_dir("guards_huge");
+  std::string bytes = read_text_file(kRoot / "models" / "bolt_angular.ply");
+  const std::string from = "element face 64\n";
+  ASSERT_NE(bytes.find(from), std::string::npos);
+  bytes.replace(bytes.find(from), from.size(), "element face 999999999\n");
+  write_text_atomic(dir / "huge.ply", bytes);
+  const std::string msg = input_error([&] { load_mesh(dir / "huge.ply", "mm", true); });
+  EXPECT_TRUE(contains(msg, "huge.ply: truncated PLY: the header's elements (up to face: 999999999) need at least "
+                            "1000000407 bytes, the file holds 1240 after the header"))
+      << msg;
+  fs::remove_all(dir);
+}
+
+// The program: a catalogue naming the fuzzed file is bad input (exit 2, the file named), no abort.
+TEST(MeshGuards, RecognizeWithTheFuzzedMeshExitsWithInputError) {
+  const char* binary = std::getenv("MODELSEG_BINARY");
+  if (!binary || !fs::exists(binary)) GTEST_SKIP() << "MODELSEG_BINARY not set (run through ctest)";
+  const fs::path dir = temp_dir("guards_cli");
+  fs::copy_file(kRoot / "fuzz" / "known_crashes" / "assimp_ply_abort.ply", dir / "bolt.ply");
+  write_text_atomic(dir / "models.json",
+                    R"({"models": [{"name": "bolt", "file": "bolt.ply", "units": "mm", "diameter": 50}]})");
+  const fs::path log = dir / "stderr.txt";
+  const std::string cmd = "MODELSEG_CACHE_DIR=" + (dir / "cache").string() + " " + binary + " recognize --scene " +
+                          (kRoot / "scenes" / "simple" / "simple_01.pcd").string() + " --models " + dir.string() +
+                          " --out " + (dir / "out.json").string() + " > /dev/null 2> " + log.string();
+  const int rc = std::system(cmd.c_str());
+  const std::string err = read_text_file(log);
+  ASSERT_TRUE(WIFEXITED(rc)) << "killed by a signal: " << err;
+  EXPECT_EQ(WEXITSTATUS(rc), 2) << err;
+  EXPECT_TRUE(contains(err, "bolt.ply: corrupt mesh: face 37 has no vertices")) << err;
+  EXPECT_FALSE(fs::exists(dir / "out.json"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
