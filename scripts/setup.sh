@@ -6,6 +6,7 @@
 #   MODELSEG_FUZZ_PACKAGES=1 scripts/setup.sh   also clang and libFuzzer's runtime, for
 #                                               scripts/fuzz.sh (the sanitizer build,
 #                                               scripts/test_sanitize.sh, needs nothing extra)
+#   MODELSEG_MEMCHECK_PACKAGES=1 scripts/setup.sh   also valgrind, for scripts/memcheck.sh
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 
@@ -19,6 +20,9 @@ packages=(
 )
 if [[ "${MODELSEG_FUZZ_PACKAGES:-0}" == 1 ]]; then
   packages+=(clang libclang-rt-14-dev)
+fi
+if [[ "${MODELSEG_MEMCHECK_PACKAGES:-0}" == 1 ]]; then
+  packages+=(valgrind)
 fi
 
 if [[ "${SKIP_APT:-0}" != 1 ]]; then
