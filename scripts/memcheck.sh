@@ -8,6 +8,7 @@
 # (fixed in 37ca014), which made results depend on the heap's history.
 #   scripts/memcheck.sh                      simple_01, the Release build in build/
 #   SCENE=dense_01 scripts/memcheck.sh       another scene
+#   METHODS=segment-based scripts/memcheck.sh   one method only (JSON list items, comma-separated)
 #   MEMCHECK_ORIGINS=1 scripts/memcheck.sh   also where each uninitialised value came from
 #                                            (--track-origins=yes, about twice as slow)
 #   BUILD_DIR=build-debug scripts/memcheck.sh   another build (RelWithDebInfo gives line numbers)
@@ -22,6 +23,8 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$here/build}"
 scene="${SCENE:-simple_01}"
+methods="${METHODS:-point-based,segment-based}"
+methods_json="\"${methods//,/\", \"}\""
 command -v valgrind >/dev/null || { echo "memcheck: valgrind not found (MODELSEG_MEMCHECK_PACKAGES=1 scripts/setup.sh)" >&2; exit 2; }
 if [[ ! -x "$build/modelseg" ]]; then
   export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
@@ -33,7 +36,7 @@ trap 'rm -rf "$work"' EXIT
 # One thread: memcheck runs the threads one at a time anyway, and OpenMP's spinning workers only
 # slow it down (results do not depend on the thread count).
 cat >"$work/config.json" <<EOF
-{"methods": ["point-based", "segment-based"], "scenes": ["$scene"], "figures": false, "threads": 1}
+{"methods": [$methods_json], "scenes": ["$scene"], "figures": false, "threads": 1}
 EOF
 export OMP_WAIT_POLICY=passive
 
