@@ -187,5 +187,25 @@ TEST_F(SceneIo, BadFilesNameTheFile) {
   }
 }
 
+// A binary PLY scene whose header claims far more points than the file holds is refused by the
+// header check (core/ply_header_check.hpp) before PCL's reader allocates them.
+TEST_F(SceneIo, PlyClaimingMorePointsThanItHoldsIsRefusedBeforeReading) {
+  pcl::io::savePLYFileBinary((dir_ / "ok.ply").string(), patch(0.4f));
+  std::ifstream in(dir_ / "ok.ply", std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "element vertex 1600\n";
+  ASSERT_NE(bytes.find(from), std::string::npos) << bytes.substr(0, 300);
+  bytes.replace(bytes.find(from), from.size(), "element vertex 1600000000\n");
+  std::ofstream(dir_ / "huge.ply", std::ios::binary) << bytes;
+  try {
+    read_scene(dir_ / "huge.ply");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("huge.ply: truncated PLY: the header's elements (up to vertex: 1600000000)"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace modelseg
