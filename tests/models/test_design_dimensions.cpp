@@ -221,7 +221,9 @@ TEST(DesignDimensions, ShaftQuarterTurnIsASymmetryAndAnEighthTurnIsNot) {
   // A flat's middle turned by 45 degrees lies 22 - 22 / sqrt 2 = 6.4 mm inside the collar.
   EXPECT_GT(max_distance_after(shaft, eighth), 5e-3);
   // The catalogue lists the 7 non-identity elements of the dihedral group and no continuous symmetry.
-  const ModelInfo& m = load_catalog(default_catalog_path()).at("shaft");
+  // (The catalogue kept in a variable: a reference into the temporary dangled, found by ASan.)
+  const Catalog catalog = load_catalog(default_catalog_path());
+  const ModelInfo& m = catalog.at("shaft");
   EXPECT_EQ(m.symmetries_discrete.size(), 7u);
   EXPECT_TRUE(m.symmetries_continuous.empty());
   int quarter_turns = 0;
