@@ -14,9 +14,16 @@ namespace modelseg {
 
 struct PointBasedConfig {
   SceneFeatureConfig scene;
-  HypothesisGeneratorConfig generator;
-  /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose).
-  int grouping_threshold = 4;
+  /// The generator's defaults but 20 hypotheses per model (tuning study, validation split:
+  /// 4 / 8 / 20 gave 39.3 / 47.0 / 51.8 %).
+  HypothesisGeneratorConfig generator = [] {
+    HypothesisGeneratorConfig g;
+    g.max_hypotheses_per_model = 20;
+    return g;
+  }();
+  /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose);
+  /// 3 by the tuning study (validation split).
+  int grouping_threshold = 3;
   VerificationConfig verification;
   LabelingConfig labeling;
 

@@ -37,12 +37,18 @@ struct SegmentBasedConfig {
   /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
   /// near the table plane stay out of them.
   SceneFeatureConfig scene;
-  HypothesisGeneratorConfig generator;
+  /// The generator's defaults but 4 model descriptors tried per patch descriptor (tuning study,
+  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %).
+  HypothesisGeneratorConfig generator = [] {
+    HypothesisGeneratorConfig g;
+    g.matching.neighbours = 4;
+    return g;
+  }();
   /// Verification of patches below large_patch_points: the recognition defaults, but with a
   /// stricter inlier fraction (0.75), since the adaptive grouping keeps lowering its threshold
-  /// until something is accepted; large patches relax it (section 4.1). On the 24 bundled
-  /// scenes 0.6 / 0.75 / 0.85 found 159 / 160 / 158 of 336 instances (right model within 2 cm)
-  /// with 14 / 11 / 11 other hypotheses.
+  /// until something is accepted; large patches relax it (section 4.1). The tuning study
+  /// (validation split) kept it: 0.6 / 0.75 / 0.9 gave 56.0 / 57.1 / 58.9 %, a smaller gain
+  /// than the two keys it combined (neighbours, max_grouping_threshold).
   VerificationConfig verification = [] {
     VerificationConfig v;
     v.min_inlier_fraction = 0.75;
@@ -67,7 +73,9 @@ struct SegmentBasedConfig {
   double plane_inlier_fraction = 0.95; ///< 1 = never skip a segment
 
   // Adaptive correspondence grouping (section 4.1).
-  int max_grouping_threshold = 25;  ///< first threshold tried (capped by the correspondences)
+  /// First threshold tried (capped by the correspondences); 12 by the tuning study (validation
+  /// split; 12 / 25 / 50 gave 59.5 / 57.1 / 53.6 %).
+  int max_grouping_threshold = 12;
   int min_grouping_threshold = 3;   ///< below this recognition fails (3: a pose needs three)
   int grouping_threshold_step = 1;
   /// Once a threshold yields an accepted hypothesis, the hypotheses of this many next lower

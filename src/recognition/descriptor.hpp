@@ -7,7 +7,7 @@
 namespace modelseg {
 
 struct DescriptorConfig {
-  double support_radius = 0.045;  ///< m, SHOT support (and local reference frame) radius
+  double support_radius = 0.035;  ///< m, SHOT support (and local reference frame) radius (tuning study, validation split: README "Tuning study")
   int threads = 0;                ///< OpenMP threads for SHOT, 0 = all cores
   /// Local reference frame x axis: towards the support's weighted centroid (in the tangent
   /// plane) when it lies at least min_centroid_offset * support_radius from the keypoint, else
