@@ -7,7 +7,11 @@
 // model (pcl::KdTreeFLANN<pcl::SHOT352>, PCL's usual choice), and "brute_force", all distances
 // at once as one matrix product per model (|s|^2 + |m|^2 - 2 s.m, Eigen). In 352 dimensions an
 // exact kd-tree search visits nearly every leaf, so the matrix product is several times faster
-// (see benchmarks/bench_recognition.cpp) and is the default.
+// (see benchmarks/bench_recognition.cpp). The default, "projected", bounds the distances by a
+// PCA projection and computes in full only the candidates the bound cannot rule out: the same
+// correspondences up to float rounding (recall of the brute-force matches 1.00000 on four
+// validation scenes, build/bench_matching; identical recognition rates and segmentation
+// scores on all 24 validation scenes at the tuned defaults), 3-5x faster.
 
 #include <string>
 #include <vector>
@@ -20,7 +24,7 @@ namespace modelseg {
 struct DescriptorMatchingConfig {
   double max_squared_distance = 0.25;  ///< squared SHOT distance cut-off (SHOT is unit length)
   int neighbours = 2;                  ///< model descriptors tried per scene descriptor
-  std::string method = "brute_force";  ///< "brute_force" or "flann" (same result), or "projected"
+  std::string method = "projected";    ///< "projected" (default), or "brute_force" / "flann" (exact, same result)
   /// "projected" (recognition/projected_matching.hpp): principal axes per model for the bounds.
   int projected_dimensions = 32;
 
@@ -28,7 +32,7 @@ struct DescriptorMatchingConfig {
   void visit(V& v) {
     v.choice("method", method, {"brute_force", "flann", "projected"},
              "nearest-neighbour search: matrix product or FLANN kd-tree (exact), or PCA lower "
-             "bounds with a full re-rank (exact up to float rounding, opt-in)");
+             "bounds with a full re-rank (exact up to float rounding, the default)");
     v.field("max_squared_distance", max_squared_distance, "",
             "squared SHOT distance below which a match is a correspondence", 0.0, 4.0);
     v.field("neighbours", neighbours, "", "nearest model descriptors per scene descriptor", 1, 10);
