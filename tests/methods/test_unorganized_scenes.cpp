@@ -154,9 +154,10 @@ void expect_found(const Catalog& catalog, const std::string& model, const PartSc
   EXPECT_LT(re, 3.0);
 }
 
-// Known failure (not fixed yet): at 0.2 m the simulated Kinect noise (1.3 mm) on a 0.35 mm
-// point spacing leaves no accepted hypothesis; the faceplate at 0.5 m is found.
-TEST(UnorganizedPart, DISABLED_PendulumHeadAloneAt20cmAsUnorganizedPly) {
+// A short-range capture: at 0.2 m the points lie 0.35 mm apart under 1.3 mm of simulated noise.
+// With the old defaults (45 mm SHOT support, 8 mm keypoints) no hypothesis was accepted; the
+// tuned defaults (35 mm, 6 mm) find it.
+TEST(UnorganizedPart, PendulumHeadAloneAt20cmAsUnorganizedPly) {
   const Catalog catalog = test::repo_catalog();
   const fs::path dir = temp_dir();
   expect_found(catalog, "pendulum head", scan_alone(catalog, "pendulum head", 0.2, dir / "head.ply"));
