@@ -173,7 +173,9 @@ TEST_P(Mosd, ErasingLabelsLowersScoresByTheErasedShare) {
   for (const auto& [g, n] : sizes_) mean += 1.0 - erased[g] / static_cast<double>(n);
   EXPECT_NEAR(s.mean_iou, mean / static_cast<double>(sizes_.size()), 1e-12);
   // Scattered holes make boundaries everywhere inside the objects: precision collapses.
-  if (organized_) EXPECT_LT(s.boundary.precision, 0.5);
+  if (organized_) {
+    EXPECT_LT(s.boundary.precision, 0.5);
+  }
   EXPECT_LT(s.adjusted_rand_index, 1.0);
 }
 
