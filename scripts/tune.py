@@ -72,7 +72,7 @@ def sweep(base, grid, out):
     """Runs `modelseg sweep` (resumable) and returns its sweep.json."""
     cmd = [os.path.join(ROOT, "build", "modelseg"), "sweep", "--config", base, "--grid", grid,
            "--out", out]
-    if os.path.exists(os.path.join(out, "sweep.json")) or os.path.isdir(out):
+    if os.path.isdir(out):
         cmd.append("--resume")
     print("tune:", " ".join(cmd), flush=True)
     subprocess.run(cmd, check=True, cwd=ROOT)
@@ -152,13 +152,13 @@ def main():
     for c in c2:
         c["overrides"] = merge(best1["overrides"], c["overrides"])
     studied += [dict(c, stage=2) for c in c2]
-    start2 = dict(best1)
-    best2 = choose([start2] + c2)
+    best2 = choose([best1] + c2)
 
     # Stage 3: finer radius around the choice, and the two best single-key changes combined.
     radius = best2["overrides"]["library"]["descriptor"]["support_radius"]
     with open(s2_grid) as f:
-        singles = json.load(f)["settings"]
+        grid2 = json.load(f)
+    singles = grid2["settings"]
     ranked = sorted(zip(singles, c2), key=lambda sc: -(sc[1]["rate"] or 0))
     improving = [s for s, c in ranked if c["rate"] is not None and c["rate"] > best1["rate"]]
     settings3 = []
@@ -166,8 +166,7 @@ def main():
         settings3.append({"library": {"descriptor": {"support_radius": r}}})
     if len(improving) >= 2 and leaf_paths(improving[0]) != leaf_paths(improving[1]):
         settings3.append(merge(improving[0], improving[1]))
-    best2_delta = {k: v for k, v in best2["overrides"].items()}
-    s3_base = merge(merge(base, {"methods": [a.method]}), best2_delta)
+    s3_base = merge(merge(base, {"methods": [a.method]}), best2["overrides"])
     s3_base_file = os.path.join(a.work, key, "base_stage3.json")
     write_json(s3_base_file, s3_base)
     s3_grid = os.path.join(a.work, key, "stage3.json")
@@ -183,7 +182,7 @@ def main():
     for stage, d in ((1, s1_dir), (2, s2_dir), (3, s3_dir)):
         for table in ("sweep_recognition.csv", "sweep_timings.csv"):
             keep_rows(os.path.join(d, table), os.path.join(out, "stage%d_%s" % (stage, table)), a.method)
-    write_json(os.path.join(out, "stage2_grid.json"), json.load(open(s2_grid)))
+    write_json(os.path.join(out, "stage2_grid.json"), grid2)
     write_json(os.path.join(out, "stage3_grid.json"), {"settings": settings3})
     write_json(os.path.join(out, "chosen.json"), {
         "method": a.method, "split": "validation", "budget_median_cpu_s_per_scene": BUDGET_CPU_S,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include <pcl/PCLPointCloud2.h>
+#include <pcl/common/io.h>
 #include <pcl/conversions.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
@@ -27,9 +28,7 @@ namespace fs = std::filesystem;
 namespace {
 
 bool has_field(const pcl::PCLPointCloud2& c, const std::string& name) {
-  for (const auto& f : c.fields)
-    if (f.name == name) return true;
-  return false;
+  return pcl::getFieldIndex(c, name) >= 0;
 }
 
 std::string format_number(double x) {

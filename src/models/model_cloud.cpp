@@ -27,9 +27,7 @@ namespace fs = std::filesystem;
 namespace {
 
 bool has_field(const pcl::PCLPointCloud2& c, const std::string& name) {
-  for (const auto& f : c.fields)
-    if (f.name == name) return true;
-  return false;
+  return pcl::getFieldIndex(c, name) >= 0;
 }
 
 }  // namespace

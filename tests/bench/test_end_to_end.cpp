@@ -4,10 +4,8 @@
 // one thread gives the same records as the run with all threads; bad input fails before work.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -16,6 +14,7 @@
 
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "cli.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -24,22 +23,8 @@ namespace {
 
 const fs::path kSource = modelseg::source_dir();
 
-struct Result {
-  int code = -1;
-  std::string output;
-};
-
-Result run(const std::string& args) {
-  const char* bin = std::getenv("MODELSEG_BINARY");
-  Result r;
-  FILE* p = ::popen((std::string(bin) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
-  const int status = ::pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = modelseg::test::CliResult;
+using modelseg::test::run_cli;
 
 /// A scene record without its timings (which differ between runs).
 json without_times(json r) {
@@ -48,22 +33,17 @@ json without_times(json r) {
   return r;
 }
 
-/// Skips without the CLI (a test binary run by hand); ctest sets MODELSEG_BINARY.
-bool have_binary() {
-  const char* bin = std::getenv("MODELSEG_BINARY");
-  return bin && *bin;
-}
 
 }  // namespace
 
 // One test for the whole sequence: ctest runs every test in its own process, so the CI subset
 // is run once here rather than once per check.
 TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
-  if (!have_binary()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
+  if (!modelseg::test::have_cli()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
   ASSERT_TRUE(fs::exists(std::getenv("MODELSEG_BINARY"))) << "modelseg not built";
   const fs::path out = fs::temp_directory_path() / ("modelseg_e2e_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  const Result first = run("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
+  const Result first = run_cli("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
                             "' --out '" + (out / "ci").string() + "'");
   {
     SCOPED_TRACE("the CI subset runs and writes every file");
@@ -101,7 +81,7 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     SCOPED_TRACE("compare passes against the reference, fails against a worse result");
     const fs::path reference = kSource / "results" / "reference-ci";
     ASSERT_TRUE(fs::exists(reference / "results.json")) << "commit the CI subset's results there";
-    const Result same = run("compare '" + reference.string() + "' '" + (out / "ci").string() + "'");
+    const Result same = run_cli("compare '" + reference.string() + "' '" + (out / "ci").string() + "'");
     EXPECT_EQ(same.code, 0) << same.output;
     EXPECT_NE(same.output.find("OK"), std::string::npos);
 
@@ -112,26 +92,26 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     double& iou = worse["segmentation"]["segment-based"]["all"]["mean_iou"].get_ref<double&>();
     iou -= 0.05;
     modelseg::write_json_atomic(out / "worse" / "results.json", worse);
-    const Result bad = run("compare '" + reference.string() + "' '" + (out / "worse").string() + "'");
+    const Result bad = run_cli("compare '" + reference.string() + "' '" + (out / "worse").string() + "'");
     EXPECT_EQ(bad.code, 1) << bad.output;
     EXPECT_NE(bad.output.find("REGRESSION: 2 check(s) failed"), std::string::npos) << bad.output;
     EXPECT_NE(bad.output.find("point-based / average / all"), std::string::npos) << bad.output;
     // With a tolerance file loose enough, the same drop passes.
     modelseg::write_text_atomic(out / "loose.json",
                                 R"({"recognition_rate": 10, "segmentation": {"mean_iou": 0.1}})");
-    const Result loose = run("compare '" + reference.string() + "' '" + (out / "worse").string() +
+    const Result loose = run_cli("compare '" + reference.string() + "' '" + (out / "worse").string() +
                              "' --tolerance '" + (out / "loose.json").string() + "'");
     EXPECT_EQ(loose.code, 0) << loose.output;
   }
   {
     SCOPED_TRACE("--resume reuses every record");
-    const Result again = run("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
+    const Result again = run_cli("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
                              "' --out '" + (out / "ci").string() + "' --resume");
     ASSERT_EQ(again.code, 0) << again.output;
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
     EXPECT_NE(again.output.find(std::to_string(3 * ci["scenes"].size()) + " resumed"), std::string::npos)
         << again.output;
-    const Result same = run("compare '" + (out / "ci").string() + "' '" + (out / "ci").string() + "'");
+    const Result same = run_cli("compare '" + (out / "ci").string() + "' '" + (out / "ci").string() + "'");
     EXPECT_EQ(same.code, 0);
   }
   {
@@ -143,7 +123,7 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     one["threads"] = 1;
     one["figures"] = false;
     modelseg::write_json_atomic(out / "one_thread.json", one);
-    const Result r = run("bench --config '" + (out / "one_thread.json").string() + "' --out '" +
+    const Result r = run_cli("bench --config '" + (out / "one_thread.json").string() + "' --out '" +
                          (out / "t1").string() + "'");
     ASSERT_EQ(r.code, 0) << r.output;
     for (const char* m : {"point-based", "segment-based", "model-free"}) {
@@ -157,19 +137,19 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
 }
 
 TEST(EndToEnd, BadInputFailsBeforeAnyWork) {
-  if (!have_binary()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
+  if (!modelseg::test::have_cli()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
   const fs::path out = fs::temp_directory_path() / ("modelseg_e2e_bad_" + std::to_string(::getpid()));
   fs::remove_all(out);
   modelseg::write_text_atomic(out / "bad_model.json", R"({"models": ["sprocket"]})");
-  const Result r = run("bench --config '" + (out / "bad_model.json").string() + "' --out '" +
+  const Result r = run_cli("bench --config '" + (out / "bad_model.json").string() + "' --out '" +
                        (out / "never").string() + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("\"sprocket\""), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "never" / "results.json"));
-  const Result cfg = run("config --print --config '" + (out / "bad_model.json").string() + "'");
+  const Result cfg = run_cli("config --print --config '" + (out / "bad_model.json").string() + "'");
   EXPECT_EQ(cfg.code, 0) << cfg.output;  // a valid config: the model is checked against a dataset
   EXPECT_NE(cfg.output.find("\"sprocket\""), std::string::npos);
-  const Result missing = run("compare '" + (out / "nothing").string() + "' '" +
+  const Result missing = run_cli("compare '" + (out / "nothing").string() + "' '" +
                              (out / "nothing2").string() + "'");
   EXPECT_EQ(missing.code, 2) << missing.output;
   fs::remove_all(out);

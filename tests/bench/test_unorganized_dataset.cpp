@@ -3,11 +3,8 @@
 // labels (<scene>.labels.txt, one id per point in the file's order) and the same poses. `bench`
 // runs both methods on it through the virtual camera and scores it per point.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -21,6 +18,7 @@
 
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "cli.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"
 
@@ -29,18 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-int run_cli(const std::string& args, std::string& output) {
-  FILE* p = ::popen((std::string(std::getenv("MODELSEG_BINARY")) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return -1;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) output += buf;
-  const int status = ::pclose(p);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
 TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
-  const char* bin = std::getenv("MODELSEG_BINARY");
-  if (!bin || !*bin) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
+  if (!test::have_cli()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
   const fs::path src = source_dir();
   const fs::path root = fs::temp_directory_path() / ("modelseg-unorganized-dataset-" + std::to_string(::getpid()));
   fs::remove_all(root);
@@ -74,13 +62,13 @@ TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
   g["labels"] = "u_simple_01.labels.txt";
   write_json_atomic(root / "groundtruth" / "u_simple_01.json", g);
 
-  std::string out;
-  ASSERT_EQ(run_cli("dataset check --deep --dataset '" + root.string() + "'", out), 0) << out;
+  const test::CliResult check = test::run_cli("dataset check --deep --dataset '" + root.string() + "'");
+  ASSERT_EQ(check.code, 0) << check.output;
   write_text_atomic(root / "config.json", json{{"dataset", root.string()}, {"figures", false}}.dump());
-  out.clear();
   const fs::path results = root / "out";
-  ASSERT_EQ(run_cli("bench --config '" + (root / "config.json").string() + "' --out '" + results.string() + "'", out), 0)
-      << out;
+  const test::CliResult bench =
+      test::run_cli("bench --config '" + (root / "config.json").string() + "' --out '" + results.string() + "'");
+  ASSERT_EQ(bench.code, 0) << bench.output;
   const json r = read_json(results / "results.json");
   EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
   // On the organized original the baseline finds 12 and the segment-based method 11 of the 14
