@@ -5,6 +5,11 @@ Usage:
   scripts/tune.py METHOD [--work build/tuning] [--out results/tuning]
   METHOD: point-based or segment-based
 
+benchmarks/tuning/base.json pins the values the study started from (the defaults before it:
+grouping threshold 4, 8 hypotheses, 2 neighbours, adaptive start 25, brute-force matching), so
+that a re-run with today's (tuned) defaults searches from the same point and gives the same
+records.
+
 Every method gets the same search and the same budget, all of it on the validation split
 (benchmarks/validation, rendered into build/validation by scripts/make_validation.sh); the 24
 bundled scenes (the test split) are never read here.
