@@ -1,6 +1,7 @@
 // Pinhole intrinsics of an organized cloud: see camera_fit.hpp.
 #include "recognition/camera_fit.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Dense>
@@ -50,6 +51,20 @@ std::optional<CameraIntrinsics> fit_intrinsics(const SceneCloud& cloud) {
   // (RMS 0.41 px).
   if (std::sqrt(sq / n) > 0.6) return std::nullopt;
   return c;
+}
+
+double max_reprojection_error(const SceneCloud& cloud, const CameraIntrinsics& c) {
+  if (cloud.height <= 1) return HUGE_VAL;
+  double worst = 0.0;
+  for (int v = 0; v < static_cast<int>(cloud.height); ++v)
+    for (int u = 0; u < static_cast<int>(cloud.width); ++u) {
+      const auto& p = cloud.at(u, v);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      if (!(p.z > 0)) return HUGE_VAL;
+      const double du = c.fx * p.x / p.z + c.cx - u, dv = c.fy * p.y / p.z + c.cy - v;
+      worst = std::max(worst, std::max(std::abs(du), std::abs(dv)));
+    }
+  return worst;
 }
 
 }  // namespace modelseg

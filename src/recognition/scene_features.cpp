@@ -12,6 +12,7 @@
 #include "core/knn_normals.hpp"
 #include "dataset/scene_io.hpp"
 #include "recognition/camera_fit.hpp"
+#include "recognition/detail/grid_radius_search.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
@@ -186,6 +187,10 @@ SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeat
   d->usable = usable;
 
   if (usable) d->camera = fit_intrinsics(*scene).value_or(CameraIntrinsics{});
+  // The grid search's margin (recognition/detail/grid_radius_search.hpp); a virtual camera's
+  // image keeps the kd-tree.
+  if (usable && scene->header.frame_id != virtual_camera_frame)
+    d->reprojection_error = max_reprojection_error(*scene, d->camera);
   if (usable) {
     d->tree.reset(new pcl::search::KdTree<pcl::PointXYZ>(false));
     d->tree->setInputCloud(d->finite);
@@ -274,8 +279,11 @@ SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureCo
   d->timings.push_back(timer.lap("scene keypoints"));
 
   if (!candidates.empty()) {
+    // SHOT's neighbours from the pixel grid where the scene allows it (same sets as a kd-tree).
+    pcl::search::Search<ScenePoint>::Ptr search;
+    if (config.neighbour_search == "grid") search = detail::make_grid_search(*d, surface);
     const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(
-        surface, d->normals, candidates, descriptor, *d->descriptors);
+        surface, d->normals, candidates, descriptor, *d->descriptors, search);
     for (int k : kept) {
       d->keypoints.push_back(candidates[k]);
       d->keypoint_positions.push_back((*scene)[candidates[k]].getVector3fMap());

@@ -48,6 +48,12 @@ struct SceneFeatureConfig {
   bool remove_plane = true;
   double plane_distance = 0.006;
   double plane_min_fraction = 0.2;
+  /// How SHOT (and the segment-based patches' flat-keypoint test) finds the points within the
+  /// support radius of a keypoint: "grid" walks the organized image around it
+  /// (recognition/detail/grid_radius_search.hpp: the kd-tree's neighbours, found faster; the
+  /// descriptors differ from the kd-tree's in float rounding only), "kdtree" a kd-tree radius
+  /// search. Unorganized scenes (a virtual camera's image) always use the kd-tree.
+  std::string neighbour_search = "grid";
 
   template <class V>
   void visit(V& v) {
@@ -76,6 +82,9 @@ struct SceneFeatureConfig {
             0.0005, 0.1);
     v.field("plane_min_fraction", plane_min_fraction, "",
             "the plane must hold this share of the points to be removed", 0.0, 1.0);
+    v.choice("neighbour_search", neighbour_search, {"grid", "kdtree"},
+             "SHOT neighbours within the support radius: from the organized pixel grid (same "
+             "neighbours as the kd-tree, faster) or a kd-tree; unorganized scenes use the kd-tree");
   }
 };
 
@@ -136,7 +145,7 @@ SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeat
 SceneFeaturesPtr remove_scene_plane(const SceneFeatures& normals, const SceneFeatureConfig& config,
                                     double min_plane_extent = 0.0);
 /// Keypoints and SHOT ("scene keypoints", "scene SHOT"): reads keypoint_spacing,
-/// max_keypoint_depth, relief_distance, min_relief_fraction and `descriptor`.
+/// max_keypoint_depth, relief_distance, min_relief_fraction, neighbour_search and `descriptor`.
 SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureConfig& config,
                                 const DescriptorConfig& descriptor);
 

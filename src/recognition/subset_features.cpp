@@ -7,6 +7,7 @@
 #include <omp.h>
 #include <pcl/search/kdtree.h>
 
+#include "recognition/detail/grid_radius_search.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
@@ -56,10 +57,21 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
   if (descriptor.threads <= 0) descriptor.threads = omp_get_max_threads();
   // The flat-keypoint test of SceneFeatureConfig on the patch's points only: the share of the
   // patch points within the support radius that lie off the keypoint's tangent plane (all of
-  // them, by a kd-tree over the patch, where the whole scene samples its organized grid).
+  // them, by a radius search over the patch's points, where the whole scene samples its organized
+  // grid).
+  // Both searches walk the organized image where the scene allows it (the kd-tree's neighbours:
+  // recognition/detail/grid_radius_search.hpp), else a kd-tree over the patch.
+  pcl::search::Search<ScenePoint>::Ptr tree;
+  if (config.neighbour_search == "grid" && !candidates.empty()) {
+    std::vector<int> pixel_to_surface(cloud.size(), -1);
+    for (std::size_t i = 0; i < packed_to_organized.size(); ++i) pixel_to_surface[packed_to_organized[i]] = int(i);
+    tree = detail::make_grid_search(base, surface, std::move(pixel_to_surface));
+  }
+  if (!tree && !candidates.empty()) {
+    tree.reset(new pcl::search::KdTree<ScenePoint>(false));
+    tree->setInputCloud(surface);
+  }
   if (config.relief_distance > 0 && !candidates.empty()) {
-    pcl::search::KdTree<ScenePoint> tree(false);
-    tree.setInputCloud(surface);
     const float radius = float(descriptor.support_radius);
     const int nc = int(candidates.size());
     std::vector<char> keep(candidates.size(), 0);
@@ -72,7 +84,7 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
           float(config.relief_distance * std::max(1.0, double(k.z()) * double(k.z())));
       pcl::Indices nn;
       std::vector<float> d2;
-      tree.radiusSearch(kp, radius, nn, d2);
+      tree->radiusSearch(kp, radius, nn, d2);
       int raised = 0;
       for (int j : nn) raised += std::abs(((*surface)[j].getVector3fMap() - k).dot(n)) > relief;
       keep[c] = !nn.empty() && raised >= config.min_relief_fraction * double(nn.size());
@@ -86,7 +98,7 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
 
   if (!candidates.empty()) {
     const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(
-        surface, normals, candidates, descriptor, *d->descriptors);
+        surface, normals, candidates, descriptor, *d->descriptors, tree);
     for (int k : kept) {
       d->keypoints.push_back(packed_to_organized[candidates[k]]);
       d->keypoint_positions.push_back((*surface)[candidates[k]].getVector3fMap());

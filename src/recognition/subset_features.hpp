@@ -3,15 +3,18 @@
 //
 // The segment-based method describes each surface patch on its own points: keypoints are
 // uniformly sampled among the subset's points, and the flat-keypoint test, the SHOT local
-// reference frame and the SHOT histogram see the subset's points only (a kd-tree over them), so
+// reference frame and the SHOT histogram see the subset's points only (a radius search over them), so
 // no descriptor's support reaches outside the subset. The paper argues that a patch of adjacent
 // segments is expressive enough and a single segment is not: that is a statement about what the
 // descriptors see, which holds only if they see the patch alone. Normals are the scene's
 // (integral images stop at depth edges), and the result shares the scene's cloud, normals,
 // kd-tree and camera, so ICP, verification and labelling still see the full scene.
 //
-// Cheap by construction: the kd-tree holds the patch (thousands of points, not the scene's
-// 300000) and only the patch's keypoints are described.
+// Cheap by construction: only the patch's keypoints are described, and their neighbours come
+// from the organized image around them (recognition/detail/grid_radius_search.hpp; the
+// neighbours a kd-tree over the patch would give), or, for an unorganized scene or with
+// scene.neighbour_search "kdtree", from a kd-tree over the patch (thousands of points, not the
+// scene's 300000).
 
 #include <vector>
 

@@ -1,6 +1,7 @@
 #pragma once
 // Internals of SceneFeatures (PCL types), for the recognition area's own code.
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -33,6 +34,10 @@ struct SceneData {
   pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;  ///< same order, all finite
   DescriptorConfig descriptor;
   CameraIntrinsics camera;
+  /// Largest reprojection error of `camera` on `cloud` (px; recognition/camera_fit.hpp), the
+  /// margin of the grid search (recognition/detail/grid_radius_search.hpp); infinite for an
+  /// unusable scene or a virtual camera's image, which keep the kd-tree.
+  double reprojection_error = HUGE_VAL;
   int candidates = 0;
   int plane_points = 0;
   /// Per organized point, 1 = on the removed supporting plane; empty when none was removed.

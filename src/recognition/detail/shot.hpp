@@ -89,19 +89,24 @@ inline void centroid_x(pcl::ReferenceFrame& f, const Eigen::Vector3f& k, const s
 
 /// Descriptors of surface points `keypoints` (indices into `surface`). Returns, in input order,
 /// the positions in `keypoints` whose descriptor is finite; `out` holds exactly those.
+/// `search` finds the support of each keypoint (the reference frame, its centroid axis and the
+/// histogram): a search over `surface` (e.g. recognition/detail/grid_radius_search.hpp), or null
+/// for a kd-tree over `surface`.
 template <class PointT, class NormalT>
 std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& surface,
                               const typename pcl::PointCloud<NormalT>::ConstPtr& normals,
                               const std::vector<int>& keypoints, const DescriptorConfig& config,
-                              pcl::PointCloud<pcl::SHOT352>& out) {
+                              pcl::PointCloud<pcl::SHOT352>& out,
+                              typename pcl::search::Search<PointT>::Ptr search = nullptr) {
   out.clear();
   std::vector<int> kept;
   if (keypoints.empty()) return kept;
   typename pcl::PointCloud<PointT>::Ptr kp(new pcl::PointCloud<PointT>);
   pcl::copyPointCloud(*surface, keypoints, *kp);
   QuietPcl quiet;
-  typename pcl::search::KdTree<PointT>::Ptr tree(new pcl::search::KdTree<PointT>(false));
-  tree->setInputCloud(surface);  // SHOT reuses it (same input cloud)
+  typename pcl::search::Search<PointT>::Ptr tree = search;
+  if (!tree) tree.reset(new pcl::search::KdTree<PointT>(false));
+  if (tree->getInputCloud() != surface) tree->setInputCloud(surface);  // SHOT reuses it (same input cloud)
   pcl::PointCloud<pcl::ReferenceFrame>::Ptr frames(new pcl::PointCloud<pcl::ReferenceFrame>);
   pcl::SHOTLocalReferenceFrameEstimationOMP<PointT, pcl::ReferenceFrame> lrf;
   lrf.setNumberOfThreads(static_cast<unsigned>(config.threads));
