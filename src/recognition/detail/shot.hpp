@@ -24,6 +24,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "recognition/descriptor.hpp"
+#include "recognition/detail/support_cache.hpp"
 
 namespace modelseg::detail {
 
@@ -104,9 +105,14 @@ std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& 
   typename pcl::PointCloud<PointT>::Ptr kp(new pcl::PointCloud<PointT>);
   pcl::copyPointCloud(*surface, keypoints, *kp);
   QuietPcl quiet;
-  typename pcl::search::Search<PointT>::Ptr tree = search;
-  if (!tree) tree.reset(new pcl::search::KdTree<PointT>(false));
-  if (tree->getInputCloud() != surface) tree->setInputCloud(surface);  // SHOT reuses it (same input cloud)
+  typename pcl::search::Search<PointT>::Ptr inner = search;
+  if (!inner) inner.reset(new pcl::search::KdTree<PointT>(false));
+  if (inner->getInputCloud() != surface) inner->setInputCloud(surface);
+  // Each keypoint's support searched once, shared by the frame, its x axis and the histogram
+  // (the same sorted neighbours the frame makes every search return: detail/support_cache.hpp).
+  const int threads = config.threads > 0 ? config.threads : omp_get_max_threads();
+  typename pcl::search::Search<PointT>::Ptr tree(
+      new SupportCache<PointT>(inner, kp, config.support_radius, threads));
   pcl::PointCloud<pcl::ReferenceFrame>::Ptr frames(new pcl::PointCloud<pcl::ReferenceFrame>);
   pcl::SHOTLocalReferenceFrameEstimationOMP<PointT, pcl::ReferenceFrame> lrf;
   lrf.setNumberOfThreads(static_cast<unsigned>(config.threads));
@@ -121,11 +127,11 @@ std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& 
   if (config.centroid_axis) {
     const int n_kp = static_cast<int>(keypoints.size());
     const float radius = static_cast<float>(config.support_radius);
-#pragma omp parallel for schedule(dynamic, 32) num_threads(config.threads > 0 ? config.threads : omp_get_max_threads())
+#pragma omp parallel for schedule(dynamic, 32) num_threads(threads)
     for (int i = 0; i < n_kp; ++i) {
       pcl::Indices nn;
       std::vector<float> d2;
-      tree->radiusSearch((*surface)[keypoints[i]], radius, nn, d2);
+      tree->radiusSearch(*kp, i, radius, nn, d2);
       std::vector<Eigen::Vector3f> pts;
       pts.reserve(nn.size());
       for (int j : nn) pts.push_back((*surface)[j].getVector3fMap());
