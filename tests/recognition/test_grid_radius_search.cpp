@@ -1,7 +1,8 @@
 // The organized grid search of SHOT's neighbours (recognition/detail/grid_radius_search.hpp) on a
 // bundled scene: the same neighbours, squared distances and (sorted) order as PCL's kd-tree, for
 // the whole (plane-less) surface and for a packed patch of it; hence the same SHOT descriptors,
-// bit for bit; and the scenes whose pixels cannot be trusted keep the kd-tree.
+// bit for bit; and the scenes whose pixels cannot be trusted keep the kd-tree. The support cache
+// (recognition/detail/support_cache.hpp) gives the descriptors of searching at every step.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "recognition/detail/grid_radius_search.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
+#include "recognition/detail/support_cache.hpp"
 #include "recognition/scene_features.hpp"
 #include "recognition/subset_features.hpp"
 
@@ -202,6 +204,94 @@ TEST(GridRadiusSearch, ShotEqualsTheKdTrees) {
       worst = std::max(worst, std::abs(by_tree[i].descriptor[j] - by_grid[i].descriptor[j]));
   std::cout << "[ grid ] " << by_tree.size() << " descriptors, largest difference " << worst << "\n";
   EXPECT_EQ(worst, 0.f);
+}
+
+// SHOT as PCL's classes compute it when each step searches a kd-tree itself (compute_shot before
+// the support cache): the reference for the cache's exactness.
+std::vector<int> shot_searching_each_time(const detail::SceneData& d, const std::vector<int>& keypoints,
+                                          const DescriptorConfig& config, pcl::PointCloud<pcl::SHOT352>& out) {
+  pcl::PointCloud<ScenePoint>::Ptr kp(new pcl::PointCloud<ScenePoint>);
+  pcl::copyPointCloud(*d.surface, keypoints, *kp);
+  detail::QuietPcl quiet;
+  pcl::search::KdTree<ScenePoint>::Ptr tree(new pcl::search::KdTree<ScenePoint>(false));
+  tree->setInputCloud(d.surface);
+  pcl::PointCloud<pcl::ReferenceFrame>::Ptr frames(new pcl::PointCloud<pcl::ReferenceFrame>);
+  pcl::SHOTLocalReferenceFrameEstimationOMP<ScenePoint, pcl::ReferenceFrame> lrf;
+  lrf.setNumberOfThreads(unsigned(config.threads));
+  lrf.setRadiusSearch(config.support_radius);
+  lrf.setSearchMethod(tree);
+  lrf.setInputCloud(kp);
+  lrf.setSearchSurface(d.surface);
+  lrf.compute(*frames);
+  std::vector<Eigen::Vector3f> kn;
+  for (int k : keypoints) kn.push_back((*d.normals)[k].getNormalVector3fMap());
+  detail::orient_frames(*frames, kn);
+  const float radius = float(config.support_radius);
+  for (std::size_t i = 0; i < keypoints.size(); ++i) {
+    pcl::Indices nn;
+    std::vector<float> d2;
+    tree->radiusSearch((*d.surface)[keypoints[i]], radius, nn, d2);
+    std::vector<Eigen::Vector3f> pts;
+    for (int j : nn) pts.push_back((*d.surface)[j].getVector3fMap());
+    detail::centroid_x((*frames)[i], (*d.surface)[keypoints[i]].getVector3fMap(), pts, radius,
+                       float(config.min_centroid_offset));
+  }
+  pcl::SHOTEstimationOMP<ScenePoint, pcl::Normal, pcl::SHOT352> shot;
+  shot.setSearchMethod(tree);
+  shot.setNumberOfThreads(unsigned(config.threads));
+  shot.setRadiusSearch(config.support_radius);
+  shot.setInputCloud(kp);
+  shot.setSearchSurface(d.surface);
+  shot.setInputNormals(d.normals);
+  shot.setInputReferenceFrames(frames);
+  shot.compute(out);
+  std::vector<int> kept;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (detail::finite_descriptor(out[i])) kept.push_back(int(i));
+  return kept;
+}
+
+TEST(SupportCache, SameShotAsSearchingEachTime) {
+  const auto& d = clutter().data();
+  std::vector<int> keypoints;
+  for (int k : every(*d.surface, 61))
+    if ((*d.normals)[k].getNormalVector3fMap().allFinite()) keypoints.push_back(k);
+  DescriptorConfig config;
+  config.threads = 2;
+  pcl::PointCloud<pcl::SHOT352> reference, cached;
+  const std::vector<int> finite = shot_searching_each_time(d, keypoints, config, reference);
+  const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, config, cached);
+  ASSERT_GT(kept.size(), 150u);
+  ASSERT_EQ(kept, finite);  // no all-zero descriptor among these
+  for (std::size_t i = 0; i < kept.size(); ++i)
+    for (int j = 0; j < kDescriptorLength; ++j)
+      ASSERT_EQ(cached[i].descriptor[j], reference[kept[i]].descriptor[j]) << "keypoint " << i << " bin " << j;
+}
+
+TEST(SupportCache, AnswersItsQueriesFromMemoryAndForwardsTheRest) {
+  const auto& d = clutter().data();
+  pcl::PointCloud<ScenePoint>::Ptr kp(new pcl::PointCloud<ScenePoint>);
+  pcl::copyPointCloud(*d.surface, every(*d.surface, 211), *kp);
+  pcl::search::KdTree<ScenePoint>::Ptr tree(new pcl::search::KdTree<ScenePoint>(false));
+  tree->setInputCloud(d.surface);
+  detail::SupportCache<ScenePoint> cache(tree, kp, 0.035, 2);
+  pcl::search::KdTree<ScenePoint> sorted(true);
+  sorted.setInputCloud(d.surface);
+  const auto answer = [](const pcl::search::Search<ScenePoint>& s, const pcl::PointCloud<ScenePoint>& c, int i,
+                         double r) {
+    pcl::Indices idx;
+    std::vector<float> d2;
+    s.radiusSearch(c, i, r, idx, d2);
+    return std::make_pair(idx, d2);
+  };
+  const pcl::PointCloud<ScenePoint> copy = *kp;  // the same points, another cloud: searched
+  for (int i = 0; i < int(kp->size()); ++i) {
+    ASSERT_EQ(answer(cache, *kp, i, 0.035), answer(sorted, *kp, i, 0.035));
+    ASSERT_EQ(answer(cache, *kp, i, double(float(0.035))), answer(sorted, *kp, i, 0.035));  // same float r^2
+    ASSERT_EQ(answer(cache, *kp, i, 0.02), answer(sorted, *kp, i, 0.02));
+    ASSERT_EQ(answer(cache, copy, i, 0.035), answer(sorted, copy, i, 0.035));
+  }
+  EXPECT_THROW(cache.setInputCloud(kp), std::logic_error);
 }
 
 TEST(GridRadiusSearch, PatchFeaturesEqualTheKdTrees) {
