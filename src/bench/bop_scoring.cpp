@@ -6,6 +6,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "bench/model_filter.hpp"
 #include "core/error.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "evaluation/bop_metrics.hpp"
@@ -55,6 +56,7 @@ json bop_run_scores(const BenchPlan& plan, const BenchConfig& config, const std:
     std::vector<float> test;
     try {
       truth = read_groundtruth(s.groundtruth_file);
+      keep_models(truth, config.models);  // the run's models only (bench/model_filter.hpp)
       const SceneCloudPtr cloud = load_scene_cloud(s.cloud_file);
       std::vector<float> x(cloud->size()), y(cloud->size()), z(cloud->size());
       for (std::size_t i = 0; i < cloud->size(); ++i)

@@ -8,6 +8,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "bench/model_filter.hpp"
 #include "bench/runner.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
@@ -103,7 +104,8 @@ Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
   p.scoring_models = make_scoring_models(*library, config.evaluation);
   p.scoring_setup_wall_s = wall_seconds() - t1;
   const VirtualCameraConfig virtual_camera = config.virtual_camera;
-  p.load = [virtual_camera](const DatasetScene& s) { return load_scene(s, virtual_camera); };
+  const std::vector<std::string> models = config.models;  // scored for these only (bench/model_filter.hpp)
+  p.load = [virtual_camera, models](const DatasetScene& s) { return keep_models(load_scene(s, virtual_camera), models); };
   const SegmentationConfig seg = config.segmentation;
   p.segment = [seg](const LoadedScene& s) {
     if (!s.cloud) throw std::invalid_argument("no scene cloud to segment");

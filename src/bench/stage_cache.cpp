@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "bench/model_filter.hpp"
 #include "core/config.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
@@ -116,11 +117,12 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   p.scoring_setup_wall_s = wall_seconds() - t1;
   p.setup_wall_s = wall_seconds() - t0;
 
-  const std::string load_key = stage_key(keyed, {"/virtual_camera"});
+  const std::string load_key = stage_key(keyed, {"/virtual_camera", "/models"});
   const VirtualCameraConfig virtual_camera = config.virtual_camera;
-  p.load = [&c, &stats, load_key, virtual_camera](const DatasetScene& s) {
+  const std::vector<std::string> filter = config.models;  // scored for these only (bench/model_filter.hpp)
+  p.load = [&c, &stats, load_key, virtual_camera, filter](const DatasetScene& s) {
     return through(c.scenes, s.name + "/" + load_key, "load", stats,
-                   [&] { return load_scene(s, virtual_camera); });
+                   [&] { return keep_models(load_scene(s, virtual_camera), filter); });
   };
   const std::string segmentation_key = stage_key(keyed, {"/segmentation"});
   const SegmentationConfig seg = config.segmentation;
