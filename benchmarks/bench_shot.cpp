@@ -5,8 +5,10 @@
 //   kd-tree searches     one sorted radius search per keypoint (SHOT makes four: the frame two,
 //                        its x axis one, the histogram one)
 //   grid searches        the same, through the pixel grid (same neighbours)
-//   SHOT kd-tree / grid  detail::compute_shot with either search, whole
-// in CPU seconds. Timing only; the tests check that both searches agree.
+//   SHOT kd-tree / grid  detail::compute_shot with either search, whole (each keypoint's support
+//                        searched once: detail/support_cache.hpp)
+// in CPU seconds. Before the support cache SHOT searched four times per keypoint, so the search
+// columns times four were its search cost. Timing only; the tests check that the searches agree.
 //
 //   build/bench_shot                              simple_01, dense_01, clutter_01, assembled_01
 //   MODELSEG_BENCH_SCENES=simple_02 build/bench_shot

@@ -81,7 +81,9 @@ struct BenchConfig {
     v.field("methods", methods, "", "methods to run, in order: point-based, segment-based, ppf");
     v.field("categories", categories, "", "only scenes of these categories; empty = all");
     v.field("scenes", scenes, "", "only these scenes (e.g. simple_01); empty = all");
-    v.field("models", models, "", "recognise only these models; empty = every catalogue model");
+    v.field("models", models, "",
+            "recognise and score only these models (other models' instances are background); "
+            "empty = every catalogue model");
     v.field("threads", threads, "", "OpenMP threads; 0 = all cores (results do not depend on it)",
             0, 1024);
     v.field("paper_results", paper_results, "",
