@@ -80,6 +80,7 @@ TEST(GridRadiusSearch, SensorSceneHasASmallReprojectionError) {
   const auto& d = clutter().data();
   // Depth in whole millimetres and x, y on a 0.12 mm grid: a point is a few hundredths of a
   // pixel off its ray (at 0.6 m, 0.06 mm is 0.05 px).
+  std::cout << "[ grid ] clutter_01: largest reprojection error " << d.reprojection_error << " px\n";
   EXPECT_GT(d.reprojection_error, 0.0);
   EXPECT_LT(d.reprojection_error, 0.2);
   EXPECT_NEAR(d.camera.fx, clutter().truth.camera.fx, 0.5);
