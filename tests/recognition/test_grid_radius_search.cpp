@@ -318,6 +318,22 @@ TEST(GridRadiusSearch, PatchFeaturesEqualTheKdTrees) {
   EXPECT_EQ(worst, 0.f);
 }
 
+TEST(GridRadiusSearch, VirtualCameraImagesKeepTheKdTree) {
+  // An unorganized scene's virtual-camera image (header.frame_id virtual_camera_frame): its
+  // pixels hold the nearest of several points, so its features never take the grid.
+  const auto& d = clutter().data();
+  auto image = std::make_shared<SceneCloud>(d.cloud->width / 4, d.cloud->height / 4);  // small: fast
+  for (std::uint32_t v = 0; v < image->height; ++v)
+    for (std::uint32_t u = 0; u < image->width; ++u) image->at(u, v) = d.cloud->at(4 * u, 4 * v);
+  image->is_dense = false;
+  image->header.frame_id = virtual_camera_frame;
+  const auto normals = compute_scene_normals(image, SceneFeatureConfig{}, DescriptorConfig{});
+  ASSERT_TRUE(normals->data().usable);
+  EXPECT_EQ(normals->data().reprojection_error, HUGE_VAL);
+  EXPECT_FALSE(detail::make_grid_search(normals->data(), normals->data().surface));
+  EXPECT_TRUE(detail::make_grid_search(d, d.surface));  // the sensor image does
+}
+
 TEST(GridRadiusSearch, UntrustedPixelsKeepTheKdTree) {
   const auto& d = clutter().data();
   // A virtual camera's image, and a cloud whose points are not on their pixels' rays.
