@@ -2,8 +2,8 @@
 """The tuning study (issue 11): one method's defaults chosen on the validation split.
 
 Usage:
-  scripts/tune.py METHOD [--work build/tuning] [--out results/tuning]
-  METHOD: point-based or segment-based
+  [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--work build/tuning] [--out results/tuning]
+  METHOD: point-based, segment-based or ppf
 
 benchmarks/tuning/base.json pins the values the study started from (the defaults before it:
 grouping threshold 4, 8 hypotheses, 2 neighbours, adaptive start 25, brute-force matching), so
@@ -14,16 +14,19 @@ Every method gets the same search and the same budget, all of it on the validati
 (benchmarks/validation, rendered into build/validation by scripts/make_validation.sh); the 24
 bundled scenes (the test split) are never read here.
 
-  stage 1  descriptor geometry, shared by both methods: SHOT support radius x keypoint spacing
+  stage 1  descriptor geometry, shared by both SHOT methods: SHOT support radius x keypoint spacing
            (model library and scene together), benchmarks/tuning/stage1_descriptors.json, run for
            both methods in one sweep (the methods are independent, so the records equal
-           single-method runs; a second METHOD reuses the sweep with --resume);
+           single-method runs; a second METHOD reuses the sweep with --resume); ppf's geometry
+           is its own: model sampling step x scene sampling distance (both relative to the
+           model diameter), benchmarks/tuning/stage1_ppf.json;
   stage 2  the method's own search, one key at a time around the stage-1 choice: the grouping
            threshold (the baseline's fixed one, the segment-based method's adaptive start), the
            hypotheses per model and the verification inlier fraction, two values each,
            benchmarks/tuning/stage2_<method>.json;
-  stage 3  finer: the support radius half a coarse step either side of the choice, with the
-           stage-2 choice, and the two best single-key changes of stage 2 combined.
+  stage 3  finer: the support radius (ppf: the scene sampling distance) half a coarse step either
+           side of the choice, with the stage-2 choice, and the two best single-key changes of
+           stage 2 combined.
 
 Choice, at every stage: among the settings within the time budget (median over scenes of the
 method's CPU seconds per scene at most 6, i.e. 3 s of wall time on 2 fully used cores; CPU time
@@ -45,7 +48,13 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TUNING = os.path.join(ROOT, "benchmarks", "tuning")
 BUDGET_CPU_S = 6.0  # median CPU seconds per scene: 3 s wall on 2 cores
-RADIUS_STEP = 0.005  # stage 3: half the coarse step (0.01) either side
+# Per method: the stage-1 grid, the sweep folder it runs in (the SHOT methods share one), and
+# the key stage 3 searches finer, with half its coarse step.
+STAGE1 = {
+    "point-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius", 0.005),
+    "segment-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius", 0.005),
+    "ppf": ("stage1_ppf.json", os.path.join("ppf", "stage1"), "ppf.generator.scene_distance", 0.0075),
+}
 
 
 def merge(a, b):
@@ -64,6 +73,19 @@ def leaf_paths(partial, prefix=""):
     return out
 
 
+def get_path(partial, dotted):
+    for k in dotted.split("."):
+        partial = partial[k]
+    return partial
+
+
+def set_path(dotted, value):
+    out = value
+    for k in reversed(dotted.split(".")):
+        out = {k: out}
+    return out
+
+
 def write_json(path, value):
     os.makedirs(os.path.dirname(path), exist_ok=True)
     tmp = path + ".tmp"
@@ -75,7 +97,7 @@ def write_json(path, value):
 
 def sweep(base, grid, out):
     """Runs `modelseg sweep` (resumable) and returns its sweep.json."""
-    cmd = [os.path.join(ROOT, "build", "modelseg"), "sweep", "--config", base, "--grid", grid,
+    cmd = [os.environ.get("MODELSEG_BIN", os.path.join(ROOT, "build", "modelseg")), "sweep", "--config", base, "--grid", grid,
            "--out", out]
     if os.path.isdir(out):
         cmd.append("--resume")
@@ -128,7 +150,7 @@ def keep_rows(src, dst, method):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("method", choices=["point-based", "segment-based"])
+    ap.add_argument("method", choices=sorted(STAGE1))
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "tuning"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "tuning"))
     a = ap.parse_args()
@@ -139,9 +161,14 @@ def main():
     out = os.path.join(a.out, a.method)
     studied = []
 
-    # Stage 1: both methods, one sweep.
-    s1_dir = os.path.join(a.work, "stage1")
-    s1 = sweep(os.path.join(TUNING, "base.json"), os.path.join(TUNING, "stage1_descriptors.json"), s1_dir)
+    # Stage 1: the SHOT methods in one sweep; ppf alone.
+    s1_grid, s1_sub, fine_key, fine_step = STAGE1[a.method]
+    s1_dir = os.path.join(a.work, s1_sub)
+    s1_base = os.path.join(TUNING, "base.json")
+    if a.method == "ppf":
+        s1_base = os.path.join(a.work, key, "base_stage1.json")
+        write_json(s1_base, merge(base, {"methods": [a.method]}))
+    s1 = sweep(s1_base, os.path.join(TUNING, s1_grid), s1_dir)
     c1 = candidates(s1_dir, s1, a.method)
     best1 = choose(c1)
     studied += [dict(c, stage=1) for c in c1]
@@ -159,16 +186,16 @@ def main():
     studied += [dict(c, stage=2) for c in c2]
     best2 = choose([best1] + c2)
 
-    # Stage 3: finer radius around the choice, and the two best single-key changes combined.
-    radius = best2["overrides"]["library"]["descriptor"]["support_radius"]
+    # Stage 3: the fine key around the choice, and the two best single-key changes combined.
+    fine = get_path(best2["overrides"], fine_key)
     with open(s2_grid) as f:
         grid2 = json.load(f)
     singles = grid2["settings"]
     ranked = sorted(zip(singles, c2), key=lambda sc: -(sc[1]["rate"] or 0))
     improving = [s for s, c in ranked if c["rate"] is not None and c["rate"] > best1["rate"]]
     settings3 = []
-    for r in (round(radius - RADIUS_STEP, 4), round(radius + RADIUS_STEP, 4)):
-        settings3.append({"library": {"descriptor": {"support_radius": r}}})
+    for v in (round(fine - fine_step, 4), round(fine + fine_step, 4)):
+        settings3.append(set_path(fine_key, v))
     if len(improving) >= 2 and leaf_paths(improving[0]) != leaf_paths(improving[1]):
         settings3.append(merge(improving[0], improving[1]))
     s3_base = merge(merge(base, {"methods": [a.method]}), best2["overrides"])

@@ -3,7 +3,7 @@
 // threads, outputs) and one section per pipeline stage. `modelseg config --print` prints it,
 // results.json stores it, and `modelseg config --reference` lists every key.
 //
-//   {"dataset": "", "methods": ["point-based", "segment-based"], "categories": [], "scenes": [],
+//   {"dataset": "", "methods": ["point-based", "segment-based", "ppf"], "categories": [], "scenes": [],
 //    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 1,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
 //    "ppf": {...},
@@ -56,8 +56,8 @@ struct EvaluationConfig {
 struct BenchConfig {
   /// Dataset folder with scenes/, groundtruth/ and models/models.json; "" = the repository's.
   std::string dataset;
-  /// The paper's two methods by default; "ppf" is opt-in: its OpenCV voting costs ~50 s CPU a scene.
-  std::vector<std::string> methods{"point-based", "segment-based"};
+  /// The paper's two methods and the alternative a user would pick, point pair features (issue 13).
+  std::vector<std::string> methods{"point-based", "segment-based", "ppf"};
   std::vector<std::string> categories;  ///< only these categories; empty = all
   std::vector<std::string> scenes;      ///< only these scenes (names); empty = all
   std::vector<std::string> models;      ///< recognise only these models; empty = the catalogue's

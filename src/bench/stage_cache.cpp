@@ -35,6 +35,13 @@ std::string stage_key(const json& config, const std::vector<std::string>& parts,
   return sha256_text(picked.dump());
 }
 
+std::string ppf_detectors_key(const json& config) {
+  return stage_key(config, {"/library", "/models", "/ppf/generator"},
+                   {"/ppf/generator/scene_sample_step", "/ppf/generator/scene_distance",
+                    "/ppf/generator/max_scene_cells", "/ppf/generator/cluster_translation",
+                    "/ppf/generator/cluster_rotation", "/ppf/generator/max_hypotheses_per_model"});
+}
+
 json StageCacheStats::to_json() const {
   json j = json::object();
   for (const auto& [stage, n] : computed) j[stage] = {{"computed", n}, {"reused", 0}};
@@ -136,11 +143,10 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   const std::string segment_based_key =
       stage_key(keyed, {"/library", "/models", "/segmentation", "/segment_based"});
   const std::string ppf_key = stage_key(keyed, {"/library", "/models", "/ppf"});
-  // The ppf detectors (trained once per library and generator setting, only if ppf runs).
+  // The ppf detectors (trained once per library and training keys, only if ppf runs).
   PpfModelsPtr ppf_models;
   if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
-    ppf_models = through(c.ppf_models, stage_key(keyed, {"/library", "/models", "/ppf/generator"}),
-                         "ppf detectors", stats,
+    ppf_models = through(c.ppf_models, ppf_detectors_key(keyed), "ppf detectors", stats,
                          [&] { return train_ppf_models(*library, config.ppf.generator); });
   const PointBasedConfig point_based = config.point_based;
   const SegmentBasedConfig segment_based = config.segment_based;

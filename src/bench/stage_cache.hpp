@@ -35,6 +35,11 @@ namespace modelseg {
 std::string stage_key(const nlohmann::json& config, const std::vector<std::string>& parts,
                       const std::vector<std::string>& drop = {});
 
+/// The key of the ppf detectors: the library, the models and the generator's training keys
+/// (sampling_step, distance_step, angles); its other keys are read at match time, so settings
+/// that differ only there share one training.
+std::string ppf_detectors_key(const nlohmann::json& config);
+
 struct StageCacheStats {
   std::map<std::string, int> computed;  ///< stage -> results computed
   std::map<std::string, int> reused;    ///< stage -> results reused

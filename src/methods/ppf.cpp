@@ -27,7 +27,7 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
   result.labels.assign(input.cloud->size(), 0);
 
   StageTimer timer;
-  std::vector<Hypothesis> hypotheses = ppf_hypotheses(*features, library, models);
+  std::vector<Hypothesis> hypotheses = ppf_hypotheses(*features, library, models, config.generator);
   result.timings.push_back(timer.lap("ppf voting"));
 
   // ICP, in parallel over hypotheses (each writes its own slot).

@@ -77,6 +77,10 @@ PpfModels::~PpfModels() = default;
 int PpfModels::size() const { return static_cast<int>(impl_->detectors.size()); }
 int PpfModels::sampled_points(int model) const { return impl_->detectors.at(model)->sampled_points(); }
 const PpfGeneratorConfig& PpfModels::config() const { return impl_->config; }
+bool PpfModels::trained_like(const PpfGeneratorConfig& c) const {
+  const PpfGeneratorConfig& t = impl_->config;
+  return t.sampling_step == c.sampling_step && t.distance_step == c.distance_step && t.angles == c.angles;
+}
 
 PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorConfig& config) {
   auto impl = std::make_unique<PpfModels::Impl>();
@@ -91,7 +95,6 @@ PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorCon
     auto det = std::make_unique<Detector>(config.sampling_step, config.distance_step,
                                           static_cast<double>(config.angles));
     const double diameter = library.info(m).diameter;
-    det->setSearchParams(config.cluster_translation * diameter, config.cluster_rotation, false);
     // Drost et al. sample the model with a distance of sampling_step x diameter. OpenCV's own
     // grid has 1 / sampling_step cells per side of the bounding box, so it is finer along the
     // thin sides of a plate or a peg; its training cost grows with the square of the points
@@ -105,11 +108,13 @@ PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorCon
 }
 
 std::vector<Hypothesis> ppf_hypotheses(const SceneFeatures& scene, const ModelLibrary& library,
-                                       const PpfModels& models, PpfStats* stats) {
+                                       const PpfModels& models, const PpfGeneratorConfig& config,
+                                       PpfStats* stats) {
   if (models.size() != library.size())
     throw std::invalid_argument("ppf_hypotheses: detectors were trained on another model library");
+  if (!models.trained_like(config))
+    throw std::invalid_argument("ppf_hypotheses: detectors were trained with other training keys");
   const auto& sd = scene.data();
-  const PpfGeneratorConfig& config = models.config();
   // The scene as OpenCV's N x 6 matrix: finite points off the removed plane with a finite normal
   // (oriented towards the camera, i.e. outwards on the visible surfaces, as the model's).
   std::vector<int> points;
@@ -147,6 +152,9 @@ std::vector<Hypothesis> ppf_hypotheses(const SceneFeatures& scene, const ModelLi
     std::vector<cv::ppf_match_3d::Pose3DPtr> results;
     {
       std::lock_guard<std::mutex> lock(*impl.locks[m]);
+      // The clustering thresholds are match-time keys: set them under the detector's lock.
+      impl.detectors[m]->setSearchParams(config.cluster_translation * impl.diameters[m],
+                                         config.cluster_rotation, false);
       impl.detectors[m]->match(mat, results, config.scene_sample_step, step);
     }
     // OpenCV sorts its clusters by votes with std::sort (not stable): order ties by the pose so

@@ -102,7 +102,11 @@ class PpfModels {
   int size() const;
   /// Model points OpenCV kept after its sampling, per model.
   int sampled_points(int model) const;
+  /// The configuration trained with; only its training keys (sampling_step, distance_step,
+  /// angles) are fixed by the training, the others are read at match time.
   const PpfGeneratorConfig& config() const;
+  /// Whether `config`'s training keys equal those trained with.
+  bool trained_like(const PpfGeneratorConfig& config) const;
   Impl& impl() const { return *impl_; }
 
  private:
@@ -123,8 +127,10 @@ struct PpfStats {
 
 /// Pose hypotheses (not refined, not verified; `correspondences` holds OpenCV's votes), at most
 /// max_hypotheses_per_model per model, in model order, most votes first. `models` must have been
-/// trained on `library`.
+/// trained on `library` with `config`'s training keys; the scene sampling, the clustering and the
+/// number of poses are read from `config`.
 std::vector<Hypothesis> ppf_hypotheses(const SceneFeatures& scene, const ModelLibrary& library,
-                                       const PpfModels& models, PpfStats* stats = nullptr);
+                                       const PpfModels& models, const PpfGeneratorConfig& config,
+                                       PpfStats* stats = nullptr);
 
 }  // namespace modelseg

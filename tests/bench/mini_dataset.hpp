@@ -136,10 +136,13 @@ inline Pipeline fake_pipeline(const fs::path& root, std::shared_ptr<FakeState> s
   return p;
 }
 
-/// A bench configuration for the mini dataset at `root`: no figures (the panels are tested on
-/// their own; keeps the tests fast), the test copy of the paper's numbers.
+/// A bench configuration for the mini dataset at `root`: the paper's two methods (the runner's
+/// mechanics do not depend on the method; ppf's training would only add time, and it runs in
+/// the end-to-end test), no figures (the panels are tested on their own; keeps the tests fast),
+/// the test copy of the paper's numbers.
 inline BenchConfig mini_config(const fs::path& root) {
   BenchConfig c;
+  c.methods = {"point-based", "segment-based"};
   c.dataset = root.string();
   c.figures = false;
   c.paper_results = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();

@@ -102,10 +102,7 @@ Pipeline recording_pipeline(const fs::path& root, std::shared_ptr<test::FakeStat
 }
 
 BenchRun run_mini(const fs::path& root, const fs::path& out, bool resume, BenchPlan& plan) {
-  BenchConfig c;
-  c.dataset = root.string();
-  c.figures = false;
-  c.paper_results = (fs::path(modelseg::source_dir()) / "tests" / "bench" / "paper_results.json").string();
+  const BenchConfig c = test::mini_config(root);
   plan = plan_bench(c, out, resume);
   std::ostringstream log;
   Progress progress(log, int(plan.scenes.size()), false);

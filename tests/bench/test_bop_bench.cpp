@@ -163,6 +163,7 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
   EXPECT_LT(gt.instances[0].visible_fraction, 0.95) << "the shaft lies in front of the faceplate";
 
   BenchConfig c;
+  c.methods = {"point-based", "segment-based"};  // the two methods the fake pipeline has
   c.dataset = data.string();
   c.figures = false;
   c.paper_results = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();

@@ -33,7 +33,7 @@ std::string config_error(const std::string& text) {
 
 TEST(BenchConfig, DefaultsAreThePaperBenchmarkWithEveryStageAsASection) {
   const BenchConfig c = load_bench_config("");
-  EXPECT_EQ(c.methods, (std::vector<std::string>{"point-based", "segment-based"}));  // ppf opt-in
+  EXPECT_EQ(c.methods, (std::vector<std::string>{"point-based", "segment-based", "ppf"}));
   EXPECT_TRUE(c.dataset.empty());
   EXPECT_TRUE(c.scenes.empty());
   const nlohmann::json j = to_json(c);

@@ -16,13 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace modelseg;
 
-BenchConfig config_for(const fs::path& root) {
-  BenchConfig c;
-  c.dataset = root.string();
-  c.figures = false;
-  c.paper_results = (fs::path(modelseg::source_dir()) / "tests" / "bench" / "paper_results.json").string();
-  return c;
-}
+BenchConfig config_for(const fs::path& root) { return test::mini_config(root); }
 
 BenchRun run_once(const BenchConfig& c, const fs::path& out, bool resume, std::shared_ptr<test::FakeState> state) {
   std::ostringstream log;

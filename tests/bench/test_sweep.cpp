@@ -218,6 +218,22 @@ TEST(StageCache, KeysDependOnlyOnTheKeysAStageReads) {
   EXPECT_EQ(stage_key(ja, {"/segmentation"}), stage_key(jc, {"/segmentation"}));
 }
 
+TEST(StageCache, PpfSettingsThatDifferOnlyAtMatchTimeShareTheTraining) {
+  BenchConfig a, scene, poses, model;
+  scene.ppf.generator.scene_distance = a.ppf.generator.scene_distance * 1.5;
+  scene.ppf.generator.scene_sample_step = a.ppf.generator.scene_sample_step / 2;
+  poses.ppf.generator.max_hypotheses_per_model = a.ppf.generator.max_hypotheses_per_model + 4;
+  poses.ppf.generator.cluster_rotation = a.ppf.generator.cluster_rotation * 2;
+  model.ppf.generator.sampling_step = a.ppf.generator.sampling_step * 1.3;
+  const std::string key = ppf_detectors_key(to_json(a));
+  EXPECT_EQ(ppf_detectors_key(to_json(scene)), key);
+  EXPECT_EQ(ppf_detectors_key(to_json(poses)), key);
+  EXPECT_NE(ppf_detectors_key(to_json(model)), key);
+  BenchConfig angles = a;
+  angles.ppf.generator.angles = a.ppf.generator.angles + 6;
+  EXPECT_NE(ppf_detectors_key(to_json(angles)), key);
+}
+
 TEST(Merge, BenchShardsMergeToExactlyTheSingleProcessOutputForN1To3) {
   const fs::path root = test::make_mini_dataset("merge_bench");
   const BenchConfig c = test::mini_config(root);

@@ -64,7 +64,10 @@ TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
 
   const test::CliResult check = test::run_cli("dataset check --deep --dataset '" + root.string() + "'");
   ASSERT_EQ(check.code, 0) << check.output;
-  write_text_atomic(root / "config.json", json{{"dataset", root.string()}, {"figures", false}}.dump());
+  write_text_atomic(root / "config.json", json{{"dataset", root.string()},
+                                                   {"methods", {"point-based", "segment-based"}},
+                                                   {"figures", false}}
+                                                  .dump());
   const fs::path results = root / "out";
   const test::CliResult bench =
       test::run_cli("bench --config '" + (root / "config.json").string() + "' --out '" + results.string() + "'");
