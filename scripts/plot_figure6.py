@@ -55,7 +55,9 @@ def main(argv):
                              sharex=True, squeeze=False)
     series = [(m, False) for m in methods]
     if has_paper:
-        series = [s for m in methods for s in ((m, False), (m, True))]
+        # Hatched paper bars only for the methods the paper reports (not ppf).
+        in_paper = {r["method"] for r in rows if number(r.get("paper")) is not None}
+        series = [s for m in methods for s in ((m, False), (m, True)) if not s[1] or m in in_paper]
     width = 0.8 / max(1, len(series))
     for ax, cat in zip(axes[:, 0], categories):
         for k, (method, paper) in enumerate(series):

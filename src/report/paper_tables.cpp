@@ -92,6 +92,12 @@ std::string md_header(const std::vector<std::string>& cells) {
   return s + "\n";
 }
 
+/// Whether the paper reports `method` (its Table 1 has a column for it): only then do the tables
+/// give it paper and difference columns.
+bool in_paper(const PaperResults* paper, const std::string& method) {
+  return paper && paper_table1(paper, method);
+}
+
 std::string text_of(const json& j, const char* key) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return "";
@@ -111,7 +117,7 @@ std::string table1_csv(const Aggregates& a, const PaperResults* paper) {
   std::vector<std::string> header{"model"};
   for (const auto& m : methods) {
     header.push_back(m);
-    if (paper) {
+    if (in_paper(paper, m)) {
       header.push_back(m + " paper");
       header.push_back(m + " difference");
     }
@@ -124,7 +130,7 @@ std::string table1_csv(const Aggregates& a, const PaperResults* paper) {
       const double v = measured(m);
       row.push_back(format_number(v));
       any = any || std::isfinite(v);
-      if (paper) {
+      if (in_paper(paper, m)) {
         const double p = from_paper(m);
         row.push_back(format_number(p));
         row.push_back(std::isfinite(v) && std::isfinite(p) ? format_number(v - p) : "");
@@ -229,7 +235,7 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     std::vector<std::string> header{"model"};
     for (const auto& m : methods) {
       header.push_back(m);
-      if (paper) {
+      if (in_paper(paper, m)) {
         header.push_back("paper");
         header.push_back("difference");
       }
@@ -240,7 +246,7 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
       for (const auto& m : methods) {
         const double v = printed ? kNaN : rate(a, m, model, kAllCategories);
         cells.push_back(pct(v));
-        if (paper) {
+        if (in_paper(paper, m)) {
           const auto* rows = paper_table1(paper, m);
           double p = kNaN;
           if (rows)
@@ -273,7 +279,7 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     if (f.find("figure6") != std::string::npos) md << "![Figure 6](" << f << ")\n\n";
   for (const auto& m : methods) {
     md << "### " << m << "\n\n";
-    if (paper) md << "Measured (paper), percent.\n\n";
+    if (in_paper(paper, m)) md << "Measured (paper), percent.\n\n";
     std::vector<std::string> header{"model"};
     for (const auto& c : a.categories) header.push_back(c);
     header.push_back(kAllCategories);

@@ -122,14 +122,14 @@ TEST(Tables, Table1AndFigure6SideBySideWithThePaper) {
   const Aggregates a = aggregate(records(), {"simple"}, {"faceplate", "bolt sensor"});
   const PaperResults p = paper();
   const std::string t1 = table1_csv(a, &p);
-  EXPECT_EQ(lines(t1)[0],
-            "model,point-based,point-based paper,point-based difference,segment-based,"
-            "segment-based paper,segment-based difference");
-  EXPECT_TRUE(has_line(t1, "faceplate,100,90,10,100,,"));
-  EXPECT_TRUE(has_line(t1, "bolt sensor,0,70,-70,100,,"));
+  // The paper here reports only point-based: a method it does not report (as ppf) gets no
+  // paper or difference columns.
+  EXPECT_EQ(lines(t1)[0], "model,point-based,point-based paper,point-based difference,segment-based");
+  EXPECT_TRUE(has_line(t1, "faceplate,100,90,10,100"));
+  EXPECT_TRUE(has_line(t1, "bolt sensor,0,70,-70,100"));
   // "average": our mean over models against the mean of the paper's rows (80, not its 79).
-  EXPECT_TRUE(has_line(t1, "average,50,80,-30,100,,"));
-  EXPECT_TRUE(has_line(t1, "average (printed),,79,,,,"));
+  EXPECT_TRUE(has_line(t1, "average,50,80,-30,100"));
+  EXPECT_TRUE(has_line(t1, "average (printed),,79,,"));
   const std::string f6 = figure6_csv(a, &p);
   EXPECT_EQ(lines(f6)[0], "method,model,category,measured,paper,difference,unit");
   EXPECT_TRUE(has_line(f6, "point-based,faceplate,simple,100,91.67,8.329999999999998,%"));
