@@ -242,7 +242,8 @@ std::map<int, InstanceAttribution> attribute_instances(
       continue;
     }
     if (!d.patch_based) {
-      a.stage = a.correct_correspondences >= 3 ? "no_correct_hypothesis" : "no_correspondences";
+      a.stage = !d.correspondence_based || a.correct_correspondences >= 3 ? "no_correct_hypothesis"
+                                                                          : "no_correspondences";
       continue;
     }
     if (reaching.empty()) {

@@ -17,6 +17,20 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
   return d;
 }
 
+RecognitionDiagnostics ppf_diagnostics(const std::vector<Pose>& initial,
+                                       const std::vector<Hypothesis>& refined,
+                                       const VerificationResult& verified,
+                                       const ModelLibrary& library) {
+  RecognitionDiagnostics d = start_diagnostics(library);
+  d.correspondence_based = false;
+  for (std::size_t k = 0; k < refined.size() && k < initial.size(); ++k) {
+    d.hypotheses.push_back({library.find(refined[k].model), initial[k], refined[k].pose,
+                            refined[k].correspondences, -1, -1});
+    if (k < verified.verdicts.size()) d.decisions.push_back({int(k), -1, verified.verdicts[k], false});
+  }
+  return d;
+}
+
 PatchDiagnosticsRecorder::PatchDiagnosticsRecorder(const ModelLibrary& library)
     : library_(library), d_(start_diagnostics(library)) {
   d_.patch_based = true;

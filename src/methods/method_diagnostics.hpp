@@ -19,6 +19,14 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
                                                const SceneFeatures& features,
                                                const ModelLibrary& library);
 
+/// ppf's diagnostics: every clustered pose OpenCV returned (`initial`, before ICP) with its
+/// refined pose (`refined`, the same order, votes in `correspondences`) and verification's
+/// verdict on each; no correspondences (ppf votes with point pairs).
+RecognitionDiagnostics ppf_diagnostics(const std::vector<Pose>& initial,
+                                       const std::vector<Hypothesis>& refined,
+                                       const VerificationResult& verified,
+                                       const ModelLibrary& library);
+
 /// The segment-based method's diagnostics, recorded as it goes: per surface patch its points, its
 /// own matches (each patch is described on its own points), each verification's hypotheses (poses before and after ICP; one
 /// entry per distinct initial pose of a model) and verdicts, dropped hypotheses and the outcome.

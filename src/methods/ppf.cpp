@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 
+#include "methods/method_diagnostics.hpp"
 #include "methods/verify_and_label.hpp"
 #include "recognition/scene_feature_cache.hpp"
 
@@ -32,14 +33,18 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
 
   // ICP, in parallel over hypotheses (each writes its own slot).
   const int n = static_cast<int>(hypotheses.size());
+  std::vector<Pose> initial;
+  for (const auto& h : hypotheses) initial.push_back(h.pose);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i)
     hypotheses[i].pose = refine_pose_icp(*features, library, library.find(hypotheses[i].model),
                                          hypotheses[i].pose, config.icp);
   result.timings.push_back(timer.lap("icp"));
 
-  verify_and_label(*features, input, hypotheses, library, config.verification, config.labeling,
-                   result);
+  const VerificationResult verified = verify_and_label(
+      *features, input, hypotheses, library, config.verification, config.labeling, result);
+  // Diagnostics for the failure attribution: OpenCV's poses, refined, and the verdicts.
+  result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
   return result;
 }
 

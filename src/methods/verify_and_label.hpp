@@ -12,10 +12,12 @@
 namespace modelseg {
 
 /// Verifies `hypotheses` on the whole scene and labels the scene points with the accepted ones:
-/// sets result.hypotheses and result.labels, appends the "verification" and "labeling" timings.
-void verify_and_label(const SceneFeatures& features, const SceneInput& input,
-                      const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
-                      const VerificationConfig& verification, const LabelingConfig& labeling,
-                      MethodResult& result);
+/// sets result.hypotheses and result.labels, appends the "verification" and "labeling" timings,
+/// and returns the verification (its verdicts, for the diagnostics).
+VerificationResult verify_and_label(const SceneFeatures& features, const SceneInput& input,
+                                    const std::vector<Hypothesis>& hypotheses,
+                                    const ModelLibrary& library,
+                                    const VerificationConfig& verification,
+                                    const LabelingConfig& labeling, MethodResult& result);
 
 }  // namespace modelseg

@@ -61,6 +61,9 @@ struct DiagnosticPatch {
 struct RecognitionDiagnostics {
   bool recorded = false;  ///< false: the method kept no diagnostics (nothing to attribute)
   bool patch_based = false;  ///< the method recognises surface patches (segment-based)
+  /// The method generates hypotheses from descriptor correspondences (false: ppf, which votes
+  /// with point pairs; its misses without a correct pose are no_correct_hypothesis).
+  bool correspondence_based = true;
   std::vector<std::string> models;  ///< library model names, by index
   std::vector<DiagnosticCorrespondence> correspondences;
   std::vector<GeneratedHypothesis> hypotheses;

@@ -44,8 +44,9 @@ namespace modelseg {
 
 struct PpfGeneratorConfig {
   /// Model sampling step relative to the model's bounding-box diagonal (OpenCV's
-  /// relativeSamplingStep; Drost et al.'s tau_d = 0.05, OpenCV's constructor example).
-  double sampling_step = 0.05;
+  /// relativeSamplingStep). 0.065, chosen by the tuning study on the validation split (README
+  /// "Tuning study"; OpenCV's example and Drost et al.'s tau_d: 0.05).
+  double sampling_step = 0.065;
   /// OpenCV's relativeDistanceStep (0.05 as its documentation); OpenCV 4.6 stores it but
   /// quantises pair distances by sampling_step.
   double distance_step = 0.05;
@@ -55,8 +56,9 @@ struct PpfGeneratorConfig {
   /// relativeSceneSampleStep; 1/40 as in OpenCV's sample ppf_load_match.cpp).
   double scene_sample_step = 0.025;
   /// Scene sampling step relative to the model diameter (what OpenCV documents for
-  /// relativeSceneDistance; 0.05 as its sample and as the model's sampling step).
-  double scene_distance = 0.05;
+  /// relativeSceneDistance). 0.0975, chosen by the tuning study on the validation split (OpenCV's
+  /// sample: 0.05, over the time budget there).
+  double scene_distance = 0.0975;
   /// At most this many grid cells per axis of the scene box (memory: (cells + 1)^3 vectors).
   int max_scene_cells = 200;
   /// Pose clustering (setSearchParams): poses closer than cluster_translation x diameter and

@@ -100,6 +100,25 @@ TEST(Attribution, CorrespondencesDecideBetweenNoCorrespondencesAndNoCorrectHypot
   EXPECT_TRUE(a.at(1).criterion.empty());
 }
 
+TEST(Attribution, WithoutCorrespondencesAMissWithoutACorrectPoseIsNoCorrectHypothesis) {
+  // ppf votes with point pairs: its diagnostics have hypotheses and verdicts, no correspondences.
+  RecognitionDiagnostics d = empty_diagnostics();
+  d.correspondence_based = false;
+  // Instance 1: a correct pose that verification rejected; instance 2: only a pose 5 cm off;
+  // instance 3 (shaft): nothing.
+  d.hypotheses.push_back({0, at(0.001, 0.0, 1.0), at(0.0, 0.0, 1.0), 40, -1, -1});
+  d.hypotheses.push_back({0, at(0.55, 0.0, 1.0), at(0.55, 0.0, 1.0), 30, -1, -1});
+  d.decisions.push_back({0, -1, VerificationVerdict::inlier_fraction, false});
+  d.decisions.push_back({1, -1, VerificationVerdict::supported, false});
+  const auto a = attribute(d);
+  EXPECT_EQ(a.at(1).stage, "rejected");
+  EXPECT_EQ(a.at(1).criterion, "inlier_fraction");
+  EXPECT_EQ(a.at(2).stage, "no_correct_hypothesis");
+  EXPECT_EQ(a.at(3).stage, "no_correct_hypothesis");
+  d.correspondence_based = true;  // the same misses of a SHOT method had no correspondences
+  EXPECT_EQ(attribute(d).at(3).stage, "no_correspondences");
+}
+
 TEST(Attribution, SymmetricKeypointsAreCorrectCorrespondences) {
   const GroundTruth gt = truth();
   const LabelImage l = labels();
