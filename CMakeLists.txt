@@ -148,19 +148,22 @@ if(MODELSEG_BUILD_BENCHMARKS)
 endif()
 
 if(MODELSEG_FUZZ)
-  # One libFuzzer program per reader: fuzz/fuzz_<reader>.cpp, linked to the area that reads it;
-  # fuzz_mesh.cpp makes one program per mesh format.
-  set(MODELSEG_FUZZ_LIB_fuzz_config modelseg_core)
-  set(MODELSEG_FUZZ_LIB_fuzz_models_json modelseg_models)
-  set(MODELSEG_FUZZ_LIB_fuzz_mesh modelseg_models)
-  set(MODELSEG_FUZZ_LIB_fuzz_results modelseg_report)
+  # One libFuzzer program per reader: fuzz/fuzz_<reader>.cpp; fuzz_mesh.cpp makes one program per
+  # mesh format. They link only the readers (a small library of the source files that read the
+  # fuzzed formats), not the areas with PCL's feature and recognition code: a cold build of the
+  # fuzz targets then compiles about 20 files instead of about 150 (README "Reliability").
+  set(MODELSEG_FUZZ_READER_SOURCES
+      dataset/scene_cloud.cpp dataset/scene_io.cpp dataset/groundtruth.cpp dataset/png_io.cpp
+      models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp
+      report/compare.cpp report/records.cpp report/csv.cpp
+      evaluation/segmentation_metrics.cpp evaluation/contingency.cpp evaluation/boundary.cpp)
+  list(TRANSFORM MODELSEG_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/)
+  add_library(modelseg_fuzz_readers STATIC ${MODELSEG_FUZZ_READER_SOURCES})
+  target_link_libraries(modelseg_fuzz_readers PUBLIC modelseg_core assimp::assimp ${PCL_IO_LIBRARIES} PNG::PNG)
+  target_include_directories(modelseg_fuzz_readers SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
   file(GLOB fuzz_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/fuzz_*.cpp)
   foreach(src ${fuzz_sources})
     get_filename_component(fname ${src} NAME_WE)
-    set(lib ${MODELSEG_FUZZ_LIB_${fname}})
-    if(NOT lib)
-      set(lib modelseg_dataset)
-    endif()
     set(programs ${fname})
     if(fname STREQUAL "fuzz_mesh")
       set(programs fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj)
@@ -171,7 +174,7 @@ if(MODELSEG_FUZZ)
         string(REPLACE "fuzz_mesh_" "." ext ${prog})
         target_compile_definitions(${prog} PRIVATE MODELSEG_FUZZ_MESH_EXT="${ext}")
       endif()
-      target_link_libraries(${prog} PRIVATE ${lib})
+      target_link_libraries(${prog} PRIVATE modelseg_fuzz_readers)
       target_link_options(${prog} PRIVATE -fsanitize=fuzzer)
     endforeach()
   endforeach()
