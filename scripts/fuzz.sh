@@ -58,7 +58,9 @@ for t in "${targets[@]}"; do
   rc=$?
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
-  n=$(find "$crashes" -type f | wc -l)
+  # Findings only: libFuzzer also saves slow-unit-* (an input over 10 s, e.g. a large scene on a
+  # loaded machine), which is not one.
+  n=$(find "$crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   printf "%-18s %10s %12s %8s\n" "$t" "$seconds" "$execs" "$n" >&2
   if ((rc != 0 || n > 0)); then failed=1; echo "fuzz: $t: see $log and $crashes/" >&2; fi
 done
