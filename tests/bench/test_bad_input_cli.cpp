@@ -158,6 +158,21 @@ TEST_F(BadInputCli, UnwritableLabelsPcdNamesTheFile) {
   EXPECT_TRUE(has(c.err, (dir_ / "ro" / "l.pcd").string() + ": cannot be written")) << c.err;
 }
 
+// The same item where permissions do not hold (root, as CI runs): an output's folder that is a
+// file cannot be created by anyone. Both outputs of `segment` are checked before any work.
+TEST_F(BadInputCli, AnOutputBelowAFileNamesTheFileEvenAsRoot) {
+  write_text_atomic(dir_ / "plain", "x\n");
+  const std::string scene = (repo / "scenes" / "simple" / "simple_01.pcd").string();
+  Cli c = run("segment --scene " + scene + " --out " + (dir_ / "plain" / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "plain" / "l.pcd").string() + ": cannot be written")) << c.err;
+  c = run("segment --scene " + scene + " --out " + (dir_ / "l.pcd").string() + " --preview " +
+          (dir_ / "plain" / "sub" / "p.png").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "plain" / "sub" / "p.png").string() + ": cannot be written")) << c.err;
+  EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
+}
+
 // Item 4: what an error quotes is cut.
 TEST_F(BadInputCli, AHugePathInAConfigIsNotEchoedWhole) {
   const std::string path = "/nowhere/" + std::string(2'000'000, 'p');
