@@ -4,6 +4,9 @@
 #   scripts/fuzz.sh            60 s per target
 #   scripts/fuzz.sh 3600       an hour per target
 #   TARGETS="fuzz_config fuzz_results" scripts/fuzz.sh 30   only these targets
+#   FUZZ_TIMEOUT=600 scripts/fuzz.sh 3600   seconds one input may take (default 25; libFuzzer
+#                                           counts wall time, so raise it under nice -n 19 on a
+#                                           busy machine, where a 7 ms input can wait 30 s)
 # Seed corpora are made at run time from the repository's files (scenes, models, ground truth,
 # configs, results) plus the small hand-made seeds in fuzz/seeds/, into build-fuzz/corpus/
 # (git-ignored), where libFuzzer also keeps what it finds. A crash is saved as
@@ -53,15 +56,17 @@ for t in "${targets[@]}"; do
   log="$build/crashes/$t.log"
   # -rss_limit_mb: an input that makes a reader allocate gigabytes is a finding too.
   set +e
-  "$build/$t" -max_total_time="$seconds" -timeout=25 -rss_limit_mb=2560 -print_final_stats=1 \
+  t0=$(date +%s)
+  "$build/$t" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-25}" -rss_limit_mb=2560 -print_final_stats=1 \
     -artifact_prefix="$crashes/" "$corpus" >"$log" 2>&1
   rc=$?
+  ran=$(($(date +%s) - t0))  # less than asked when the target stopped at a finding
   set -e
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   # Findings only: libFuzzer also saves slow-unit-* (an input over 10 s, e.g. a large scene on a
   # loaded machine), which is not one.
   n=$(find "$crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
-  printf "%-18s %10s %12s %8s\n" "$t" "$seconds" "$execs" "$n" >&2
+  printf "%-18s %10s %12s %8s\n" "$t" "$ran" "$execs" "$n" >&2
   if ((rc != 0 || n > 0)); then failed=1; echo "fuzz: $t: see $log and $crashes/" >&2; fi
 done
 exit $failed
