@@ -4,6 +4,11 @@
 # report fails the test that caused it (-fno-sanitize-recover=all, halt_on_error).
 #   scripts/test_sanitize.sh                 build and run every test
 #   scripts/test_sanitize.sh -R Reliability  extra arguments go to ctest
+#   PROGRAMS="test_core test_models" scripts/test_sanitize.sh
+#       build and run one test program at a time, in this order (results come as each program
+#       is built: on a busy 2-core machine the whole build takes hours); a CLI test needs
+#       `modelseg`, so list it before the programs whose tests run it (test_bench); extra
+#       arguments then go to each program (--gtest_filter=...)
 # Packages: the default ones (scripts/setup.sh); gcc's libasan/libubsan come with build-essential.
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -19,6 +24,20 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/scripts/lsan.supp:print_suppressions=0}"
 start=$(date +%s)
 cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMODELSEG_SANITIZE=ON -DMODELSEG_BUILD_BENCHMARKS=OFF
+if [[ -n "${PROGRAMS:-}" ]]; then
+  export MODELSEG_BINARY="$build/modelseg"
+  failed=0
+  for p in $PROGRAMS; do
+    t0=$(date +%s)
+    cmake --build "$build" -j "$jobs" --target "$p"
+    t1=$(date +%s)
+    rc=0
+    [[ "$p" == modelseg ]] || "$build/$p" "$@" || rc=$?
+    ((rc == 0)) || failed=1
+    echo "test_sanitize: $p: build $((t1 - t0)) s, run $(($(date +%s) - t1)) s, exit $rc" >&2
+  done
+  exit $failed
+fi
 cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 # Tests get more time: ASan makes the suite about 2-3 times slower.
