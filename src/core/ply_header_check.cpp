@@ -33,6 +33,23 @@ struct PlyElement {
   std::uint64_t min_ascii_bytes = 0;   ///< one record: a digit and a separator per value or list
 };
 
+// A second vertex or face list: which one a reader uses is ambiguous, and assimp's PLY reader
+// (Debian's libassimp 5.2.4) sizes its vertex array by the first `element vertex` and its face
+// array by the first face list (`face` or `tristrips`), then writes every later record past
+// their ends (heap corruption; "malloc(): corrupted top size" aborts the process; fixed upstream
+// after 5.2, assimp issue 5729). Found by fuzz_mesh_ply as a corrupted ASan heap.
+void check_ply_element_kinds(const fs::path& file, const std::vector<PlyElement>& elements) {
+  std::map<std::string, std::string> first;  // kind -> the first element of that kind
+  for (const auto& e : elements) {
+    const std::string kind = e.name == "vertex" ? "vertex" : e.name == "face" || e.name == "tristrips" ? "face" : e.name;
+    const auto [it, added] = first.emplace(kind, e.name);
+    if (!added)
+      throw InputError(file, "PLY header declares " + (kind == "face" ? std::string("a face list") : "element " + quote_cut(e.name, 40)) +
+                                 " twice (elements \"" + quote_cut(it->second, 40) + "\" and \"" + quote_cut(e.name, 40) +
+                                 "\"): which one counts is ambiguous");
+  }
+}
+
 }  // namespace
 
 void check_ply_header_sizes(const fs::path& file) {
@@ -90,6 +107,7 @@ void check_ply_header_sizes(const fs::path& file) {
     }
   }
   if (!ended) throw InputError(file, "PLY header has no end_header line");
+  check_ply_element_kinds(file, elements);
   if (format != "ascii" && format != "binary_little_endian" && format != "binary_big_endian")
     throw InputError(file, "PLY header: unknown format \"" + quote_cut(format, 40) +
                                "\" (expected ascii, binary_little_endian or binary_big_endian)");

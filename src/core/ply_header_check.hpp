@@ -15,7 +15,9 @@ namespace modelseg {
 /// line, an unknown property type) or its elements need more bytes than the file holds after
 /// the header: in a binary body each record takes at least the sum of its scalar properties'
 /// sizes plus each list's count field; in an ASCII body at least two characters (a digit and a
-/// separator) per scalar property and per list. Does nothing for a plausible header.
+/// separator) per scalar property and per list. An element declared twice (two `vertex`
+/// lists, or `face` and `tristrips`) is refused too: assimp 5.2 writes past its arrays on it.
+/// Does nothing for a plausible header.
 void check_ply_header_sizes(const std::filesystem::path& file);
 
 }  // namespace modelseg

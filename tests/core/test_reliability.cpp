@@ -194,4 +194,30 @@ TEST(ReliablePlyHeader, ClaimedElementCountsAreCheckedAgainstTheFile) {
   fs::remove_all(d);
 }
 
+// assimp 5.2 writes past its vertex or face array when a second list follows the first (found
+// by fuzz_mesh_ply; tests/models/test_mesh_guards.cpp has the whole load).
+TEST(ReliablePlyHeader, AnElementDeclaredTwiceIsRefused) {
+  const fs::path d = fresh("ply_twice");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_ply_header_sizes(d / name); });
+  };
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  std::string e = check("vv.ply", "ply\nformat ascii 1.0\nelement vertex 1\n" + xyz + "element vertex 2\n" + xyz +
+                                      "end_header\n0 0 0\n1 2 3\n1 2 3\n");
+  EXPECT_NE(e.find("vv.ply: PLY header declares element vertex twice (elements \"vertex\" and \"vertex\")"),
+            std::string::npos) << e;
+  e = check("sf.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                          "element tristrips 1\nproperty list int int vertex_indices\nelement face 1\n"
+                          "property list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n");
+  EXPECT_NE(e.find("sf.ply: PLY header declares a face list twice (elements \"tristrips\" and \"face\")"),
+            std::string::npos) << e;
+  // One vertex list and one face list, as every mesh has, pass.
+  EXPECT_EQ(check("ok.ply", "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                                "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n"
+                                "0 1 0\n3 0 1 2\n"),
+            "(no error)");
+  fs::remove_all(d);
+}
+
 }  // namespace

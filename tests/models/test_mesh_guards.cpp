@@ -71,6 +71,28 @@ TEST(MeshGuards, HugeElementCountIsRefusedBeforeAssimpAllocates) {
   fs::remove_all(dir);
 }
 
+// Found by fuzz_mesh_ply (a corrupted ASan heap): a second vertex list, or a face list after a
+// triangle strip, made assimp 5.2 write past the arrays it sized by the first list; the
+// process then aborted ("malloc(): corrupted top size") or went on with a corrupted heap.
+TEST(MeshGuards, ASecondVertexOrFaceListIsRefusedBeforeAssimpWritesPastItsArrays) {
+  const fs::path dir = temp_dir("guards_twice");
+  const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
+  std::string vv = "ply\nformat ascii 1.0\nelement vertex 1\n" + xyz + "element vertex 50\n" + xyz +
+                   "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n";
+  for (int i = 0; i < 50; ++i) vv += "1 2 3\n";
+  write_text_atomic(dir / "two_vertex_lists.ply", vv + "3 0 0 0\n");
+  std::string msg = input_error([&] { load_mesh(dir / "two_vertex_lists.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "two_vertex_lists.ply: PLY header declares element vertex twice")) << msg;
+  std::string sf = "ply\nformat ascii 1.0\nelement vertex 3\n" + xyz +
+                   "element tristrips 1\nproperty list int int vertex_indices\nelement face 20\n"
+                   "property list uchar int vertex_indices\nend_header\n0 0 0\n20 0 0\n0 20 0\n4 0 1 2 1\n";
+  for (int i = 0; i < 20; ++i) sf += "3 0 1 2\n";
+  write_text_atomic(dir / "strip_then_faces.ply", sf);
+  msg = input_error([&] { load_mesh(dir / "strip_then_faces.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "strip_then_faces.ply: PLY header declares a face list twice")) << msg;
+  fs::remove_all(dir);
+}
+
 // The program: a catalogue naming the fuzzed file is bad input (exit 2, the file named), no abort.
 TEST(MeshGuards, RecognizeWithTheFuzzedMeshExitsWithInputError) {
   const char* binary = std::getenv("MODELSEG_BINARY");
