@@ -91,6 +91,11 @@ TEST(MeshGuards, ASecondVertexOrFaceListIsRefusedBeforeAssimpWritesPastItsArrays
   msg = input_error([&] { load_mesh(dir / "strip_then_faces.ply", "mm", false); });
   EXPECT_TRUE(contains(msg, "strip_then_faces.ply: PLY header declares a face list twice")) << msg;
   fs::remove_all(dir);
+  // The fuzzer's own input (fuzz/known_crashes/README.md).
+  const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_two_vertex_lists.ply";
+  ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
+  msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
+  EXPECT_TRUE(contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header declares element vertex twice")) << msg;
 }
 
 // The program: a catalogue naming the fuzzed file is bad input (exit 2, the file named), no abort.
