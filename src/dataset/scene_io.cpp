@@ -134,6 +134,17 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   if (blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height)
     throw InputError(file, "truncated: fewer points than the header declares");
   if (blob.width == 0 || blob.height == 0) throw InputError(file, "has no points");  // PCL's conversion indexes point 0
+  // PCL's conversion copies each field from its offset in every point: a field reaching past the
+  // point (a corrupt header PCL accepted) reads past the body (found by fuzz_pcd_scene).
+  for (const auto& f : blob.fields) {
+    const std::uint64_t end = std::uint64_t{f.offset} + static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(f.count, 1);
+    if (end > blob.point_step)
+      throw InputError(file, "corrupt header: field " + quote_cut(f.name, 40) + " ends at byte " + std::to_string(end) +
+                                 " of a " + std::to_string(blob.point_step) + "-byte point");
+  }
+  if (std::uint64_t{blob.row_step} < std::uint64_t{blob.width} * blob.point_step)
+    throw InputError(file, "corrupt header: rows of " + std::to_string(blob.row_step) + " bytes hold fewer than " +
+                               std::to_string(blob.width) + " points");
   out.has_colour = has_field(blob, "rgb") || has_field(blob, "rgba");
   out.has_normals = has_field(blob, "normal_x");
   out.organized = blob.height > 1;

@@ -25,4 +25,17 @@ TEST(FuzzRegression, PcdSceneWithNoPoints) {
   }
 }
 
+// fuzz_pcd_scene (after 24,595 executions): a DATA line of garbage; PCL accepted the header with
+// fields reaching past the point it laid out, and its conversion read past the body (ASan:
+// heap-buffer-overflow in fromPCLPointCloud2; natively it read whatever followed).
+TEST(FuzzRegression, PcdSceneWithAFieldPastThePoint) {
+  const fs::path f = dir / "pcd_scene_field_past_point.pcd";
+  try {
+    modelseg::load_scene_cloud(f);
+    ADD_FAILURE() << "read without an error";
+  } catch (const modelseg::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(f.string() + ": corrupt header: ", 0), 0u) << e.what();
+  }
+}
+
 }  // namespace
