@@ -110,7 +110,12 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
     throw InputError(file, "contains no triangles: it holds points (PCD, or PLY without faces); load it as a "
                            "point-cloud model");
 
-  if (read_file_head(file, 3) == "ply") check_ply_header_sizes(file);  // before assimp allocates what it claims
+  // Before assimp allocates what the header claims. assimp takes "Ply" or "PLY" for a PLY too
+  // (and a "Ply" file without end_header read past its buffer: SEGV, found by fuzz_mesh_ply), so
+  // the magic is compared without case; the check then refuses anything but "ply".
+  std::string head = read_file_head(file, 3);
+  for (char& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (head == "ply") check_ply_header_sizes(file);
 
   Assimp::Importer importer;
   // No vertex joining by assimp (it also compares normals); positions are welded below.

@@ -98,6 +98,17 @@ TEST(MeshGuards, ASecondVertexOrFaceListIsRefusedBeforeAssimpWritesPastItsArrays
   EXPECT_TRUE(contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header declares element vertex twice")) << msg;
 }
 
+// Found by fuzz_mesh_ply: assimp reads "Ply" as a PLY; without end_header it read past its
+// buffer (SEGV). The header check now sees such a file too.
+TEST(MeshGuards, APlyMagicInOtherCaseIsChecked) {
+  const fs::path dir = temp_dir("guards_case");
+  write_text_atomic(dir / "upper.ply", "Ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n" +
+                                           std::string(400, '\xff'));
+  const std::string msg = input_error([&] { load_mesh(dir / "upper.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "upper.ply: not a PLY file (the first line is not \"ply\")")) << msg;
+  fs::remove_all(dir);
+}
+
 // The program: a catalogue naming the fuzzed file is bad input (exit 2, the file named), no abort.
 TEST(MeshGuards, RecognizeWithTheFuzzedMeshExitsWithInputError) {
   const char* binary = std::getenv("MODELSEG_BINARY");
