@@ -7,6 +7,10 @@
 #   FUZZ_TIMEOUT=600 scripts/fuzz.sh 3600   seconds one input may take (default 25; libFuzzer
 #                                           counts wall time, so raise it under nice -n 19 on a
 #                                           busy machine, where a 7 ms input can wait 30 s)
+#   FUZZ_SEED=1 FUZZ_RUNS=2000 scripts/fuzz.sh 60   a reproducible run (CI): libFuzzer's seed
+#                                           fixed and at most 2000 inputs per target, so a run
+#                                           is the same sequence of inputs on any machine (a slow
+#                                           machine may stop early at the time limit: a prefix)
 # Seed corpora are made at run time from the repository's files (scenes, models, ground truth,
 # configs, results) plus the small hand-made seeds in fuzz/seeds/, into build-fuzz/corpus/
 # (git-ignored), where libFuzzer also keeps what it finds. A crash is saved as
@@ -57,8 +61,11 @@ for t in "${targets[@]}"; do
   # -rss_limit_mb: an input that makes a reader allocate gigabytes is a finding too.
   set +e
   t0=$(date +%s)
+  extra=()
+  [[ -n "${FUZZ_SEED:-}" ]] && extra+=(-seed="$FUZZ_SEED")
+  [[ -n "${FUZZ_RUNS:-}" ]] && extra+=(-runs="$FUZZ_RUNS")
   "$build/$t" -max_total_time="$seconds" -timeout="${FUZZ_TIMEOUT:-25}" -rss_limit_mb=2560 -print_final_stats=1 \
-    -artifact_prefix="$crashes/" "$corpus" >"$log" 2>&1
+    "${extra[@]}" -artifact_prefix="$crashes/" "$corpus" >"$log" 2>&1
   rc=$?
   ran=$(($(date +%s) - t0))  # less than asked when the target stopped at a finding
   set -e

@@ -61,15 +61,17 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     const json results = modelseg::read_json(dir / "results.json");
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
     EXPECT_EQ(results["run"]["dataset"]["scenes"].get<std::size_t>(), ci["scenes"].size());
-    EXPECT_EQ(results["scenes"].size(), 3 * ci["scenes"].size());  // two methods + model-free
+    const std::size_t methods = ci["methods"].size();
+    EXPECT_EQ(methods, 3u) << "the CI subset runs the default methods";
+    EXPECT_EQ(results["scenes"].size(), (methods + 1) * ci["scenes"].size());  // + model-free
     EXPECT_TRUE(results["errors"].empty()) << results["errors"].dump();
     for (const auto& scene : ci["scenes"]) {
       const std::string s = scene.get<std::string>();
       EXPECT_TRUE(fs::exists(dir / "panels" / (s + ".png"))) << s;
-      for (const char* m : {"point-based", "segment-based", "model-free"})
+      for (const char* m : {"point-based", "segment-based", "ppf", "model-free"})
         EXPECT_TRUE(fs::exists(dir / "scenes" / (s + "." + m + ".json"))) << s << " " << m;
     }
-    for (const char* m : {"point-based", "segment-based"}) {
+    for (const char* m : {"point-based", "segment-based", "ppf"}) {
       EXPECT_TRUE(results["recognition_rate"][m]["average"].contains("all")) << m;
       EXPECT_TRUE(results["segmentation"][m]["all"].contains("boundary_f")) << m;
     }
@@ -109,7 +111,7 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
                              "' --out '" + (out / "ci").string() + "' --resume");
     ASSERT_EQ(again.code, 0) << again.output;
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
-    EXPECT_NE(again.output.find(std::to_string(3 * ci["scenes"].size()) + " resumed"), std::string::npos)
+    EXPECT_NE(again.output.find(std::to_string(4 * ci["scenes"].size()) + " resumed"), std::string::npos)
         << again.output;
     const Result same = run_cli("compare '" + (out / "ci").string() + "' '" + (out / "ci").string() + "'");
     EXPECT_EQ(same.code, 0);
@@ -126,7 +128,7 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     const Result r = run_cli("bench --config '" + (out / "one_thread.json").string() + "' --out '" +
                          (out / "t1").string() + "'");
     ASSERT_EQ(r.code, 0) << r.output;
-    for (const char* m : {"point-based", "segment-based", "model-free"}) {
+    for (const char* m : {"point-based", "segment-based", "ppf", "model-free"}) {
       const std::string f = scene + "." + m + ".json";
       EXPECT_EQ(without_times(modelseg::read_json(out / "t1" / "scenes" / f)).dump(),
                 without_times(modelseg::read_json(out / "ci" / "scenes" / f)).dump())
