@@ -52,6 +52,14 @@ if(MODELSEG_SANITIZE OR MODELSEG_FUZZ)
   target_compile_options(modelseg_options INTERFACE ${MODELSEG_SANITIZER_FLAGS})
   target_link_options(modelseg_options INTERFACE ${MODELSEG_SANITIZER_FLAGS})
 endif()
+if(MODELSEG_SANITIZE)
+  # Eigen stops trusting glibc's 16-byte malloc alignment under AddressSanitizer and then
+  # allocates with its own offset scheme (handmade_aligned_malloc), while Debian's PCL, built
+  # without ASan, frees Eigen storage with plain free(): an allocation made in our code and freed
+  # in libpcl_features (SHOT's reference frame) is then a bad free. Keep the non-sanitized ABI
+  # (ASan's malloc returns 16-byte aligned blocks too).
+  target_compile_definitions(modelseg_options INTERFACE EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 if(MODELSEG_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "MODELSEG_FUZZ needs clang (libFuzzer): CXX=clang++ cmake -DMODELSEG_FUZZ=ON ...")
