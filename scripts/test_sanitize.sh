@@ -19,7 +19,10 @@ if [[ -z "${MODELSEG_REALDATA:-}" && -d "$here/../shared/realdata" ]]; then
   export MODELSEG_REALDATA="$(cd "$here/../shared/realdata" && pwd)"
 fi
 # Leak checking stays on; the suppressions name leaks inside system libraries, not the project's.
-export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0}"
+# alloc_dealloc_mismatch=0: Debian's PCL itself allocates Eigen-aligned objects with malloc
+# (EIGEN_MAKE_ALIGNED_OPERATOR_NEW) and releases them through std::shared_ptr's operator delete
+# (seen in GeometricConsistencyGrouping, libpcl_keypoints); not the project's code.
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0:alloc_dealloc_mismatch=0}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 export LSAN_OPTIONS="${LSAN_OPTIONS:-suppressions=$here/scripts/lsan.supp:print_suppressions=0}"
 start=$(date +%s)
