@@ -141,6 +141,12 @@ if(MODELSEG_BUILD_TESTS)
       endif()
     endif()
   endforeach()
+  # The study scripts' own logic (tests/scripts/test_*.py, Python's unittest, no sweep run).
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME Scripts.tune COMMAND ${Python3_EXECUTABLE} -m unittest discover
+             -s ${CMAKE_SOURCE_DIR}/tests/scripts -p "test_*.py")
+  endif()
 endif()
 
 if(MODELSEG_BUILD_BENCHMARKS)

@@ -2,8 +2,16 @@
 """The tuning study (issue 11): one method's defaults chosen on the validation split.
 
 Usage:
-  [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--work build/tuning] [--out results/tuning]
+  [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--round 1|2] [--work build/tuning] [--out results/tuning]
   METHOD: point-based, segment-based or ppf
+
+Rounds: round 1 (benchmarks/tuning/*.json, results/tuning/<method>/) searched from the defaults
+before the study. Round 2 (benchmarks/tuning/round2/, results/tuning/round2/<method>/) is the
+same protocol run again from round 1's choice, after the speed work had made the SHOT methods
+about three times cheaper, so that settings round 1 had to leave out for time (5 mm keypoints
+and below) compete; its base.json pins round 1's choice in the same way, and it adds four keys
+to stage 2 for every method (matching distance, consensus size, ICP reach, fewest supported
+points). The work folder and the output gain a round2/ level.
 
 benchmarks/tuning/base.json pins the values the study started from (the defaults before it:
 grouping threshold 4, 8 hypotheses, 2 neighbours, adaptive start 25, brute-force matching), so
@@ -24,8 +32,8 @@ bundled scenes (the test split) are never read here.
            threshold (the baseline's fixed one, the segment-based method's adaptive start), the
            hypotheses per model and the verification inlier fraction, two values each,
            benchmarks/tuning/stage2_<method>.json;
-  stage 3  finer: the support radius (ppf: the scene sampling distance) half a coarse step either
-           side of the choice, with the stage-2 choice, and the two best single-key changes of
+  stage 3  finer: the support radius (ppf: the scene sampling distance) half a coarse step (half
+           the smallest gap between its stage-1 values) either side of the choice, with the stage-2 choice, and the two best single-key changes of
            stage 2 combined.
 
 Choice, at every stage: among the settings within the time budget (median over scenes of the
@@ -49,12 +57,15 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 TUNING = os.path.join(ROOT, "benchmarks", "tuning")
 BUDGET_CPU_S = 6.0  # median CPU seconds per scene: 3 s wall on 2 cores
 # Per method: the stage-1 grid, the sweep folder it runs in (the SHOT methods share one), and
-# the key stage 3 searches finer, with half its coarse step.
+# the key stage 3 searches finer.
 STAGE1 = {
-    "point-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius", 0.005),
-    "segment-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius", 0.005),
-    "ppf": ("stage1_ppf.json", os.path.join("ppf", "stage1"), "ppf.generator.scene_distance", 0.0075),
+    "point-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius"),
+    "segment-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius"),
+    "ppf": ("stage1_ppf.json", os.path.join("ppf", "stage1"), "ppf.generator.scene_distance"),
 }
+# Per round: the folder of its base.json and grids, and the subfolder of --work and --out.
+# Round 2 also widens stage 1 where its choice lies on the grid's edge (edge_extension).
+ROUNDS = {1: (TUNING, "", False), 2: (os.path.join(TUNING, "round2"), "round2", True)}
 
 
 def merge(a, b):
@@ -93,6 +104,56 @@ def write_json(path, value):
         json.dump(value, f, indent=1)
         f.write("\n")
     os.replace(tmp, path)
+
+
+def half_step(grid, dotted):
+    """Half the smallest gap between the distinct values a grid gives the key `dotted`."""
+    values = sorted({get_path(st, dotted) for st in grid["settings"] if dotted in leaf_paths(st)})
+    return min(b - a for a, b in zip(values, values[1:])) / 2
+
+
+def edge_extension(grid, best):
+    """Round 2: the stage-1 settings one step beyond the grid's edge where `best` lies on it.
+
+    The axes of the grid are its keys, with keys that take equal values in every setting tied
+    into one axis (the model and scene keypoint spacings). On every axis where the best value
+    is the smallest or the largest, one more value, a step (the gap at that edge) further out,
+    joins the axis; the extension is the product of the widened axes minus the settings already
+    run. Empty when the best lies inside the grid on every axis.
+    """
+    settings = grid["settings"]
+    paths = sorted(set().union(*(leaf_paths(st) for st in settings)))
+    axes = []  # (tied paths, values)
+    for p in paths:
+        col = [get_path(st, p) for st in settings]
+        for axis in axes:
+            if [get_path(st, axis[0][0]) for st in settings] == col:
+                axis[0].append(p)
+                break
+        else:
+            axes.append(([p], sorted(set(col))))
+    widened = []
+    for tied, values in axes:
+        v = get_path(best, tied[0])
+        values = list(values)
+        if len(values) >= 2 and v == values[0]:
+            values.insert(0, round(values[0] - (values[1] - values[0]), 6))
+        elif len(values) >= 2 and v == values[-1]:
+            values.append(round(values[-1] + (values[-1] - values[-2]), 6))
+        widened.append((tied, values))
+    if all(len(v) == len(a[1]) for (_, v), a in zip(widened, axes)):
+        return []
+    out = [{}]
+    for tied, values in widened:
+        out = [merge_all(o, [set_path(p, v) for p in tied]) for o in out for v in values]
+    seen = [json.dumps(st, sort_keys=True) for st in settings]
+    return [o for o in out if json.dumps(o, sort_keys=True) not in seen]
+
+
+def merge_all(a, parts):
+    for b in parts:
+        a = merge(a, b)
+    return a
 
 
 def sweep(base, grid, out):
@@ -151,34 +212,53 @@ def keep_rows(src, dst, method):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("method", choices=sorted(STAGE1))
+    ap.add_argument("--round", type=int, choices=sorted(ROUNDS), default=1)
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "tuning"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "tuning"))
     a = ap.parse_args()
     key = a.method.replace("-", "_")
+    grids, sub, extend = ROUNDS[a.round]
+    work = os.path.join(a.work, sub)
     subprocess.run([os.path.join(ROOT, "scripts", "make_validation.sh")], check=True, cwd=ROOT)
-    with open(os.path.join(TUNING, "base.json")) as f:
+    with open(os.path.join(grids, "base.json")) as f:
         base = json.load(f)
-    out = os.path.join(a.out, a.method)
+    out = os.path.join(a.out, sub, a.method)
     studied = []
 
     # Stage 1: the SHOT methods in one sweep; ppf alone.
-    s1_grid, s1_sub, fine_key, fine_step = STAGE1[a.method]
-    s1_dir = os.path.join(a.work, s1_sub)
-    s1_base = os.path.join(TUNING, "base.json")
+    s1_grid, s1_sub, fine_key = STAGE1[a.method]
+    s1_dir = os.path.join(work, s1_sub)
+    s1_base = os.path.join(grids, "base.json")
     if a.method == "ppf":
-        s1_base = os.path.join(a.work, key, "base_stage1.json")
+        s1_base = os.path.join(work, key, "base_stage1.json")
         write_json(s1_base, merge(base, {"methods": [a.method]}))
-    s1 = sweep(s1_base, os.path.join(TUNING, s1_grid), s1_dir)
+    with open(os.path.join(grids, s1_grid)) as f:
+        fine_step = half_step(json.load(f), fine_key)
+    s1 = sweep(s1_base, os.path.join(grids, s1_grid), s1_dir)
     c1 = candidates(s1_dir, s1, a.method)
     best1 = choose(c1)
     studied += [dict(c, stage=1) for c in c1]
+    s1_dirs = [("stage1", s1_dir)]
+    with open(os.path.join(grids, s1_grid)) as f:
+        ext = edge_extension(json.load(f), best1["overrides"]) if extend else []
+    if ext:  # the choice is on the grid's edge: one step further out, this method alone
+        ext_base = os.path.join(work, key, "base_stage1_ext.json")
+        write_json(ext_base, merge(base, {"methods": [a.method]}))
+        ext_grid = os.path.join(work, key, "stage1_ext.json")
+        write_json(ext_grid, {"settings": ext})
+        ext_dir = os.path.join(work, key, "stage1_ext")
+        c1x = candidates(ext_dir, sweep(ext_base, ext_grid, ext_dir), a.method)
+        studied += [dict(c, stage=1, extension=True) for c in c1x]
+        s1_dirs.append(("stage1_ext", ext_dir))
+        write_json(os.path.join(out, "stage1_ext_grid.json"), {"settings": ext})
+        best1 = choose(c1 + c1x)
 
     # Stage 2: the method's own keys, one at a time around the stage-1 choice.
     m_base = merge(merge(base, {"methods": [a.method]}), best1["overrides"])
-    m_base_file = os.path.join(a.work, key, "base_stage2.json")
+    m_base_file = os.path.join(work, key, "base_stage2.json")
     write_json(m_base_file, m_base)
-    s2_dir = os.path.join(a.work, key, "stage2")
-    s2_grid = os.path.join(TUNING, "stage2_%s.json" % key)
+    s2_dir = os.path.join(work, key, "stage2")
+    s2_grid = os.path.join(grids, "stage2_%s.json" % key)
     s2 = sweep(m_base_file, s2_grid, s2_dir)
     c2 = candidates(s2_dir, s2, a.method)
     for c in c2:
@@ -199,11 +279,11 @@ def main():
     if len(improving) >= 2 and leaf_paths(improving[0]) != leaf_paths(improving[1]):
         settings3.append(merge(improving[0], improving[1]))
     s3_base = merge(merge(base, {"methods": [a.method]}), best2["overrides"])
-    s3_base_file = os.path.join(a.work, key, "base_stage3.json")
+    s3_base_file = os.path.join(work, key, "base_stage3.json")
     write_json(s3_base_file, s3_base)
-    s3_grid = os.path.join(a.work, key, "stage3.json")
+    s3_grid = os.path.join(work, key, "stage3.json")
     write_json(s3_grid, {"settings": settings3})
-    s3_dir = os.path.join(a.work, key, "stage3")
+    s3_dir = os.path.join(work, key, "stage3")
     s3 = sweep(s3_base_file, s3_grid, s3_dir)
     c3 = candidates(s3_dir, s3, a.method)
     for c in c3:
@@ -211,13 +291,13 @@ def main():
     studied += [dict(c, stage=3) for c in c3]
     best = choose([best2] + c3)
 
-    for stage, d in ((1, s1_dir), (2, s2_dir), (3, s3_dir)):
+    for name, d in s1_dirs + [("stage2", s2_dir), ("stage3", s3_dir)]:
         for table in ("sweep_recognition.csv", "sweep_timings.csv"):
-            keep_rows(os.path.join(d, table), os.path.join(out, "stage%d_%s" % (stage, table)), a.method)
+            keep_rows(os.path.join(d, table), os.path.join(out, "%s_%s" % (name, table)), a.method)
     write_json(os.path.join(out, "stage2_grid.json"), grid2)
     write_json(os.path.join(out, "stage3_grid.json"), {"settings": settings3})
     write_json(os.path.join(out, "chosen.json"), {
-        "method": a.method, "split": "validation", "budget_median_cpu_s_per_scene": BUDGET_CPU_S,
+        "method": a.method, "round": a.round, "split": "validation", "budget_median_cpu_s_per_scene": BUDGET_CPU_S,
         "chosen": best, "candidates": studied})
     print("tune: %s chose %s: validation average %.2f %%, median %.2f s CPU per scene" %
           (a.method, json.dumps(best["overrides"]), best["rate"], best["median_cpu_s"]))

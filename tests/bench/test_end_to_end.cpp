@@ -56,8 +56,9 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
                           "table1.csv", "figure6.csv", "report.md"})
       EXPECT_TRUE(fs::exists(dir / f)) << f;
     if (fs::exists("/usr/bin/python3") &&
-        std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0)
+        std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
       EXPECT_TRUE(fs::exists(dir / "figure6.png"));
+    }
     const json results = modelseg::read_json(dir / "results.json");
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
     EXPECT_EQ(results["run"]["dataset"]["scenes"].get<std::size_t>(), ci["scenes"].size());

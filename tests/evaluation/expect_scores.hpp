@@ -14,7 +14,9 @@ inline void expect_perfect_partition(const SegmentationScores& s, bool with_iou 
   EXPECT_NEAR(s.covering, 1.0, 1e-12);
   EXPECT_NEAR(s.variation_of_information, 0.0, 1e-9);
   EXPECT_NEAR(s.adjusted_rand_index, 1.0, 1e-12);
-  if (with_iou) EXPECT_NEAR(s.mean_iou, 1.0, 1e-12);
+  if (with_iou) {
+    EXPECT_NEAR(s.mean_iou, 1.0, 1e-12);
+  }
 }
 
 }  // namespace modelseg::test

@@ -124,7 +124,9 @@ TEST_P(Mosd, MergingTwoObjectsIsUnderSegmentation) {
   EXPECT_NEAR(s.variation_of_information,
               (na + nb) / total_ * (-pa * std::log(pa) - pb * std::log(pb)), 1e-9);
   // The boundary between A and B is lost where they touch; nothing spurious is added.
-  if (organized_) EXPECT_NEAR(s.boundary.precision, 1.0, 1e-12);
+  if (organized_) {
+    EXPECT_NEAR(s.boundary.precision, 1.0, 1e-12);
+  }
 }
 
 TEST_P(Mosd, ObjectPartsAreOverSegmentation) {
