@@ -2,7 +2,8 @@
 """The tuning study (issue 11): one method's defaults chosen on the validation split.
 
 Usage:
-  [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--round 1|2] [--work build/tuning] [--out results/tuning]
+  [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--round 1|2] [--library-from CHOSEN_JSON]
+                                                  [--work build/tuning] [--out results/tuning]
   METHOD: point-based, segment-based or ppf
 
 Rounds: round 1 (benchmarks/tuning/*.json, results/tuning/<method>/) searched from the defaults
@@ -14,9 +15,9 @@ to stage 2 for every method (matching distance, consensus size, ICP reach, fewes
 points). The work folder and the output gain a round2/ level.
 
 benchmarks/tuning/base.json pins the values the study started from (the defaults before it:
-grouping threshold 4, 8 hypotheses, 2 neighbours, adaptive start 25, brute-force matching), so
-that a re-run with today's (tuned) defaults searches from the same point and gives the same
-records.
+grouping threshold 4, 8 hypotheses, 2 neighbours, adaptive start 25, brute-force matching, ICP
+reach 15 mm, 8 ppf poses), so that a re-run with today's (tuned) defaults searches from the same
+point and gives the same records.
 
 Every method gets the same search and the same budget, all of it on the validation split
 (benchmarks/validation, rendered into build/validation by scripts/make_validation.sh); the 24
@@ -33,8 +34,9 @@ bundled scenes (the test split) are never read here.
            hypotheses per model and the verification inlier fraction, two values each,
            benchmarks/tuning/stage2_<method>.json;
   stage 3  finer: the support radius (ppf: the scene sampling distance) half a coarse step (half
-           the smallest gap between its stage-1 values) either side of the choice, with the stage-2 choice, and the two best single-key changes of
-           stage 2 combined.
+           the smallest gap between its stage-1 values) either side of the choice, with the
+           stage-2 choice, and the two best single-key changes of stage 2 that improve on stage 1
+           combined (the best, and the best of another key).
 
 Choice, at every stage: among the settings within the time budget (median over scenes of the
 method's CPU seconds per scene at most 6, i.e. 3 s of wall time on 2 fully used cores; CPU time
@@ -43,6 +45,12 @@ average recognition rate (mean over models, model `average`, category `all`); ti
 faster. Writes OUT/<method>/: chosen.json (the overrides, the validation numbers, every
 candidate), each stage's sweep_recognition.csv and sweep_timings.csv rows of that method, and
 the grids stages 2 and 3 were run with.
+
+The model library (support radius, model keypoints) is one stage every method reads, so it can
+take one value only. --library-from OTHER/chosen.json runs this method's choice once more with
+the other study's library keys (in chosen.json as at_shared_library): the defaults take the
+baseline's library, so that the baseline is never run away from its own choice, and the
+segment-based method's best setting at that library.
 """
 import argparse
 import copy
@@ -213,6 +221,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("method", choices=sorted(STAGE1))
     ap.add_argument("--round", type=int, choices=sorted(ROUNDS), default=1)
+    ap.add_argument("--library-from", metavar="CHOSEN_JSON",
+                    help="another method's chosen.json: also run this choice with its library keys")
     ap.add_argument("--work", default=os.path.join(ROOT, "build", "tuning"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "tuning"))
     a = ap.parse_args()
@@ -276,8 +286,10 @@ def main():
     settings3 = []
     for v in (round(fine - fine_step, 4), round(fine + fine_step, 4)):
         settings3.append(set_path(fine_key, v))
-    if len(improving) >= 2 and leaf_paths(improving[0]) != leaf_paths(improving[1]):
-        settings3.append(merge(improving[0], improving[1]))
+    # The best change, and the best one of another key (two values of one key do not combine).
+    others = [st for st in improving[1:] if leaf_paths(st) != leaf_paths(improving[0])] if improving else []
+    if others:
+        settings3.append(merge(improving[0], others[0]))
     s3_base = merge(merge(base, {"methods": [a.method]}), best2["overrides"])
     s3_base_file = os.path.join(work, key, "base_stage3.json")
     write_json(s3_base_file, s3_base)
@@ -291,6 +303,23 @@ def main():
     studied += [dict(c, stage=3) for c in c3]
     best = choose([best2] + c3)
 
+    # The model library is one stage every method reads, so its keys take one value: with
+    # --library-from, this method's choice is also run with that study's library keys.
+    shared = None
+    if a.library_from:
+        with open(a.library_from) as f:
+            library = json.load(f)["chosen"]["overrides"].get("library", {})
+        if library != best["overrides"].get("library", {}):
+            overrides = dict(copy.deepcopy(best["overrides"]), library=library)
+            sh_base = os.path.join(work, key, "base_shared.json")
+            write_json(sh_base, merge(base, {"methods": [a.method]}))
+            sh_grid = os.path.join(work, key, "shared.json")
+            write_json(sh_grid, {"settings": [overrides]})
+            sh_dir = os.path.join(work, key, "shared")
+            shared = dict(candidates(sh_dir, sweep(sh_base, sh_grid, sh_dir), a.method)[0],
+                          library_from=os.path.relpath(a.library_from, ROOT))
+            s1_dirs.append(("shared_library", sh_dir))
+
     for name, d in s1_dirs + [("stage2", s2_dir), ("stage3", s3_dir)]:
         for table in ("sweep_recognition.csv", "sweep_timings.csv"):
             keep_rows(os.path.join(d, table), os.path.join(out, "%s_%s" % (name, table)), a.method)
@@ -298,9 +327,12 @@ def main():
     write_json(os.path.join(out, "stage3_grid.json"), {"settings": settings3})
     write_json(os.path.join(out, "chosen.json"), {
         "method": a.method, "round": a.round, "split": "validation", "budget_median_cpu_s_per_scene": BUDGET_CPU_S,
-        "chosen": best, "candidates": studied})
+        "chosen": best, "candidates": studied, "at_shared_library": shared})
     print("tune: %s chose %s: validation average %.2f %%, median %.2f s CPU per scene" %
           (a.method, json.dumps(best["overrides"]), best["rate"], best["median_cpu_s"]))
+    if shared:
+        print("tune: with the library of %s: %.2f %%, median %.2f s CPU per scene" %
+              (shared["library_from"], shared["rate"], shared["median_cpu_s"]))
 
 
 if __name__ == "__main__":

@@ -15,15 +15,17 @@ namespace modelseg {
 struct PointBasedConfig {
   SceneFeatureConfig scene;
   /// The generator's defaults but 20 hypotheses per model (tuning study, validation split:
-  /// 4 / 8 / 20 gave 39.3 / 47.0 / 51.8 %).
+  /// 4 / 8 / 20 gave 39.3 / 47.0 / 51.8 %) and ICP pairs up to 10 mm (round 2: 10 / 15 / 20 mm
+  /// gave 60.7 / 60.1 / 56.5 %).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.max_hypotheses_per_model = 20;
+    g.icp.max_correspondence_distance = 0.01;
     return g;
   }();
   /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose);
-  /// 3 by the tuning study (validation split).
-  int grouping_threshold = 3;
+  /// 5 by the tuning study (validation split; round 2: 3 / 4 / 5 gave 60.1 / 61.3 / 61.3 %).
+  int grouping_threshold = 5;
   VerificationConfig verification;
   LabelingConfig labeling;
 

@@ -38,10 +38,12 @@ struct SegmentBasedConfig {
   /// near the table plane stay out of them.
   SceneFeatureConfig scene;
   /// The generator's defaults but 4 model descriptors tried per patch descriptor (tuning study,
-  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %).
+  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %) and ICP pairs up to
+  /// 10 mm (round 2: 10 / 15 / 20 mm gave 68.5 / 66.1 / 61.9 %).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.matching.neighbours = 4;
+    g.icp.max_correspondence_distance = 0.01;
     return g;
   }();
   /// Verification of patches below large_patch_points: the recognition defaults, but with a

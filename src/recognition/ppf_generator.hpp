@@ -56,9 +56,9 @@ struct PpfGeneratorConfig {
   /// relativeSceneSampleStep; 1/40 as in OpenCV's sample ppf_load_match.cpp).
   double scene_sample_step = 0.025;
   /// Scene sampling step relative to the model diameter (what OpenCV documents for
-  /// relativeSceneDistance). 0.0975, chosen by the tuning study on the validation split (OpenCV's
-  /// sample: 0.05, over the time budget there).
-  double scene_distance = 0.0975;
+  /// relativeSceneDistance). 0.0825, chosen by the tuning study on the validation split (round 2;
+  /// OpenCV's sample: 0.05, over the time budget there).
+  double scene_distance = 0.0825;
   /// At most this many grid cells per axis of the scene box (memory: (cells + 1)^3 vectors).
   int max_scene_cells = 200;
   /// Pose clustering (setSearchParams): poses closer than cluster_translation x diameter and
@@ -66,8 +66,9 @@ struct PpfGeneratorConfig {
   /// angle step, 2 pi / angles).
   double cluster_translation = 0.05;
   double cluster_rotation = 0.20943951;
-  /// Poses per model (most votes first) sent to ICP and verification.
-  int max_hypotheses_per_model = 8;
+  /// Poses per model (most votes first) sent to ICP and verification; 16 by the tuning study
+  /// (validation split, round 2: 4 / 8 / 16 gave 12.5 / 17.3 / 22.0 %).
+  int max_hypotheses_per_model = 16;
 
   template <class V>
   void visit(V& v) {

@@ -127,7 +127,9 @@ TEST(AttributionOutputs, CsvJsonAndReportCarryTheStages) {
   EXPECT_EQ(header, "method,category,scene,instance,model,metric,value,unit,stage,criterion");
   int found_rows = 0, missed_rows = 0;
   for (std::string l; std::getline(lines, l);) {
-    if (l.rfind("point-based,", 0) == 0) EXPECT_NE(l.find(",found,"), std::string::npos) << l;
+    if (l.rfind("point-based,", 0) == 0) {
+      EXPECT_NE(l.find(",found,"), std::string::npos) << l;
+    }
     if (l.rfind("segment-based,", 0) == 0 && l.find(",shaft,") != std::string::npos) {
       EXPECT_NE(l.find(",no_correspondences,"), std::string::npos) << l;
       ++missed_rows;

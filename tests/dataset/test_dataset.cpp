@@ -108,7 +108,9 @@ TEST(SceneCloud, RoundTripKeepsEveryByte) {
   ASSERT_EQ(back->height, 48u);
   for (std::size_t i = 0; i < c.size(); ++i) {
     EXPECT_EQ(std::isnan(c.points[i].z), std::isnan(back->points[i].z));
-    if (!std::isnan(c.points[i].z)) EXPECT_EQ(c.points[i].x, back->points[i].x);
+    if (!std::isnan(c.points[i].z)) {
+      EXPECT_EQ(c.points[i].x, back->points[i].x);
+    }
     EXPECT_EQ(c.points[i].rgba, back->points[i].rgba);
   }
   // Same cloud, same bytes.

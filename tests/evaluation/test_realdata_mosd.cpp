@@ -147,7 +147,9 @@ TEST_P(Mosd, ObjectPartsAreOverSegmentation) {
   const SegmentationScores s = score(pred);
   EXPECT_NEAR(s.f_os, rest / total_, 1e-12);
   EXPECT_NEAR(s.f_us, 0.0, 1e-12);
-  if (rest == 0) EXPECT_NEAR(s.variation_of_information, 0.0, 1e-9);
+  if (rest == 0) {
+    EXPECT_NEAR(s.variation_of_information, 0.0, 1e-9);
+  }
   else EXPECT_GT(s.variation_of_information, 0.0);
 }
 

@@ -102,7 +102,9 @@ TEST_F(PointBasedSimple, LabelsCoverTheRecognisedParts) {
   for (std::size_t i = 0; i < result_->labels.size(); ++i) {
     ASSERT_LE(result_->labels[i], result_->hypotheses.size());
     const auto& p = (*input_->cloud)[i];
-    if (!std::isfinite(p.z)) ASSERT_EQ(result_->labels[i], 0u);
+    if (!std::isfinite(p.z)) {
+      ASSERT_EQ(result_->labels[i], 0u);
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <iostream>
 
 #include <Eigen/Geometry>
@@ -87,7 +88,9 @@ TEST_F(MilkSegmentBased, FindsTheCartonAtItsPose) {
   EXPECT_EQ(r.input_segments, input_->segments);
   for (std::size_t i = 0; i < r.labels.size(); ++i) {
     ASSERT_LE(r.labels[i], r.hypotheses.size());
-    if (!std::isfinite((*data_->scene)[i].z)) ASSERT_EQ(r.labels[i], 0u);
+    if (!std::isfinite((*data_->scene)[i].z)) {
+      ASSERT_EQ(r.labels[i], 0u);
+    }
   }
 
   // Without the model-free segmentation the method refuses to run.
@@ -104,21 +107,29 @@ TEST_F(MilkSegmentBased, FindsTheCartonAtItsPose) {
   }
 }
 
-// KNOWN REGRESSION of the per-patch descriptors (issue 16), kept visible as a disabled test: on
-// this real scene the carton is no longer found alone. The first patch accepts the carton turned
-// by 180 degrees and 7 cm off (the partial-view model is a box face, ambiguous on its own patch),
-// which then explains most of the carton's points (IoU of the true hypothesis's labels about
-// 0.24); with whole-scene descriptors it was found alone with IoU 0.99. Enable once fixed.
-TEST_F(MilkSegmentBased, DISABLED_FindsTheCartonAloneAndExplainsItsPoints) {
+// The carton's hypothesis labels the carton: IoU of its labels with the true mask.
+TEST_F(MilkSegmentBased, ExplainsTheCartonsPoints) {
   const MethodResult& r = result();
-  ASSERT_EQ(r.hypotheses.size(), 1u);
+  const Hypothesis* h = nearest_identity(r);
+  ASSERT_NE(h, nullptr);
+  const auto label = static_cast<std::uint32_t>(h - r.hypotheses.data()) + 1;
   int inter = 0, uni = 0;
   for (std::size_t i = 0; i < r.labels.size(); ++i) {
-    const bool a = r.labels[i] == 1, b = data_->truth[i] != 0;
+    const bool a = r.labels[i] == label, b = data_->truth[i] != 0;
     inter += a && b;
     uni += a || b;
   }
   EXPECT_GT(double(inter) / uni, 0.8);
+}
+
+// KNOWN FALSE POSITIVE, kept visible as a disabled test: besides the carton (found at its pose,
+// above), the method accepts a second carton 0.87 m away and turned by 172 degrees, on a large
+// patch elsewhere in the scene (at the round-2 defaults: 592 of 862 visible model points
+// supported, 0.69, over the relaxed inlier fraction 0.4 of large patches; 416 clutter points).
+// The partial-view model is one face of a box, which many flat surfaces resemble. Enable once it
+// is rejected.
+TEST_F(MilkSegmentBased, DISABLED_FindsTheCartonAlone) {
+  EXPECT_EQ(result().hypotheses.size(), 1u);
 }
 
 }  // namespace

@@ -63,7 +63,7 @@ TEST_F(MilkVerification, TruePoseIsAccepted) {
 }
 
 TEST_F(MilkVerification, ShiftedThreeCentimetresIsRejected) {
-  for (const Eigen::Vector3d d : {Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(0, 0.03, 0), Eigen::Vector3d(0, 0, -0.03)}) {
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(0, 0.03, 0), Eigen::Vector3d(0, 0, -0.03)}) {
     Pose p = Pose::Identity();
     p.translation() = d;
     const VerificationResult v = verify({at(p)});
