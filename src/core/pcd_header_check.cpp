@@ -51,13 +51,20 @@ void check_pcd_header_sizes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "cannot be read");
 
+  // The lines as PCL's PCDReader::readHeader reads them: keys match by prefix ("DATALDS" is a
+  // DATA line), the header goes on past DATA (a later POINTS still counts, the last DATA line
+  // decides the body's start and type), and it ends at the first line that is no known key
+  // (a whitespace-only line included; an empty line is skipped).
+  auto is = [](const std::string& key, const char* name) { return key.rfind(name, 0) == 0; };
   PcdSizes h;
   std::string line;
   const std::size_t max_header_lines = 10000;  // a real header has about 11
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
+    if (line.empty()) continue;
     std::istringstream s(line);
     std::string key;
-    if (!(s >> key) || key[0] == '#') continue;
+    s >> key;
+    if (is(key, "#") || is(key, "VERSION") || is(key, "TYPE") || is(key, "VIEWPOINT")) continue;
     std::vector<std::uint64_t> v;
     auto one = [&](std::uint64_t& value, bool& seen) {
       if (!read_numbers(s, v) || v.size() != 1)
@@ -65,33 +72,45 @@ void check_pcd_header_sizes(const fs::path& file) {
       value = v[0];
       seen = true;
     };
-    if (key == "FIELDS" || key == "COLUMNS") {
+    if (is(key, "FIELDS") || is(key, "COLUMNS")) {
       std::string name;
       h.fields = 0;
       while (s >> name) ++h.fields;
-    } else if (key == "SIZE") {
+    } else if (is(key, "SIZE")) {
       if (!read_numbers(s, h.sizes)) throw InputError(file, "PCD header: SIZE must list whole numbers");
       for (auto x : h.sizes)
         if (x != 1 && x != 2 && x != 4 && x != 8)
           throw InputError(file, "PCD header: field size " + std::to_string(x) + " (allowed: 1, 2, 4, 8)");
-    } else if (key == "COUNT") {
+    } else if (is(key, "COUNT")) {
       if (!read_numbers(s, h.counts)) throw InputError(file, "PCD header: COUNT must list whole numbers");
-    } else if (key == "WIDTH") {
+    } else if (is(key, "WIDTH")) {
       one(h.width, h.has_width);
-    } else if (key == "HEIGHT") {
+    } else if (is(key, "HEIGHT")) {
       one(h.height, h.has_height);
-    } else if (key == "POINTS") {
+    } else if (is(key, "POINTS")) {
       one(h.points, h.has_points);
-    } else if (key == "DATA") {
+    } else if (is(key, "DATA")) {
+      h.data.clear();
       s >> h.data;
+      if (h.data.empty()) h.data = "ascii";
       const auto pos = in.tellg();
       h.data_offset = pos < 0 ? file_size : static_cast<std::uint64_t>(pos);
+    } else {
       break;
     }
   }
-  if (h.data.empty()) return;  // no DATA line: PCL rejects the header itself, without allocating
+  // Without a DATA line PCL still sizes the cloud before it rejects the header: judge the rest
+  // of the file as an ASCII body.
+  if (h.data.empty()) {
+    h.data = "ascii";
+    in.clear();
+    const auto pos = in.tellg();
+    h.data_offset = pos < 0 ? file_size : static_cast<std::uint64_t>(pos);
+  }
 
-  // The point size and count as PCL computes them (COUNT defaults to 1 per field).
+  // The point size and count as PCL computes them: FIELDS alone gives 4-byte fields, COUNT
+  // defaults to 1 per field.
+  if (h.sizes.empty()) h.sizes.assign(h.fields, 4);
   if (h.counts.empty()) h.counts.assign(h.sizes.size(), 1);
   bool overflow = false;
   std::uint64_t point_size = 0, values = 0;
@@ -108,9 +127,17 @@ void check_pcd_header_sizes(const fs::path& file) {
   const std::uint64_t available = file_size > h.data_offset ? file_size - h.data_offset : 0;
   const std::string claim = "the header claims " + std::to_string(points) + " points of " +
                             std::to_string(point_size) + " bytes";
+  // A point of more than 16 MB (4 million 4-byte values; real descriptors have hundreds): PCL's
+  // ASCII reader allocates 32 bytes per value of a field even when the cloud has no points.
+  if (!overflow && point_size > (std::uint64_t(1) << 24))
+    throw InputError(file, "implausible PCD header: a point of " + std::to_string(point_size) +
+                               " bytes (SIZE x COUNT; at most 16 MB)");
   if (overflow || body_bytes > (std::uint64_t(1) << 40))
     throw InputError(file, "implausible PCD header: " + claim + " (more than 1 TB)");
 
+  // The body's type as PCL tells it: by prefix, the compressed one first.
+  if (h.data.rfind("binary_compressed", 0) == 0) h.data = "binary_compressed";
+  else if (h.data.rfind("binary", 0) == 0) h.data = "binary";
   if (h.data == "binary") {
     if (body_bytes > available)
       throw InputError(file, "truncated PCD: " + claim + " (" + std::to_string(body_bytes) +

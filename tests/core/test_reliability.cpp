@@ -152,6 +152,24 @@ TEST(ReliablePcdHeader, ClaimedSizesAreCheckedAgainstTheFile) {
   fs::remove_all(d);
 }
 
+// The header as PCL's readHeader reads it: keys by prefix, and on past the DATA line.
+TEST(ReliablePcdHeader, KeysAreReadAsPclReadsThem) {
+  const fs::path d = fresh("pcd-keys");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_pcd_header_sizes(d / name); });
+  };
+  // A POINTS line after DATA still counts for PCL (it would allocate 10^9 points of 16 bytes).
+  std::string e = check("late.pcd", pcd_header("1", "1", "1", "ascii") + "POINTS 1000000000\n1 2 3 4\n");
+  EXPECT_NE(e.find("late.pcd: PCD header: WIDTH x HEIGHT (1 x 1) is not POINTS (1000000000)"), std::string::npos) << e;
+  // "DATALDS binaryX" is a binary DATA line for PCL; a whitespace-only line ends the header.
+  e = check("prefix.pcd", pcd_header("1000", "1", "1000", "ascii") + "DATALDS binaryX\n" + std::string(64, '\0'));
+  EXPECT_NE(e.find("prefix.pcd: truncated PCD: the header claims 1000 points of 16 bytes (16000 bytes)"),
+            std::string::npos) << e;
+  EXPECT_EQ(check("blank.pcd", pcd_header("1", "1", "1", "ascii") + " \nPOINTS 1000000000\n1 2 3 4\n"), "(no error)");
+  fs::remove_all(d);
+}
+
 std::string ply_header(const std::string& format, const std::string& vertices, const std::string& faces) {
   return "ply\nformat " + format + " 1.0\ncomment units mm\nelement vertex " + vertices +
          "\nproperty float x\nproperty float y\nproperty double z\nelement face " + faces +

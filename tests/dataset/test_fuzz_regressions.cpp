@@ -40,4 +40,34 @@ TEST(FuzzRegression, PcdSceneWithAFieldPastThePoint) {
   EXPECT_EQ(e.rfind(f.string() + ": corrupt header: ", 0), 0u) << e;
 }
 
+// fuzz_pcd_scene (a fresh run after the fixes above, 12,102 executions): PCL matches header keys
+// by prefix ("DATALDS" is a DATA line) and reads on past DATA, so a later "POINTS 4294967295"
+// made it allocate 96 GB in readHeader (ASan: out of memory), while the size check, which
+// matched keys exactly and stopped at the first DATA line, had seen no claim. The check now
+// reads the header by PCL's rules.
+TEST(FuzzRegression, PcdScenePointsAfterTheDataLine) {
+  const fs::path f = dir / "pcd_scene_points_after_data.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": truncated PCD: the header claims 4294967295 points", 0), 0u) << e;
+}
+
+// fuzz_pcd_scene (the next run, 4,847 executions): no DATA line, no SIZE, a FIELDS line of 372
+// names and "POINTS 4294967295": PCL sizes the cloud (4 bytes per field by default) before it
+// rejects the header, 6 TB (ASan: allocation-size-too-big). The check now judges a header
+// without DATA too, with PCL's default field size.
+TEST(FuzzRegression, PcdScenePointsWithoutADataLine) {
+  const fs::path f = dir / "pcd_scene_points_without_data.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: the header claims 4294967295 points", 0), 0u) << e;
+}
+
+// fuzz_pcd_scene (the next run, 6,812 executions): "COUNT 2 1 1 278190080" and no size line,
+// so no points: PCL's ASCII reader still allocated 32 bytes per value of the field, 8.9 GB
+// (libFuzzer: out of memory). A point of more than 16 MB is now refused.
+TEST(FuzzRegression, PcdSceneWithAHugeCount) {
+  const fs::path f = dir / "pcd_scene_huge_count.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: a point of 1112760336 bytes", 0), 0u) << e;
+}
+
 }  // namespace
