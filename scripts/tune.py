@@ -243,14 +243,14 @@ def main():
         s1_base = os.path.join(work, key, "base_stage1.json")
         write_json(s1_base, merge(base, {"methods": [a.method]}))
     with open(os.path.join(grids, s1_grid)) as f:
-        fine_step = half_step(json.load(f), fine_key)
+        grid1 = json.load(f)
+    fine_step = half_step(grid1, fine_key)
     s1 = sweep(s1_base, os.path.join(grids, s1_grid), s1_dir)
     c1 = candidates(s1_dir, s1, a.method)
     best1 = choose(c1)
     studied += [dict(c, stage=1) for c in c1]
     s1_dirs = [("stage1", s1_dir)]
-    with open(os.path.join(grids, s1_grid)) as f:
-        ext = edge_extension(json.load(f), best1["overrides"]) if extend else []
+    ext = edge_extension(grid1, best1["overrides"]) if extend else []
     if ext:  # the choice is on the grid's edge: one step further out, this method alone
         ext_base = os.path.join(work, key, "base_stage1_ext.json")
         write_json(ext_base, merge(base, {"methods": [a.method]}))
