@@ -1,10 +1,12 @@
 #include "core/pcd_header_check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <locale>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -57,6 +59,18 @@ void check_pcd_header_sizes(const fs::path& file) {
   // (a whitespace-only line included; an empty line is skipped).
   auto is = [](const std::string& key, const char* name) { return key.rfind(name, 0) == 0; };
   PcdSizes h;
+  // PCL allocates POINTS x its current point size at each POINTS line, before the later lines
+  // are read ("POINTS 3406570487" between two FIELDS lines: 54 GB). Each POINTS line is held
+  // to a bound on that point size whatever PCL's exact bookkeeping: 8 bytes per field name and
+  // per COUNT value over all the lines so far (at most 16 per value of the final point). A
+  // valid body holds at least one byte per value (a compressed one 1/88 of that), so N x the
+  // bound stays below 16 x the file's size (16 x 88 for binary_compressed) plus 64 kB.
+  std::uint64_t names_so_far = 0, counts_so_far = 0;
+  struct EarlyPoints {
+    std::string line;
+    std::uint64_t point_bound, allocation;
+  };
+  std::vector<EarlyPoints> early_points;  // refused after the whole header's checks below
   std::string line;
   const std::size_t max_header_lines = 10000;  // a real header has about 11
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
@@ -64,7 +78,19 @@ void check_pcd_header_sizes(const fs::path& file) {
     std::istringstream s(line);
     std::string key;
     s >> key;
-    if (is(key, "#") || is(key, "VERSION") || is(key, "TYPE") || is(key, "VIEWPOINT")) continue;
+    if (is(key, "#") || is(key, "VERSION") || is(key, "TYPE")) continue;
+    if (is(key, "VIEWPOINT")) {
+      // PCL reads the seven numbers with `stream >> x` into uninitialised floats and keeps them
+      // when the stream fails ("VIEWPOINT $0 0 0 1 0 0 0": six values of stack garbage become the
+      // sensor pose; found by valgrind over fuzz_pcd_scene's corpus).
+      s.imbue(std::locale::classic());
+      float v[7];
+      for (float& x : v) s >> x;
+      if (!s || !std::all_of(v, v + 7, [](float x) { return std::isfinite(x); }))
+        throw InputError(file, "PCD header line \"" + quote_cut(line, 80) +
+                                   "\" needs seven numbers (origin x y z, quaternion w x y z)");
+      continue;
+    }
     std::vector<std::uint64_t> v;
     auto one = [&](std::uint64_t& value, bool& seen) {
       if (!read_numbers(s, v) || v.size() != 1)
@@ -76,6 +102,7 @@ void check_pcd_header_sizes(const fs::path& file) {
       std::string name;
       h.fields = 0;
       while (s >> name) ++h.fields;
+      names_so_far += h.fields;
     } else if (is(key, "SIZE")) {
       if (!read_numbers(s, h.sizes)) throw InputError(file, "PCD header: SIZE must list whole numbers");
       for (auto x : h.sizes)
@@ -83,12 +110,17 @@ void check_pcd_header_sizes(const fs::path& file) {
           throw InputError(file, "PCD header: field size " + std::to_string(x) + " (allowed: 1, 2, 4, 8)");
     } else if (is(key, "COUNT")) {
       if (!read_numbers(s, h.counts)) throw InputError(file, "PCD header: COUNT must list whole numbers");
+      for (auto c : h.counts) counts_so_far = std::min<std::uint64_t>(counts_so_far + c, std::uint64_t(1) << 40);
     } else if (is(key, "WIDTH")) {
       one(h.width, h.has_width);
     } else if (is(key, "HEIGHT")) {
       one(h.height, h.has_height);
     } else if (is(key, "POINTS")) {
       one(h.points, h.has_points);
+      bool overflow = false;
+      const std::uint64_t bound = 8 * names_so_far + 8 * counts_so_far;
+      const std::uint64_t allocation = mul_checked(h.points, bound, overflow);
+      if (overflow || allocation > 16 * file_size + 65536) early_points.push_back({line, bound, overflow ? ~0ull : allocation});
     } else if (is(key, "DATA")) {
       h.data.clear();
       s >> h.data;
@@ -166,6 +198,15 @@ void check_pcd_header_sizes(const fs::path& file) {
       throw InputError(file, "truncated PCD: " + claim + ", the ASCII body has only " +
                                  std::to_string(available) + " bytes");
   }
+  // The whole header is plausible, but an earlier POINTS line is not (see early_points).
+  const std::uint64_t factor = h.data == "binary_compressed" ? 16 * 88 : 16;
+  auto too_big = [&](const EarlyPoints& p) { return p.allocation > factor * file_size + 65536; };
+  early_points.erase(std::remove_if(early_points.begin(), early_points.end(), [&](const EarlyPoints& p) { return !too_big(p); }),
+                     early_points.end());
+  if (!early_points.empty())
+    throw InputError(file, "implausible PCD header: \"" + quote_cut(early_points.front().line, 80) +
+                               "\" with points of up to " + std::to_string(early_points.front().point_bound) +
+                               " bytes, in a file of " + std::to_string(file_size) + " bytes");
 }
 
 }  // namespace modelseg

@@ -15,7 +15,8 @@ namespace modelseg {
 /// can hold: binary bodies need POINTS x point size bytes; a binary_compressed body's stated
 /// compressed size must fit in the file and its uncompressed size must be POINTS x point size
 /// and within LZF's largest expansion of the compressed bytes; an ASCII body needs at least one
-/// byte per value. Does nothing for a plausible header (PCL then reads and checks the body).
+/// byte per value. A VIEWPOINT line must hold seven finite numbers (PCL would keep garbage for
+/// the ones it cannot read). Does nothing for a plausible header (PCL then reads and checks the body).
 void check_pcd_header_sizes(const std::filesystem::path& file);
 
 }  // namespace modelseg

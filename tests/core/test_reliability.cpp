@@ -167,6 +167,23 @@ TEST(ReliablePcdHeader, KeysAreReadAsPclReadsThem) {
   EXPECT_NE(e.find("prefix.pcd: truncated PCD: the header claims 1000 points of 16 bytes (16000 bytes)"),
             std::string::npos) << e;
   EXPECT_EQ(check("blank.pcd", pcd_header("1", "1", "1", "ascii") + " \nPOINTS 1000000000\n1 2 3 4\n"), "(no error)");
+  // A POINTS line PCL allocates for before a later one replaces it (10^9 points of 16 bytes; the
+  // bound on the point size so far is 8 per field name).
+  e = check("early.pcd", "FIELDS x y z rgba\nPOINTS 1000000000\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n");
+  EXPECT_NE(e.find("early.pcd: implausible PCD header: \"POINTS 1000000000\" with points of up to 32 bytes"),
+            std::string::npos) << e;
+  // A valid file is never refused by that bound: 1000 binary points of one 1-byte field.
+  std::string one_byte = "# .PCD v0.7\nVERSION 0.7\nFIELDS x\nSIZE 1\nTYPE U\nCOUNT 1\nWIDTH 1000\nHEIGHT 1\n"
+                         "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000\nDATA binary\n";
+  EXPECT_EQ(check("one-byte.pcd", one_byte + std::string(1000, '\1')), "(no error)");
+  // A VIEWPOINT PCL cannot read in full (it would keep six uninitialised floats as the pose).
+  e = check("viewpoint.pcd", "VIEWPOINT $0 0 0 1 0 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n");
+  EXPECT_NE(e.find("viewpoint.pcd: PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers"),
+            std::string::npos) << e;
+  EXPECT_NE(check("short-viewpoint.pcd", "VIEWPOINT 0 0 0 1 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n")
+                .find("needs seven numbers"), std::string::npos);
+  EXPECT_EQ(check("viewpoint-ok.pcd", "VIEWPOINT 0.5 0 0 1 0 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n"),
+            "(no error)");
   fs::remove_all(d);
 }
 

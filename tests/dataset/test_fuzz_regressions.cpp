@@ -34,6 +34,8 @@ TEST(FuzzRegression, PcdSceneWithNoPoints) {
 // fuzz_pcd_scene (after 24,595 executions): a DATA line of garbage; PCL accepted the header with
 // fields reaching past the point it laid out, and its conversion read past the body (ASan:
 // heap-buffer-overflow in fromPCLPointCloud2; natively it read whatever followed).
+// (Its second VIEWPOINT line's last value "/0" is now "00", so that the file still reaches the
+// check it is kept for rather than the VIEWPOINT check below.)
 TEST(FuzzRegression, PcdSceneWithAFieldPastThePoint) {
   const fs::path f = dir / "pcd_scene_field_past_point.pcd";
   const std::string e = scene_error(f);
@@ -68,6 +70,26 @@ TEST(FuzzRegression, PcdSceneWithAHugeCount) {
   const fs::path f = dir / "pcd_scene_huge_count.pcd";
   const std::string e = scene_error(f);
   EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: a point of 1112760336 bytes", 0), 0u) << e;
+}
+
+// Valgrind over fuzz_pcd_scene's corpus (1,326 inputs, an uninstrumented build; ASan does not see
+// uninitialised reads): "VIEWPOINT $0 0 0 1 0 0 0" left six of PCL's viewpoint floats
+// uninitialised, and the scene took them as its sensor pose. The line is now checked first.
+TEST(FuzzRegression, PcdSceneWithAnUnreadableViewpoint) {
+  const fs::path f = dir / "pcd_scene_garbage_viewpoint.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers", 0), 0u) << e;
+}
+
+// fuzz_pcd_scene (session 6, after 595,636 executions): "POINTS 3406570487" between two FIELDS
+// lines, a later "POINTS 4": PCL allocates at each POINTS line with the point size of that
+// moment (54 GB; ASan: out of memory in readHeader), the check judged the last one only. Every
+// POINTS line is now held to a bound on the point size so far.
+TEST(FuzzRegression, PcdSceneWithAnEarlyHugePointsLine) {
+  const fs::path f = dir / "pcd_scene_early_points.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: \"POINTS 3406570487\" with points of up to 32 bytes", 0), 0u)
+      << e;
 }
 
 }  // namespace
