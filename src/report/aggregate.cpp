@@ -122,6 +122,7 @@ Aggregates aggregate(const std::vector<SceneRecord>& records,
   }
   a.scoring_share = all_wall > 0.0 ? scoring_wall / all_wall : 0.0;
   a.attribution = attribution_counts(records);
+  a.visibility = recognition_by_visibility(records);
   return a;
 }
 
@@ -176,6 +177,7 @@ json to_json(const Aggregates& a) {
           {"timing", tim},
           {"attribution", attribution_json(a.attribution)},
           {"attribution_criteria", attribution_criteria_json(a.attribution)},
+          {"recognition_by_visibility", visibility_json(a.visibility)},
           {"scoring_share", a.scoring_share},
           {"errors", errors}};
 }

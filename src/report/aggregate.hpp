@@ -8,6 +8,7 @@
 //   segmentation[method][category][metric] = mean over the category's scenes, and "all" = mean
 //       over all scenes, NaN values skipped (evaluation's mean_by_category, on the stored
 //       values of the records). Includes "model-free".
+//   visibility[method] = matched / instances by visible-fraction bin (report/visibility_table.hpp).
 //   timing[method] = mean seconds per scene of every stage (wall and cpu), of the total, per
 //       category, and of the harness's scoring, with scoring's share of the time.
 //
@@ -24,6 +25,7 @@
 #include "evaluation/recognition_rate.hpp"
 #include "report/attribution_table.hpp"
 #include "report/records.hpp"
+#include "report/visibility_table.hpp"
 
 namespace modelseg {
 
@@ -57,6 +59,8 @@ struct Aggregates {
   ByMethod<MethodTiming> timing;
   std::vector<RunError> errors;
   AttributionCounts attribution;  ///< why instances were missed (report/attribution_table.hpp)
+  /// Recognition by visible fraction (report/visibility_table.hpp).
+  std::map<std::string, std::vector<VisibilityBin>> visibility;
   double scoring_share = 0.0;  ///< scoring wall / (methods + segmentation + scoring wall)
 };
 

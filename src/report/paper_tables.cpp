@@ -420,6 +420,7 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     }
   }
 
+  md << visibility_markdown(a.visibility, methods);
   md << attribution_markdown(a.attribution, methods, a.categories);
 
   // Errors.

@@ -112,3 +112,35 @@ TEST(Aggregate, FiniteMean) {
   EXPECT_DOUBLE_EQ(finite_mean({1.0, 2.0, std::nan(""), 6.0}), 3.0);
   EXPECT_TRUE(std::isnan(finite_mean({})));
 }
+
+TEST(Aggregate, RecognitionByVisibleFractionPoolsModelsIntoFixedBins) {
+  std::vector<SceneRecord> rs = sample_records();
+  // s1: faceplate 1 (found) 0.95, faceplate 2 (missed) 0.2, shaft 3 (found) 0.9 (the bin's lower
+  // edge belongs to the bin); s2: 1 found at 1.0 (the last bin includes 1), 2 found at 0.6,
+  // 3 missed at 0.59; d1 keeps 0.5 (fixture); the failed d2's instance counts as missed.
+  rs[0].visible_fraction = {{1, 0.95}, {2, 0.2}, {3, 0.9}};
+  rs[1].visible_fraction = {{1, 1.0}, {2, 0.6}, {3, 0.59}};
+  rs[3].visible_fraction = {{1, 0.1}};
+  rs[3].matching.missed.clear();  // failed: not marked missed, still not matched
+  const Aggregates a = aggregate(rs, kCats, kModels);
+  ASSERT_TRUE(a.visibility.count("point-based"));
+  EXPECT_FALSE(a.visibility.count(kModelFreeMethod));
+  const auto& bins = a.visibility.at("point-based");
+  ASSERT_EQ(bins.size(), 4u);
+  auto counts = [&](int i) { return std::make_pair(bins[i].matched, bins[i].instances); };
+  EXPECT_EQ(counts(0), std::make_pair(0, 2));  // 0.2 missed, 0.1 of the failed scene
+  EXPECT_EQ(counts(1), std::make_pair(1, 3));  // d1: 0.5 found and 0.5 missed; 0.59 missed
+  EXPECT_EQ(counts(2), std::make_pair(1, 1));  // 0.6
+  EXPECT_EQ(counts(3), std::make_pair(3, 3));  // 0.95, 0.9, 1.0
+  EXPECT_DOUBLE_EQ(bins[1].rate(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(bins[3].from, 0.9);
+  EXPECT_DOUBLE_EQ(bins[3].to, 1.0);
+
+  const nlohmann::json j = to_json(a)["recognition_by_visibility"]["point-based"];
+  ASSERT_EQ(j.size(), 4u);
+  EXPECT_DOUBLE_EQ(j[1]["recognition_rate"].get<double>(), 100.0 / 3.0);
+  EXPECT_EQ(j[0]["instances"], 2);
+  const std::string md = visibility_markdown(a.visibility, a.methods);
+  EXPECT_NE(md.find("| 0.3 to < 0.6 | 33.3 (1 / 3) |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| 0.9 to 1.0 | 100.0 (3 / 3) |"), std::string::npos) << md;
+}
