@@ -1,4 +1,4 @@
-#include "evaluation/symmetries.hpp"
+#include "models/symmetries.hpp"
 
 #include <cmath>
 #include <stdexcept>
