@@ -10,7 +10,7 @@
 #include "core/error.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "evaluation/bop_metrics.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_io.hpp"
 

@@ -3,7 +3,7 @@
 // bop_toolkit_lib/pose_error.py (Hodan et al., "On Evaluation of 6D Object Pose Estimation",
 // ECCVW 2016; BOP, ECCV 2018). Poses map model points into the camera frame: P x = R x + t.
 // Distances in metres, angles in radians. X is the set of model points (model frame).
-// S is the model's symmetry set (models/symmetries.hpp, identity first).
+// S is the model's symmetry set (evaluation/symmetries.hpp, identity first).
 
 #include <vector>
 

@@ -11,7 +11,7 @@
 
 #include "core/pose.hpp"
 #include "evaluation/point_index.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "models/catalog.hpp"
 
 namespace modelseg {

@@ -129,8 +129,7 @@ bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::v
 
 std::vector<CorrespondenceGroup> group_correspondences(
     const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
-    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config,
-    const std::vector<Pose>& symmetries) {
+    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config) {
   // Best match first; exact duplicates (same model and scene keypoint) removed.
   std::vector<Correspondence> c;
   c.reserve(correspondences.size());
@@ -156,95 +155,37 @@ std::vector<CorrespondenceGroup> group_correspondences(
   if (n < min_size) return groups;
   std::vector<char> taken(n, 0);
   const float eps = static_cast<float>(config.consensus_size);
-  // copies[s][p]: model keypoint p moved by symmetry s (copies[0] = the keypoints themselves).
-  std::vector<std::vector<Eigen::Vector3f>> copies(1, model_points);
-  for (std::size_t s = 1; s < symmetries.size(); ++s) {
-    const Eigen::Matrix3f r = symmetries[s].linear().cast<float>();
-    const Eigen::Vector3f t = symmetries[s].translation().cast<float>();
-    std::vector<Eigen::Vector3f> moved(model_points.size());
-    for (std::size_t p = 0; p < model_points.size(); ++p) moved[p] = r * model_points[p] + t;
-    copies.push_back(std::move(moved));
-  }
-  const int n_copies = static_cast<int>(copies.size());
-  std::vector<int> members, copy_of;  // copy_of[m]: the copy members[m] is taken at
+  std::vector<int> members;
   for (int i = 0; i < n && static_cast<int>(groups.size()) < config.max_groups; ++i) {
     if (taken[i]) continue;
     members.assign(1, i);
-    copy_of.assign(1, 0);
     for (int j = 0; j < n; ++j) {
       if (j == i || taken[j]) continue;
-      for (int s = 0; s < n_copies; ++s) {
-        const Eigen::Vector3f& pj = copies[s][c[j].model_keypoint];
-        bool ok = true;
-        for (std::size_t m = 0; m < members.size(); ++m) {
-          const Correspondence& k = c[members[m]];
-          // Equation 1: | ||p_k^m - p_j^m|| - ||p_k^s - p_j^s|| | < epsilon; and no keypoint
-          // twice (a model keypoint once per copy).
-          if (k.scene_keypoint == c[j].scene_keypoint ||
-              (k.model_keypoint == c[j].model_keypoint && copy_of[m] == s)) {
-            ok = false;
-            break;
-          }
-          const float dm = (copies[copy_of[m]][k.model_keypoint] - pj).norm();
-          const float ds = (scene_points[k.scene_keypoint] - scene_points[c[j].scene_keypoint]).norm();
-          if (std::abs(dm - ds) > eps) {
-            ok = false;
-            break;
-          }
+      bool ok = true;
+      for (int k : members) {
+        // Equation 1: | ||p_k^m - p_j^m|| - ||p_k^s - p_j^s|| | < epsilon; and no keypoint twice.
+        if (c[k].scene_keypoint == c[j].scene_keypoint || c[k].model_keypoint == c[j].model_keypoint) {
+          ok = false;
+          break;
         }
-        if (ok) {
-          members.push_back(j);
-          copy_of.push_back(s);
+        const float dm = (model_points[c[k].model_keypoint] - model_points[c[j].model_keypoint]).norm();
+        const float ds = (scene_points[c[k].scene_keypoint] - scene_points[c[j].scene_keypoint]).norm();
+        if (std::abs(dm - ds) > eps) {
+          ok = false;
           break;
         }
       }
+      if (ok) members.push_back(j);
     }
     if (static_cast<int>(members.size()) < min_size) continue;
     std::vector<Eigen::Vector3f> from, to;
-    for (std::size_t m = 0; m < members.size(); ++m) {
-      from.push_back(copies[copy_of[m]][c[members[m]].model_keypoint]);
-      to.push_back(scene_points[c[members[m]].scene_keypoint]);
+    for (int k : members) {
+      from.push_back(model_points[c[k].model_keypoint]);
+      to.push_back(scene_points[c[k].scene_keypoint]);
     }
     Fit fit;
     // No pose (degenerate, or too few inliers): no hypothesis, rather than PCL's identity.
     if (!robust_pose(from, to, config, fit) || static_cast<int>(fit.inliers.size()) < min_size) continue;
-    if (n_copies > 1) {
-      // With symmetric copies the greedy admission above lets in pairs that agree with the seed
-      // at a wrong copy, and they shut out the right ones. Gather the group again by the pose:
-      // every free correspondence at its copy nearest the pose, within the inlier threshold,
-      // one per scene keypoint (the best match first), and fit once more.
-      const Eigen::Matrix3f r = fit.pose.linear().cast<float>();
-      const Eigen::Vector3f t = fit.pose.translation().cast<float>();
-      std::vector<int> again, again_copy;
-      std::vector<char> scene_used(scene_points.size(), 0);
-      for (int j = 0; j < n; ++j) {
-        if (taken[j] || scene_used[c[j].scene_keypoint]) continue;
-        int best_copy = -1;
-        float best = static_cast<float>(config.inlier_threshold);
-        for (int s = 0; s < n_copies; ++s) {
-          const float e = (r * copies[s][c[j].model_keypoint] + t - scene_points[c[j].scene_keypoint]).norm();
-          if (e <= best) {
-            best = e;
-            best_copy = s;
-          }
-        }
-        if (best_copy < 0) continue;
-        scene_used[c[j].scene_keypoint] = 1;
-        again.push_back(j);
-        again_copy.push_back(best_copy);
-      }
-      std::vector<Eigen::Vector3f> from2, to2;
-      for (std::size_t m = 0; m < again.size(); ++m) {
-        from2.push_back(copies[again_copy[m]][c[again[m]].model_keypoint]);
-        to2.push_back(scene_points[c[again[m]].scene_keypoint]);
-      }
-      Fit fit2;
-      if (static_cast<int>(again.size()) >= min_size && robust_pose(from2, to2, config, fit2) &&
-          fit2.inliers.size() >= fit.inliers.size()) {
-        members = std::move(again);
-        fit = std::move(fit2);
-      }
-    }
     CorrespondenceGroup g;
     for (int k : members) {
       g.members.push_back(c[k]);

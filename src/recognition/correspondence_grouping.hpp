@@ -31,15 +31,6 @@ struct GroupingConfig {
   /// whose keypoints span less than this in their second principal direction is degenerate.
   double min_spread = 0.004;
   int max_groups = 100;  ///< per model, largest first
-  /// A symmetric model's keypoints look alike at their symmetric positions, so its correct
-  /// correspondences each hold under one of its symmetric poses, and no single group gathers
-  /// them (a shaft's 8 poses split 12 correct correspondences into groups of 1 or 2). With
-  /// symmetry_step > 0 a group takes each correspondence at the symmetric copy of its model
-  /// keypoint that agrees with the group (its seed's frame; see group_correspondences): the
-  /// model's discrete symmetries and its continuous ones in ceil(pi / symmetry_step) rotations
-  /// (no model point moves more than symmetry_step x diameter between two; models/symmetries.hpp).
-  /// 0 = each model keypoint where it is.
-  double symmetry_step = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -50,10 +41,6 @@ struct GroupingConfig {
     v.field("min_spread", min_spread, "m",
             "minimum spread of a group's keypoints across their main direction", 0.0, 0.2);
     v.field("max_groups", max_groups, "", "largest groups kept per model", 1, 100000);
-    v.field("symmetry_step", symmetry_step, "diameter fraction",
-            "symmetric models: group correspondences at the symmetric copy of the model keypoint "
-            "that agrees (continuous symmetries in steps of this; 0 = ignore symmetries)",
-            0.0, 1.0);
   }
 };
 
@@ -67,19 +54,9 @@ struct CorrespondenceGroup {
 /// Groups `correspondences` (model keypoints `model_points`, scene keypoints `scene_points`).
 /// A group needs at least max(3, threshold) members consistent with its pose. Duplicates in
 /// the input are ignored. Returned largest group first, deterministic.
-///
-/// `symmetries` (model frame, identity first; empty = the identity only): each correspondence
-/// of a group other than its seed is taken at the first copy S_k p of its model keypoint p that
-/// satisfies equation 1 with every member so far, and the pose is fitted to those copies. The
-/// seed's copy is the identity: the pose found is then one of the model's symmetric poses,
-/// which scoring treats alike. A model keypoint may appear once per copy. The group is then
-/// gathered again by that pose (each free correspondence at its nearest copy, within
-/// inlier_threshold, one per scene keypoint) and fitted once more, when that keeps as many
-/// inliers.
 std::vector<CorrespondenceGroup> group_correspondences(
     const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
-    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config,
-    const std::vector<Pose>& symmetries = {});
+    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config);
 
 /// Least-squares rigid motion taking `from` onto `to` (Umeyama, no scale). False when fewer than
 /// three pairs or degenerate (all points within min_spread of a line).

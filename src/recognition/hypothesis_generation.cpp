@@ -5,7 +5,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "models/symmetries.hpp"
 #include "recognition/detail/library_data.hpp"
 #include "recognition/detail/scene_data.hpp"
 
@@ -39,13 +38,8 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
   std::vector<Candidate> cands;
   int n_groups = 0;
   for (int m = 0; m < library.size(); ++m) {
-    const std::vector<Pose> symmetries =
-        config.grouping.symmetry_step > 0.0
-            ? symmetry_transformations(library.info(m), SymmetryConfig{config.grouping.symmetry_step})
-            : std::vector<Pose>{};
     auto groups = group_correspondences(library.model(m).keypoints, sd.keypoint_positions,
-                                        matches.per_model[m], grouping_threshold, config.grouping,
-                                        symmetries);
+                                        matches.per_model[m], grouping_threshold, config.grouping);
     n_groups += static_cast<int>(groups.size());
     const int keep = std::min<int>(config.max_hypotheses_per_model, static_cast<int>(groups.size()));
     if (stats && stats->record)  // diagnostics: the groups not refined

@@ -5,7 +5,7 @@
 
 #include "evaluation/bop_metrics.hpp"
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_io.hpp"
 

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "shapes.hpp"
 
 using namespace modelseg;

@@ -14,7 +14,7 @@
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "methods/point_based.hpp"
 #include "models/catalog.hpp"
 

@@ -12,7 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "methods/ppf.hpp"
 #include "recognition/camera_fit.hpp"
 #include "recognition/milk_fixture.hpp"

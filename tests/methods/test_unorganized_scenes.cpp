@@ -18,7 +18,7 @@
 #include <pcl/point_types.h>
 
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "methods/point_based.hpp"
 #include "methods/scene_grid.hpp"
 #include "methods/segment_based.hpp"

@@ -164,40 +164,4 @@ TEST(Grouping, InconsistentPairsFormNoGroup) {
 }
 
 }  // namespace
-// A model with a 4-fold symmetry about z (a square peg): each scene keypoint is matched to the
-// model keypoint at one of the 4 symmetric positions, as alike descriptors make it, so the 12
-// correct correspondences hold under 4 different poses, 3 each. Without the symmetries no group
-// reaches 5 members; with them one group gathers all 12 and its pose is a symmetric pose of the
-// model (within the fit's noise-free accuracy).
-TEST(Grouping, SymmetricCopiesGatherCorrespondencesSplitOverSymmetricPoses) {
-  std::vector<Pose> symmetries;
-  for (int k = 0; k < 4; ++k) {
-    Pose r = Pose::Identity();
-    r.linear() = Eigen::AngleAxisd(k * M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    symmetries.push_back(r);
-  }
-  Synthetic s = consistent(12, 7);
-  for (auto& c : s.corr) {
-    // The model keypoint the match names is S_k^-1 of the true one: replace the model point.
-    const int k = c.scene_keypoint % 4;
-    s.model[c.model_keypoint] = (symmetries[k].inverse() * s.model[c.model_keypoint].cast<double>()).cast<float>();
-  }
-  GroupingConfig config;
-  config.consensus_size = 0.002;
-  EXPECT_TRUE(group_correspondences(s.model, s.scene, s.corr, 5, config).empty());
-  const auto groups = group_correspondences(s.model, s.scene, s.corr, 5, config, symmetries);
-  ASSERT_EQ(groups.size(), 1u);
-  EXPECT_EQ(groups[0].inliers.size(), 12u);
-  // The pose is test_pose() * S_k for the seed's k (the best match, correspondence 0: k = 0).
-  double best = 1e9;
-  for (const auto& sym : symmetries) best = std::min(best, rotation_deg(groups[0].pose, test_pose() * sym));
-  EXPECT_LT(best, 0.01);
-  // The copies do not make inconsistent pairs consistent: random scene points form no group.
-  Synthetic noise = consistent(12, 7);
-  std::mt19937 rng(3);
-  std::uniform_real_distribution<float> u(-0.3f, 0.3f);
-  for (auto& p : noise.scene) p = Eigen::Vector3f(u(rng), u(rng), 0.8f + u(rng));
-  EXPECT_TRUE(group_correspondences(noise.model, noise.scene, noise.corr, 5, config, symmetries).empty());
-}
-
 }  // namespace modelseg

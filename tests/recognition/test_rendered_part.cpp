@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "evaluation/pose_error.hpp"
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 #include "recognition/hypothesis_generation.hpp"
 #include "recognition/hypothesis_verification.hpp"
 #include "recognition/render_fixture.hpp"

@@ -1,4 +1,4 @@
-#include "models/symmetries.hpp"
+#include "evaluation/symmetries.hpp"
 
 #include <cmath>
 #include <stdexcept>

@@ -15,9 +15,6 @@
 // 2 pi r / n <= pi * diameter / n <= max_sym_disc_step * diameter between consecutive rotations.
 // BOP's default 0.01 gives n = 315.
 // The first element is always the identity.
-//
-// A model property, so it lives here: scoring uses it with BOP's fine step (evaluation/), and
-// correspondence grouping with a coarse one (recognition/correspondence_grouping.hpp).
 
 #include <vector>
 
