@@ -25,6 +25,9 @@ option(MODELSEG_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 # file readers (fuzz/, clang only; scripts/fuzz.sh, into build-fuzz/).
 option(MODELSEG_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(MODELSEG_FUZZ "Build the libFuzzer targets in fuzz/ (clang; implies the sanitizers)" OFF)
+# OFF: the fuzz targets without ASan/UBSan, for valgrind, which also checks the libraries ASan
+# does not instrument (PCL, assimp; scripts/fuzz_valgrind.sh).
+option(MODELSEG_FUZZ_SANITIZE "With MODELSEG_FUZZ: build the fuzz targets with ASan + UBSan" ON)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
@@ -46,7 +49,7 @@ target_compile_options(modelseg_options INTERFACE -Wall -Wextra -Wno-unused-para
                        $<$<CONFIG:Release>:-O2>)
 target_include_directories(modelseg_options INTERFACE ${CMAKE_SOURCE_DIR}/src)
 target_compile_definitions(modelseg_options INTERFACE MODELSEG_VERSION="${PROJECT_VERSION}")
-if(MODELSEG_SANITIZE OR MODELSEG_FUZZ)
+if(MODELSEG_SANITIZE OR (MODELSEG_FUZZ AND MODELSEG_FUZZ_SANITIZE))
   # Every undefined-behaviour report stops the program, so a test or fuzz run cannot pass over it.
   set(MODELSEG_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(modelseg_options INTERFACE ${MODELSEG_SANITIZER_FLAGS})
@@ -65,6 +68,9 @@ if(MODELSEG_FUZZ)
     message(FATAL_ERROR "MODELSEG_FUZZ needs clang (libFuzzer): CXX=clang++ cmake -DMODELSEG_FUZZ=ON ...")
   endif()
   target_compile_options(modelseg_options INTERFACE -fsanitize=fuzzer-no-link)
+  if(NOT MODELSEG_FUZZ_SANITIZE)
+    target_compile_options(modelseg_options INTERFACE -gdwarf-4)  # valgrind 3.19 reads no DWARF 5
+  endif()
 endif()
 # The checkout's path reaches one file only (core/source_dir.cpp), so every other object is the
 # same in any checkout and ccache shares them between work trees (export CCACHE_BASEDIR).
