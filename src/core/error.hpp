@@ -9,12 +9,18 @@
 namespace modelseg {
 
 /// `text` cut to at most about `max_chars` (its start and end, with the number of characters
-/// left out), so an error never echoes a huge path or value whole.
+/// left out), so an error never echoes a huge path or value whole; control characters (a NUL
+/// would end the message where it is printed, a carriage return overwrite it) become '?'.
 inline std::string quote_cut(const std::string& text, std::size_t max_chars = 300) {
-  if (text.size() <= max_chars) return text;
-  const std::size_t head = max_chars * 2 / 3, tail = max_chars - head;
-  return text.substr(0, head) + "...[" + std::to_string(text.size() - head - tail) +
-         " characters cut]..." + text.substr(text.size() - tail);
+  std::string out = text;
+  if (out.size() > max_chars) {
+    const std::size_t head = max_chars * 2 / 3, tail = max_chars - head;
+    out = text.substr(0, head) + "...[" + std::to_string(text.size() - head - tail) +
+          " characters cut]..." + text.substr(text.size() - tail);
+  }
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
+  return out;
 }
 
 /// Bad input: a missing, unreadable, corrupt or implausible file.

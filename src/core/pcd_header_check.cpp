@@ -71,6 +71,12 @@ void check_pcd_header_sizes(const fs::path& file) {
     std::uint64_t point_bound, allocation;
   };
   std::vector<EarlyPoints> early_points;  // refused after the whole header's checks below
+  // PCL sizes the body at the POINTS line, with the point layout known then, and its ASCII
+  // reader writes each point with the final layout: a FIELDS, SIZE, TYPE or COUNT line after
+  // POINTS ("COUNT 4 4 4" after "POINTS 2" of three floats) makes it write past the body's
+  // buffer (valgrind over fuzz_pcd_scene; ASan cannot see it, the writer being PCL). PCL writes
+  // the layout before POINTS, so such a header is refused.
+  std::string layout_after_points;
   std::string line;
   const std::size_t max_header_lines = 10000;  // a real header has about 11
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
@@ -78,6 +84,9 @@ void check_pcd_header_sizes(const fs::path& file) {
     std::istringstream s(line);
     std::string key;
     s >> key;
+    if (h.has_points && layout_after_points.empty() &&
+        (is(key, "FIELDS") || is(key, "COLUMNS") || is(key, "SIZE") || is(key, "TYPE") || is(key, "COUNT")))
+      layout_after_points = line;
     if (is(key, "#") || is(key, "VERSION") || is(key, "TYPE")) continue;
     if (is(key, "VIEWPOINT")) {
       // PCL reads the seven numbers with `stream >> x` into uninitialised floats and keeps them
@@ -207,6 +216,9 @@ void check_pcd_header_sizes(const fs::path& file) {
     throw InputError(file, "implausible PCD header: \"" + quote_cut(early_points.front().line, 80) +
                                "\" with points of up to " + std::to_string(early_points.front().point_bound) +
                                " bytes, in a file of " + std::to_string(file_size) + " bytes");
+  if (!layout_after_points.empty())
+    throw InputError(file, "corrupt PCD header: \"" + quote_cut(layout_after_points, 80) +
+                               "\" comes after POINTS (the point layout must precede it)");
 }
 
 }  // namespace modelseg

@@ -112,6 +112,7 @@ TEST(ReliableQuote, LongTextIsCutKeepingBothEnds) {
   EXPECT_NE(m.find("/end.json: file not found"), std::string::npos) << m;
   EXPECT_NE(m.find("characters cut"), std::string::npos);
   EXPECT_EQ(quote_cut("short"), "short");
+  EXPECT_EQ(quote_cut(std::string("a\0b\r\x7f\xc3\xa9", 7)), "a?b??\xc3\xa9");  // UTF-8 kept
 }
 
 std::string pcd_header(const std::string& width, const std::string& height, const std::string& points,
@@ -176,6 +177,15 @@ TEST(ReliablePcdHeader, KeysAreReadAsPclReadsThem) {
   std::string one_byte = "# .PCD v0.7\nVERSION 0.7\nFIELDS x\nSIZE 1\nTYPE U\nCOUNT 1\nWIDTH 1000\nHEIGHT 1\n"
                          "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1000\nDATA binary\n";
   EXPECT_EQ(check("one-byte.pcd", one_byte + std::string(1000, '\1')), "(no error)");
+  // A layout line after POINTS (PCL would size the body for 4 values a point, then write 16).
+  const std::string body16 = "1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16\n";
+  for (const std::string& late : {"COUNT 4 4 4 4", "FIELDS x y z rgba", "SIZE 4 4 4 4", "TYPE F F F U", "COUNTx 4 4 4 4"}) {
+    std::string bytes = pcd_header("2", "1", "2", "ascii");
+    bytes.insert(bytes.find("DATA"), late + "\n");
+    e = check("late-layout.pcd", bytes + body16 + body16);
+    EXPECT_NE(e.find("late-layout.pcd: corrupt PCD header: \"" + late + "\" comes after POINTS"), std::string::npos)
+        << late << ": " << e;
+  }
   // A VIEWPOINT PCL cannot read in full (it would keep six uninitialised floats as the pose).
   e = check("viewpoint.pcd", "VIEWPOINT $0 0 0 1 0 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n");
   EXPECT_NE(e.find("viewpoint.pcd: PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers"),

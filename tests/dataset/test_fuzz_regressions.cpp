@@ -34,12 +34,14 @@ TEST(FuzzRegression, PcdSceneWithNoPoints) {
 // fuzz_pcd_scene (after 24,595 executions): a DATA line of garbage; PCL accepted the header with
 // fields reaching past the point it laid out, and its conversion read past the body (ASan:
 // heap-buffer-overflow in fromPCLPointCloud2; natively it read whatever followed).
-// (Its second VIEWPOINT line's last value "/0" is now "00", so that the file still reaches the
-// check it is kept for rather than the VIEWPOINT check below.)
+// Its second FIELDS line comes after POINTS: since the check of a layout line after POINTS
+// (below), the header check refuses it before PCL reads it. (Its VIEWPOINT line's last value
+// "/0" is now "00", so that it is refused for its layout, not its viewpoint.)
 TEST(FuzzRegression, PcdSceneWithAFieldPastThePoint) {
   const fs::path f = dir / "pcd_scene_field_past_point.pcd";
   const std::string e = scene_error(f);
-  EXPECT_EQ(e.rfind(f.string() + ": corrupt header: ", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(f.string() + ": corrupt PCD header: \"FIELDS x y z", 0), 0u) << e;
+  EXPECT_NE(e.find("\" comes after POINTS"), std::string::npos) << e;
 }
 
 // fuzz_pcd_scene (a fresh run after the fixes above, 12,102 executions): PCL matches header keys
@@ -90,6 +92,18 @@ TEST(FuzzRegression, PcdSceneWithAnEarlyHugePointsLine) {
   const std::string e = scene_error(f);
   EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: \"POINTS 3406570487\" with points of up to 32 bytes", 0), 0u)
       << e;
+}
+
+// scripts/fuzz_valgrind.sh's first run (fuzz_pcd_scene without ASan, under valgrind, after
+// 335,938 executions): an invalid write of 4 bytes just past the body in PCL's readBodyASCII.
+// PCL sizes the body at POINTS and writes each point with the layout of the whole header, so a
+// layout line after POINTS overflows it; the writes corrupted ASan's heap in the ASan runs (the
+// internal CHECK). The fuzzer's input was lost; this file is the same defect made by hand
+// ("COUNT 4 4 4" after "POINTS 2" of three floats; valgrind shows the same invalid write).
+TEST(FuzzRegression, PcdSceneWithALayoutLineAfterPoints) {
+  const fs::path f = dir / "pcd_scene_count_after_points.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e.rfind(f.string() + ": corrupt PCD header: \"COUNT 4 4 4\" comes after POINTS", 0), 0u) << e;
 }
 
 }  // namespace
