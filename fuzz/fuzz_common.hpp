@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -17,9 +18,15 @@
 
 namespace modelseg::fuzz {
 
-/// A folder of this process's own (in /dev/shm when it exists: no disk writes per input).
+/// A folder of this process's own (in /dev/shm when it exists: no disk writes per input), or
+/// $MODELSEG_FUZZ_SCRATCH when set (scripts/fuzz_valgrind.sh: the input a valgrind error stopped
+/// at is the file left there).
 inline const std::filesystem::path& scratch_dir() {
   static const std::filesystem::path dir = [] {
+    if (const char* env = std::getenv("MODELSEG_FUZZ_SCRATCH"); env && *env) {
+      std::filesystem::create_directories(env);
+      return std::filesystem::path(env);
+    }
     const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     const auto d = base / ("modelseg-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);

@@ -6,7 +6,7 @@
 # (build-fuzz/corpus/<target>, run that first) and stops at the first valgrind error, which it
 # prints, and copies the input that caused it to build-fuzz-valgrind/crashes/<target>/ (valgrind
 # stops the process before libFuzzer can save it; the target's own copy of the input, in its
-# scratch folder /dev/shm/modelseg-fuzz-<pid>/, is still there).
+# scratch folder $MODELSEG_FUZZ_SCRATCH = build-fuzz-valgrind/scratch/<target>/, is still there).
 #   scripts/fuzz_valgrind.sh fuzz_pcd_scene 3600     an hour (about 250 inputs a second)
 #   ONLY_PLY=1 scripts/fuzz_valgrind.sh fuzz_pcd_scene 600   start from the corpus's PLY inputs only
 # Exit code 1 when valgrind reported an error. Packages: MODELSEG_FUZZ_PACKAGES=1 and
@@ -29,8 +29,9 @@ for f in "$here/build-fuzz/corpus/$target"/*; do
   cp "$f" "$seed/"
 done
 log="$build/crashes/$target.log"
-marker="$build/crashes/$target/.start"
-touch "$marker"
+scratch="$build/scratch/$target"
+rm -rf "$scratch" && mkdir -p "$scratch"
+export MODELSEG_FUZZ_SCRATCH="$scratch"
 rc=0
 timeout --signal=INT "$((seconds + 120))" valgrind -q --error-exitcode=3 --exit-on-first-error=yes \
   "$build/$target" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=0 -timeout=120 \
@@ -39,12 +40,12 @@ runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
 echo "fuzz_valgrind: $target: ${runs:-0} executions, exit $rc (log $log)" >&2
 if ((rc == 3)); then
   grep -B2 -A30 -m1 -E 'Invalid (read|write)|uninitialised|Invalid free|Mismatched free' "$log" >&2 || true
-  input=$(find /dev/shm /tmp -maxdepth 2 -path '*/modelseg-fuzz-*' -type f -newer "$marker" -printf '%T@ %p\n' 2>/dev/null |
-          sort -n | tail -1 | cut -d' ' -f2-)
-  if [[ -n "$input" ]]; then
-    cp "$input" "$build/crashes/$target/valgrind-$(sha1sum "$input" | cut -c1-40)"
-    echo "fuzz_valgrind: the input: $build/crashes/$target/valgrind-$(sha1sum "$input" | cut -c1-40)" >&2
-  fi
+  for input in "$scratch"/*; do
+    [[ -f "$input" ]] || continue
+    kept="$build/crashes/$target/valgrind-$(sha1sum "$input" | cut -c1-40)"
+    cp "$input" "$kept"
+    echo "fuzz_valgrind: the input: $kept" >&2
+  done
   exit 1
 fi
 exit 0

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <locale>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,6 +78,23 @@ void check_pcd_header_sizes(const fs::path& file) {
   // buffer (valgrind over fuzz_pcd_scene; ASan cannot see it, the writer being PCL). PCL writes
   // the layout before POINTS, so such a header is refused.
   std::string layout_after_points;
+  // PCL reads SIZE, TYPE and COUNT against arrays sized by the FIELDS or SIZE line before them
+  // ("TYPE F F B U" after one SIZE value reads past its array of field sizes: valgrind, via
+  // scripts/fuzz_valgrind.sh). A valid header declares its fields once, then one value per field
+  // on each of these lines; the first departure is refused.
+  std::string layout_problem;
+  std::size_t fields_lines = 0, layout_fields = 0;
+  std::map<std::string, int> layout_lines_seen;
+  auto layout_line = [&](const std::string& name, std::size_t entries) {
+    if (!layout_problem.empty()) return;
+    if (fields_lines == 0)
+      layout_problem = name + " comes before FIELDS";
+    else if (layout_lines_seen[name]++ > 0)
+      layout_problem = name + " is declared twice";
+    else if (entries != layout_fields)
+      layout_problem = name + " lists " + std::to_string(entries) + " values for " +
+                       std::to_string(layout_fields) + " fields";
+  };
   std::string line;
   const std::size_t max_header_lines = 10000;  // a real header has about 11
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
@@ -87,7 +105,13 @@ void check_pcd_header_sizes(const fs::path& file) {
     if (h.has_points && layout_after_points.empty() &&
         (is(key, "FIELDS") || is(key, "COLUMNS") || is(key, "SIZE") || is(key, "TYPE") || is(key, "COUNT")))
       layout_after_points = line;
-    if (is(key, "#") || is(key, "VERSION") || is(key, "TYPE")) continue;
+    if (is(key, "TYPE")) {
+      std::size_t entries = 0;
+      for (std::string t; s >> t;) ++entries;
+      layout_line("TYPE", entries);
+      continue;
+    }
+    if (is(key, "#") || is(key, "VERSION")) continue;
     if (is(key, "VIEWPOINT")) {
       // PCL reads the seven numbers with `stream >> x` into uninitialised floats and keeps them
       // when the stream fails ("VIEWPOINT $0 0 0 1 0 0 0": six values of stack garbage become the
@@ -112,14 +136,18 @@ void check_pcd_header_sizes(const fs::path& file) {
       h.fields = 0;
       while (s >> name) ++h.fields;
       names_so_far += h.fields;
+      if (fields_lines++ > 0 && layout_problem.empty()) layout_problem = "FIELDS is declared twice";
+      layout_fields = h.fields;
     } else if (is(key, "SIZE")) {
       if (!read_numbers(s, h.sizes)) throw InputError(file, "PCD header: SIZE must list whole numbers");
       for (auto x : h.sizes)
         if (x != 1 && x != 2 && x != 4 && x != 8)
           throw InputError(file, "PCD header: field size " + std::to_string(x) + " (allowed: 1, 2, 4, 8)");
+      layout_line("SIZE", h.sizes.size());
     } else if (is(key, "COUNT")) {
       if (!read_numbers(s, h.counts)) throw InputError(file, "PCD header: COUNT must list whole numbers");
       for (auto c : h.counts) counts_so_far = std::min<std::uint64_t>(counts_so_far + c, std::uint64_t(1) << 40);
+      layout_line("COUNT", h.counts.size());
     } else if (is(key, "WIDTH")) {
       one(h.width, h.has_width);
     } else if (is(key, "HEIGHT")) {
@@ -219,6 +247,7 @@ void check_pcd_header_sizes(const fs::path& file) {
   if (!layout_after_points.empty())
     throw InputError(file, "corrupt PCD header: \"" + quote_cut(layout_after_points, 80) +
                                "\" comes after POINTS (the point layout must precede it)");
+  if (!layout_problem.empty()) throw InputError(file, "corrupt PCD header: " + layout_problem);
 }
 
 }  // namespace modelseg

@@ -186,6 +186,21 @@ TEST(ReliablePcdHeader, KeysAreReadAsPclReadsThem) {
     EXPECT_NE(e.find("late-layout.pcd: corrupt PCD header: \"" + late + "\" comes after POINTS"), std::string::npos)
         << late << ": " << e;
   }
+  // The layout: fields declared once, then one value per field on SIZE, TYPE and COUNT.
+  const std::string tail = "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n1 2 3 4\n";
+  const std::pair<std::string, std::string> layouts[] = {
+      {"FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U U\nCOUNT 1 1 1 1\n", "TYPE lists 5 values for 4 fields"},
+      {"FIELDS x y z rgba\nSIZE 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n", "SIZE lists 3 values for 4 fields"},
+      {"FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1 1\n", "COUNT lists 5 values for 4 fields"},
+      {"SIZE 4 4 4 4\nFIELDS x y z rgba\nTYPE F F F U\nCOUNT 1 1 1 1\n", "SIZE comes before FIELDS"},
+      {"FIELDS x y\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\n", "FIELDS is declared twice"},
+      {"FIELDS x y z rgba\nSIZE 4 4 4 4\nSIZE 4 4 4 4\nTYPE F F F U\n", "SIZE is declared twice"}};
+  for (const auto& [layout, problem] : layouts) {
+    e = check("layout.pcd", "# .PCD v0.7\nVERSION 0.7\n" + layout + tail);
+    EXPECT_NE(e.find("layout.pcd: corrupt PCD header: " + problem), std::string::npos) << problem << ": " << e;
+  }
+  EXPECT_EQ(check("layout-ok.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n" + tail),
+            "(no error)");
   // A VIEWPOINT PCL cannot read in full (it would keep six uninitialised floats as the pose).
   e = check("viewpoint.pcd", "VIEWPOINT $0 0 0 1 0 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n");
   EXPECT_NE(e.find("viewpoint.pcd: PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers"),

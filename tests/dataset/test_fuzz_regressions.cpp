@@ -106,4 +106,14 @@ TEST(FuzzRegression, PcdSceneWithALayoutLineAfterPoints) {
   EXPECT_EQ(e.rfind(f.string() + ": corrupt PCD header: \"COUNT 4 4 4\" comes after POINTS", 0), 0u) << e;
 }
 
+// scripts/fuzz_valgrind.sh, after 55,450 executions: an invalid read of 4 bytes past PCL's array
+// of field sizes in readHeader (a FIELDS line of one name, "SIZE< 4", then a second FIELDS line
+// of four and "TYPE F F B U"). The header check now holds FIELDS to one line and SIZE, TYPE and
+// COUNT to one value per field.
+TEST(FuzzRegression, PcdSceneWithMoreTypesThanSizes) {
+  const fs::path f = dir / "pcd_scene_type_past_sizes.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e, f.string() + ": corrupt PCD header: FIELDS is declared twice") << e;
+}
+
 }  // namespace
