@@ -36,7 +36,8 @@ rc=0
 timeout --signal=INT "$((seconds + 120))" valgrind -q --error-exitcode=3 --exit-on-first-error=yes \
   "$build/$target" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=0 -timeout=120 \
   -artifact_prefix="$build/crashes/$target/" "$build/corpus/$target" "$seed" >"$log" 2>&1 || rc=$?
-runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#')
+runs=$(grep -oE '^Done [0-9]+ runs' "$log" | grep -oE '[0-9]+' || true)
+[[ -n "$runs" ]] || runs=$(grep -oE '^#[0-9]+' "$log" | tail -1 | tr -d '#' || true)
 echo "fuzz_valgrind: $target: ${runs:-0} executions, exit $rc (log $log)" >&2
 if ((rc == 3)); then
   grep -B2 -A30 -m1 -E 'Invalid (read|write)|uninitialised|Invalid free|Mismatched free' "$log" >&2 || true
