@@ -58,6 +58,9 @@ for t in "${targets[@]}"; do
   mkdir -p "$corpus" "$crashes"
   while read -r f; do [[ -n "$f" ]] && cp -n "$f" "$corpus/" ; done < <(seeds "$t")
   log="$build/crashes/$t.log"
+  # Only this run's artifacts count: older ones (already regression tests) stay for reference.
+  marker="$crashes/.run-start"
+  touch "$marker"
   # -rss_limit_mb: an input that makes a reader allocate gigabytes is a finding too.
   set +e
   t0=$(date +%s)
@@ -72,7 +75,7 @@ for t in "${targets[@]}"; do
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
   # Findings only: libFuzzer also saves slow-unit-* (an input over 10 s, e.g. a large scene on a
   # loaded machine), which is not one.
-  n=$(find "$crashes" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
+  n=$(find "$crashes" -type f -newer "$marker" \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | wc -l)
   printf "%-18s %10s %12s %8s\n" "$t" "$ran" "$execs" "$n" >&2
   if ((rc != 0 || n > 0)); then failed=1; echo "fuzz: $t: see $log and $crashes/" >&2; fi
 done
