@@ -232,6 +232,7 @@ def main():
     subprocess.run([os.path.join(ROOT, "scripts", "make_validation.sh")], check=True, cwd=ROOT)
     with open(os.path.join(grids, "base.json")) as f:
         base = json.load(f)
+    own = merge(base, {"methods": [a.method]})  # the base configuration, this method alone
     out = os.path.join(a.out, sub, a.method)
     studied = []
 
@@ -241,7 +242,7 @@ def main():
     s1_base = os.path.join(grids, "base.json")
     if a.method == "ppf":
         s1_base = os.path.join(work, key, "base_stage1.json")
-        write_json(s1_base, merge(base, {"methods": [a.method]}))
+        write_json(s1_base, own)
     with open(os.path.join(grids, s1_grid)) as f:
         grid1 = json.load(f)
     fine_step = half_step(grid1, fine_key)
@@ -253,7 +254,7 @@ def main():
     ext = edge_extension(grid1, best1["overrides"]) if extend else []
     if ext:  # the choice is on the grid's edge: one step further out, this method alone
         ext_base = os.path.join(work, key, "base_stage1_ext.json")
-        write_json(ext_base, merge(base, {"methods": [a.method]}))
+        write_json(ext_base, own)
         ext_grid = os.path.join(work, key, "stage1_ext.json")
         write_json(ext_grid, {"settings": ext})
         ext_dir = os.path.join(work, key, "stage1_ext")
@@ -264,7 +265,7 @@ def main():
         best1 = choose(c1 + c1x)
 
     # Stage 2: the method's own keys, one at a time around the stage-1 choice.
-    m_base = merge(merge(base, {"methods": [a.method]}), best1["overrides"])
+    m_base = merge(own, best1["overrides"])
     m_base_file = os.path.join(work, key, "base_stage2.json")
     write_json(m_base_file, m_base)
     s2_dir = os.path.join(work, key, "stage2")
@@ -290,7 +291,7 @@ def main():
     others = [st for st in improving[1:] if leaf_paths(st) != leaf_paths(improving[0])] if improving else []
     if others:
         settings3.append(merge(improving[0], others[0]))
-    s3_base = merge(merge(base, {"methods": [a.method]}), best2["overrides"])
+    s3_base = merge(own, best2["overrides"])
     s3_base_file = os.path.join(work, key, "base_stage3.json")
     write_json(s3_base_file, s3_base)
     s3_grid = os.path.join(work, key, "stage3.json")
@@ -312,7 +313,7 @@ def main():
         if library != best["overrides"].get("library", {}):
             overrides = dict(copy.deepcopy(best["overrides"]), library=library)
             sh_base = os.path.join(work, key, "base_shared.json")
-            write_json(sh_base, merge(base, {"methods": [a.method]}))
+            write_json(sh_base, own)
             sh_grid = os.path.join(work, key, "shared.json")
             write_json(sh_grid, {"settings": [overrides]})
             sh_dir = os.path.join(work, key, "shared")

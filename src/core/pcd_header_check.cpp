@@ -7,7 +7,7 @@
 #include <fstream>
 #include <limits>
 #include <locale>
-#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -84,12 +84,12 @@ void check_pcd_header_sizes(const fs::path& file) {
   // on each of these lines; the first departure is refused.
   std::string layout_problem;
   std::size_t fields_lines = 0, layout_fields = 0;
-  std::map<std::string, int> layout_lines_seen;
+  std::set<std::string> layout_lines_seen;
   auto layout_line = [&](const std::string& name, std::size_t entries) {
     if (!layout_problem.empty()) return;
     if (fields_lines == 0)
       layout_problem = name + " comes before FIELDS";
-    else if (layout_lines_seen[name]++ > 0)
+    else if (!layout_lines_seen.insert(name).second)
       layout_problem = name + " is declared twice";
     else if (entries != layout_fields)
       layout_problem = name + " lists " + std::to_string(entries) + " values for " +
@@ -237,13 +237,13 @@ void check_pcd_header_sizes(const fs::path& file) {
   }
   // The whole header is plausible, but an earlier POINTS line is not (see early_points).
   const std::uint64_t factor = h.data == "binary_compressed" ? 16 * 88 : 16;
-  auto too_big = [&](const EarlyPoints& p) { return p.allocation > factor * file_size + 65536; };
-  early_points.erase(std::remove_if(early_points.begin(), early_points.end(), [&](const EarlyPoints& p) { return !too_big(p); }),
-                     early_points.end());
-  if (!early_points.empty())
-    throw InputError(file, "implausible PCD header: \"" + quote_cut(early_points.front().line, 80) +
-                               "\" with points of up to " + std::to_string(early_points.front().point_bound) +
-                               " bytes, in a file of " + std::to_string(file_size) + " bytes");
+  const auto early = std::find_if(early_points.begin(), early_points.end(), [&](const EarlyPoints& p) {
+    return p.allocation > factor * file_size + 65536;
+  });
+  if (early != early_points.end())
+    throw InputError(file, "implausible PCD header: \"" + quote_cut(early->line, 80) + "\" with points of up to " +
+                               std::to_string(early->point_bound) + " bytes, in a file of " +
+                               std::to_string(file_size) + " bytes");
   if (!layout_after_points.empty())
     throw InputError(file, "corrupt PCD header: \"" + quote_cut(layout_after_points, 80) +
                                "\" comes after POINTS (the point layout must precede it)");

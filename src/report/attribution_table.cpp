@@ -14,12 +14,6 @@ using nlohmann::json;
 
 namespace {
 const char* kAll = kAllCategories;  // "all", for models and categories alike
-
-std::string row_of(const std::vector<std::string>& cells) {
-  std::string s = "|";
-  for (const auto& c : cells) s += " " + c + " |";
-  return s + "\n";
-}
 }
 
 AttributionCounts attribution_counts(const std::vector<SceneRecord>& records) {
@@ -69,9 +63,7 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
     md << "### " << method << "\n\n";
     std::vector<std::string> header{"stage"};
     header.insert(header.end(), cats.begin(), cats.end());
-    md << row_of(header) << "| --- |";
-    for (std::size_t i = 0; i < cats.size(); ++i) md << " ---: |";
-    md << "\n";
+    md << md_header(header);
     auto count = [&](const std::map<std::string, std::map<std::string, int>>& byCat,
                      const std::string& cat, const std::string& key) {
       auto c = byCat.find(cat);
@@ -84,7 +76,7 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
       if (count(all, kAll, stage) == 0) continue;
       std::vector<std::string> row{stage};
       for (const auto& cat : cats) row.push_back(std::to_string(count(all, cat, stage)));
-      md << row_of(row);
+      md << md_row(row);
     }
     std::vector<std::string> row{"**instances**"};
     for (const auto& cat : cats) {
@@ -93,7 +85,7 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
         for (const auto& [stage, k] : c->second) n += k;
       row.push_back(std::to_string(n));
     }
-    md << row_of(row) << "\n";
+    md << md_row(row) << "\n";
     auto crit = a.criteria.find(method);
     if (crit != a.criteria.end()) {
       md << "Rejected, by the criterion that failed: ";

@@ -57,4 +57,16 @@ std::string CsvTable::str() const {
   return out;
 }
 
+std::string md_row(const std::vector<std::string>& cells) {
+  std::string s = "|";
+  for (const auto& c : cells) s += " " + (c.empty() ? std::string(" ") : c) + " |";
+  return s + "\n";
+}
+
+std::string md_header(const std::vector<std::string>& cells) {
+  std::string s = md_row(cells) + "|";
+  for (std::size_t i = 0; i < cells.size(); ++i) s += i ? " ---: |" : " --- |";
+  return s + "\n";
+}
+
 }  // namespace modelseg

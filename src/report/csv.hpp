@@ -30,4 +30,9 @@ class CsvTable {
 /// Quotes a field if it contains a comma, quote or line break (doubling inner quotes).
 std::string csv_field(const std::string& s);
 
+/// One markdown table row: "| a | b |\n" (an empty cell is written as a space).
+std::string md_row(const std::vector<std::string>& cells);
+/// A markdown header row and its rule: the first column left-aligned, the others right-aligned.
+std::string md_header(const std::vector<std::string>& cells);
+
 }  // namespace modelseg

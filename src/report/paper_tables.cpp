@@ -80,18 +80,6 @@ std::string diff(double a, double b) {
   return std::isfinite(a) && std::isfinite(b) ? format_fixed(a - b, 2) : "";
 }
 
-std::string md_row(const std::vector<std::string>& cells) {
-  std::string s = "|";
-  for (const auto& c : cells) s += " " + (c.empty() ? std::string(" ") : c) + " |";
-  return s + "\n";
-}
-
-std::string md_header(const std::vector<std::string>& cells) {
-  std::string s = md_row(cells) + "|";
-  for (std::size_t i = 0; i < cells.size(); ++i) s += i ? " ---: |" : " --- |";
-  return s + "\n";
-}
-
 /// Whether the paper reports `method` (its Table 1 has a column for it): only then do the tables
 /// give it paper and difference columns.
 bool in_paper(const PaperResults* paper, const std::string& method) {

@@ -1,7 +1,6 @@
 // Recognition by visible fraction: see visibility_table.hpp.
 #include "report/visibility_table.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -71,23 +70,21 @@ std::string visibility_markdown(const std::map<std::string, std::vector<Visibili
   std::ostringstream md;
   md << "## Recognition by visible fraction\n\n"
      << "Instances pooled over models and categories, by the share of the instance the camera "
-        "sees (report/visibility_table.hpp): recognition rate % (matched / instances).\n\n"
-     << "| visible fraction |";
-  for (const auto& m : shown) md << " " << m << " |";
-  md << "\n| --- |";
-  for (std::size_t i = 0; i < shown.size(); ++i) md << " ---: |";
-  md << "\n";
+        "sees (report/visibility_table.hpp): recognition rate % (matched / instances).\n\n";
+  std::vector<std::string> header{"visible fraction"};
+  header.insert(header.end(), shown.begin(), shown.end());
+  md << md_header(header);
   const std::size_t n = bins.at(shown.front()).size();
   for (std::size_t i = 0; i < n; ++i) {
     const auto& first = bins.at(shown.front())[i];
-    md << "| " << format_fixed(first.from, 1) << (i + 1 < n ? " to < " : " to ") << format_fixed(first.to, 1)
-       << " |";
+    std::vector<std::string> row{format_fixed(first.from, 1) + (i + 1 < n ? " to < " : " to ") +
+                                 format_fixed(first.to, 1)};
     for (const auto& m : shown) {
       const auto& b = bins.at(m)[i];
-      md << " " << (b.instances > 0 ? format_fixed(percent(b.rate()), 1) : std::string("-")) << " ("
-         << b.matched << " / " << b.instances << ") |";
+      row.push_back((b.instances > 0 ? format_fixed(percent(b.rate()), 1) : std::string("-")) + " (" +
+                    std::to_string(b.matched) + " / " + std::to_string(b.instances) + ")");
     }
-    md << "\n";
+    md << md_row(row);
   }
   md << "\n";
   return md.str();
