@@ -38,6 +38,7 @@ seeds() {
   case "$1" in
     fuzz_pcd_scene) ls "$here"/scenes/simple/simple_01.pcd "$here"/scenes/clutter/clutter_01.pcd ;;
     fuzz_mesh_ply) ls "$here"/models/*.ply "$here"/fuzz/known_crashes/*.ply ;;
+    fuzz_mesh_stl) ls "$here"/fuzz/known_crashes/*.stl ;;
     fuzz_models_json) ls "$here"/models/models.json ;;
     fuzz_groundtruth) ls "$here"/groundtruth/*.json ;;
     fuzz_config) ls "$here"/benchmarks/*.json ;;

@@ -18,6 +18,7 @@
 #include "core/ply_header_check.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_check.hpp"
+#include "models/stl_ascii.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -96,6 +97,47 @@ void check_plausible_size(const fs::path& file, double diag_file, const std::str
                              (suggestion.empty() ? std::string("other units") : suggestion));
 }
 
+namespace {
+
+/// The triangles of any file assimp reads, appended to `mesh` through `vertex_id` (welding).
+template <class VertexId>
+void read_with_assimp(const fs::path& file, VertexId& vertex_id, Mesh& mesh) {
+  Assimp::Importer importer;
+  // No vertex joining by assimp (it also compares normals); positions are welded below.
+  // Imported first without post-processing, so the faces can be checked before assimp's own steps
+  // see them: a face with an empty vertex list (a PLY `0` list, e.g. a corrupt body) is marked
+  // as a polygon, and Triangulate's consistency assertion then calls abort() (Debian's libassimp
+  // 5.2 keeps its assertions), taking the whole process down.
+  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
+  if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
+      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
+        throw InputError(file, "corrupt mesh: face " + std::to_string(f) +
+                                   (scene->mNumMeshes > 1 ? " of mesh " + std::to_string(m) : std::string()) +
+                                   " has no vertices (an empty index list)");
+  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
+  if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
+
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* am = scene->mMeshes[m];
+    std::vector<int> id(am->mNumVertices);
+    for (unsigned v = 0; v < am->mNumVertices; ++v) {
+      const aiVector3D& p = am->mVertices[v];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        throw InputError(file, "vertex " + std::to_string(v) + " is not finite");
+      id[v] = vertex_id(p.x, p.y, p.z);
+    }
+    for (unsigned f = 0; f < am->mNumFaces; ++f) {
+      const aiFace& face = am->mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines of a mixed file
+      mesh.triangles.emplace_back(id[face.mIndices[0]], id[face.mIndices[1]], id[face.mIndices[2]]);
+    }
+  }
+}
+
+}  // namespace
+
 Mesh load_mesh(const fs::path& file, const std::string& units, bool require_closed) {
   double scale;
   try {
@@ -117,41 +159,21 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
   for (char& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (head == "ply") check_ply_header_sizes(file);
 
-  Assimp::Importer importer;
-  // No vertex joining by assimp (it also compares normals); positions are welded below.
-  // Imported first without post-processing, so the faces can be checked before assimp's own steps
-  // see them: a face with an empty vertex list (a PLY `0` list, e.g. a corrupt body) is marked
-  // as a polygon, and Triangulate's consistency assertion then calls abort() (Debian's libassimp
-  // 5.2 keeps its assertions), taking the whole process down.
-  const aiScene* scene = importer.ReadFile(file.string(), aiProcess_ValidateDataStructure);
-  if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
-    for (unsigned f = 0; f < scene->mMeshes[m]->mNumFaces; ++f)
-      if (scene->mMeshes[m]->mFaces[f].mNumIndices == 0)
-        throw InputError(file, "corrupt mesh: face " + std::to_string(f) +
-                                   (scene->mNumMeshes > 1 ? " of mesh " + std::to_string(m) : std::string()) +
-                                   " has no vertices (an empty index list)");
-  scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_PreTransformVertices);
-  if (!scene) throw InputError(file, std::string("cannot be read as a mesh: ") + importer.GetErrorString());
-
   Mesh mesh;
-  std::map<std::array<float, 3>, int> weld;
-  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
-    const aiMesh* am = scene->mMeshes[m];
-    std::vector<int> id(am->mNumVertices);
-    for (unsigned v = 0; v < am->mNumVertices; ++v) {
-      const aiVector3D& p = am->mVertices[v];
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-        throw InputError(file, "vertex " + std::to_string(v) + " is not finite");
-      auto [it, added] = weld.emplace(std::array<float, 3>{{p.x, p.y, p.z}}, static_cast<int>(mesh.vertices.size()));
-      if (added) mesh.vertices.emplace_back(p.x, p.y, p.z);
-      id[v] = it->second;
-    }
-    for (unsigned f = 0; f < am->mNumFaces; ++f) {
-      const aiFace& face = am->mFaces[f];
-      if (face.mNumIndices != 3) continue;  // points and lines of a mixed file
-      mesh.triangles.emplace_back(id[face.mIndices[0]], id[face.mIndices[1]], id[face.mIndices[2]]);
-    }
+  std::map<std::array<float, 3>, int> weld;  // identical positions welded
+  auto vertex_id = [&](float x, float y, float z) {
+    auto [it, added] = weld.emplace(std::array<float, 3>{{x, y, z}}, static_cast<int>(mesh.vertices.size()));
+    if (added) mesh.vertices.emplace_back(x, y, z);
+    return it->second;
+  };
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".stl" && is_ascii_stl(file)) {  // not assimp's: see models/stl_ascii.hpp
+    for (const auto& t : read_ascii_stl(file))
+      mesh.triangles.emplace_back(vertex_id(t[0].x(), t[0].y(), t[0].z()), vertex_id(t[1].x(), t[1].y(), t[1].z()),
+                                  vertex_id(t[2].x(), t[2].y(), t[2].z()));
+  } else {
+    read_with_assimp(file, vertex_id, mesh);
   }
   if (mesh.triangles.empty()) throw InputError(file, "contains no triangles (an empty mesh or only points)");
   const MeshReport report = check_mesh(mesh);

@@ -109,6 +109,68 @@ TEST(MeshGuards, APlyMagicInOtherCaseIsChecked) {
   fs::remove_all(dir);
 }
 
+// Found by fuzz_mesh_stl (out of memory after 1.6 million inputs): assimp leaks its mesh and node
+// whenever its ASCII STL reader throws (a facet of one or two vertices), and reads only the first
+// three of a longer facet. ASCII STL is now read by the project (models/stl_ascii.hpp), which
+// names the line of what it cannot read; a valid ASCII STL still loads.
+TEST(MeshGuards, AnAsciiStlFacetWithoutThreeVerticesIsRefused) {
+  const fs::path dir = temp_dir("guards_stl");
+  auto facet = [](int vertices) {
+    std::string f = "facet normal 0 0 1\nouter loop\n";
+    for (int v = 0; v < vertices; ++v)
+      f += "vertex " + std::to_string(20 * (v == 1)) + " " + std::to_string(20 * (v == 2)) + " " +
+           std::to_string(20 * (v == 3)) + "\n";
+    return f + "endloop\nendfacet\n";
+  };
+  // A closed tetrahedron, four facets of three vertices (mm).
+  const std::string tet =
+      "solid tet\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 20 0\nvertex 20 0 0\nendloop\nendfacet\n"
+      "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 20 0 0\nvertex 0 0 20\nendloop\nendfacet\n"
+      "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 20\nvertex 0 20 0\nendloop\nendfacet\n"
+      "facet normal 1 1 1\nouter loop\nvertex 20 0 0\nvertex 0 20 0\nvertex 0 0 20\nendloop\nendfacet\n"
+      "endsolid tet\n";
+  write_text_atomic(dir / "tet.stl", tet);
+  EXPECT_EQ(load_mesh(dir / "tet.stl", "mm", true).triangles.size(), 4u);
+
+  write_text_atomic(dir / "two.stl", "solid a\n" + facet(3) + facet(2) + "endsolid a\n");
+  std::string msg = input_error([&] { load_mesh(dir / "two.stl", "mm", false); });
+  EXPECT_TRUE(contains(msg, "two.stl: corrupt ASCII STL: line 13: the facet at line 9 has 2 vertices, expected 3")) << msg;
+
+  write_text_atomic(dir / "four.stl", "  solid a\n" + facet(4) + "endsolid a\n");
+  msg = input_error([&] { load_mesh(dir / "four.stl", "mm", false); });
+  EXPECT_TRUE(contains(msg, "four.stl: corrupt ASCII STL: line 7: the facet at line 2 has more than 3 vertices")) << msg;
+
+  // The rest of the grammar (stl_ascii.hpp), each with its line.
+  const std::vector<std::pair<std::string, std::string>> bad{
+      {tet.substr(0, tet.size() - 13), "line 30: the file ends where facet or endsolid was expected"},
+      {"solid a\n" + facet(3) + "endsolid a\nfacet\n", "line 10: \"facet\" where \"solid\" was expected"},
+      {"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 x 0\n", "line 4: \"x\" where a number (vertex y) was expected"},
+      {"solid a\nfacet normal 0 0 1e99\n", "line 2: the number 1e99 (normal z) is not finite in single precision"},
+      {"solid a\nfacet normal 0 0 1\nouter lop\n", "line 3: \"lop\" where \"loop\" was expected"},
+      {tet + std::string(1, '\0'), "holds a NUL byte"},
+      {"solid empty\nendsolid empty\n", "contains no triangles (an ASCII STL without facets)"}};
+  for (const auto& [text, expected] : bad) {
+    write_text_atomic(dir / "bad.stl", text);
+    msg = input_error([&] { load_mesh(dir / "bad.stl", "mm", false); });
+    EXPECT_TRUE(contains(msg, "bad.stl: ") && contains(msg, expected)) << msg;
+  }
+  // Two solids in one file, welded into one mesh of 4 vertices and 4 triangles.
+  const std::string first_two = tet.substr(0, tet.find("facet normal -1 0 0"));
+  write_text_atomic(dir / "two_solids.stl", first_two + "endsolid tet\nsolid rest\n" + tet.substr(tet.find("facet normal -1 0 0")));
+  const Mesh m = load_mesh(dir / "two_solids.stl", "mm", true);
+  EXPECT_EQ(m.triangles.size(), 4u);
+  EXPECT_EQ(m.vertices.size(), 4u);
+  EXPECT_NEAR(m.vertices[1].y(), 0.02, 1e-9);  // mm to m
+  fs::remove_all(dir);
+}
+
+TEST(MeshGuards, TheFuzzedLeakingStlIsRefused) {
+  const fs::path file = kRoot / "fuzz" / "known_crashes" / "assimp_stl_leak.stl";
+  ASSERT_TRUE(fs::exists(file)) << file;
+  const std::string msg = input_error([&] { load_mesh(file, "mm", false); });
+  EXPECT_TRUE(contains(msg, "assimp_stl_leak.stl: corrupt ASCII STL: line ")) << msg;
+}
+
 // The program: a catalogue naming the fuzzed file is bad input (exit 2, the file named), no abort.
 TEST(MeshGuards, RecognizeWithTheFuzzedMeshExitsWithInputError) {
   const char* binary = std::getenv("MODELSEG_BINARY");
