@@ -108,6 +108,114 @@ bool robust_pose(const std::vector<Eigen::Vector3f>& from, const std::vector<Eig
   return true;
 }
 
+/// Equation 1 for two correspondences, and no keypoint twice.
+bool consistent(const Correspondence& a, const Correspondence& b, const std::vector<Eigen::Vector3f>& model_points,
+                const std::vector<Eigen::Vector3f>& scene_points, float eps) {
+  if (a.scene_keypoint == b.scene_keypoint || a.model_keypoint == b.model_keypoint) return false;
+  const float dm = (model_points[a.model_keypoint] - model_points[b.model_keypoint]).norm();
+  const float ds = (scene_points[a.scene_keypoint] - scene_points[b.scene_keypoint]).norm();
+  return std::abs(dm - ds) <= eps;
+}
+
+/// Grouping method "pose" for the seed c[seed]: the candidates are the correspondences not taken
+/// that agree with the seed (equation 1); each pair of the first `pose_candidates` candidates
+/// (best matches first, or nearest to the seed in the scene) that agree with each other gives,
+/// with the seed, a pose by absolute orientation; the pose with the most candidates within
+/// inlier_threshold wins (ties: the earlier pair). It is then refined by least squares on its
+/// inliers among all correspondences not taken (pose_refine_all; else among the candidates),
+/// until they no longer change: the group is those
+/// inliers, one per scene and per model keypoint (the better match kept). Empty if fewer than
+/// min_size.
+std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vector<char>& taken, int seed,
+                            const std::vector<Eigen::Vector3f>& model_points,
+                            const std::vector<Eigen::Vector3f>& scene_points, int min_size,
+                            const GroupingConfig& config, Pose& pose) {
+  const float eps = static_cast<float>(config.consensus_size);
+  std::vector<int> cand{seed};
+  for (int j = 0; j < static_cast<int>(c.size()); ++j)
+    if (j != seed && !taken[j] && consistent(c[seed], c[j], model_points, scene_points, eps)) cand.push_back(j);
+  if (static_cast<int>(cand.size()) < min_size) return {};
+  if (config.pose_order == "near") {
+    // Nearest to the seed in the scene first: a wrong candidate agrees with the seed by chance
+    // (a spherical shell of radius |p_seed^m - p_j^m| around the seed), which is rarer the
+    // smaller the radius; the right ones lie on the seed's own object.
+    const Eigen::Vector3f& s0 = scene_points[c[seed].scene_keypoint];
+    std::stable_sort(cand.begin() + 1, cand.end(), [&](int a, int b) {
+      return (scene_points[c[a].scene_keypoint] - s0).squaredNorm() <
+             (scene_points[c[b].scene_keypoint] - s0).squaredNorm();
+    });
+  }
+  // Inliers of a pose among `set` (indices into c, in descriptor order so that the better match
+  // of a keypoint comes first), one per scene and per model keypoint.
+  const float threshold = static_cast<float>(config.inlier_threshold);
+  auto inliers = [&](const Pose& p, const std::vector<int>& set) {
+    const Eigen::Matrix3f r = p.linear().cast<float>();
+    const Eigen::Vector3f t = p.translation().cast<float>();
+    std::vector<int> in, scene_used, model_used;
+    for (int k : set) {
+      const Correspondence& x = c[k];
+      if ((r * model_points[x.model_keypoint] + t - scene_points[x.scene_keypoint]).norm() > threshold) continue;
+      if (std::find(scene_used.begin(), scene_used.end(), x.scene_keypoint) != scene_used.end() ||
+          std::find(model_used.begin(), model_used.end(), x.model_keypoint) != model_used.end())
+        continue;
+      scene_used.push_back(x.scene_keypoint);
+      model_used.push_back(x.model_keypoint);
+      in.push_back(k);
+    }
+    return in;
+  };
+  auto points = [&](const std::vector<int>& set, std::vector<Eigen::Vector3f>& from, std::vector<Eigen::Vector3f>& to) {
+    from.clear();
+    to.clear();
+    for (int k : set) {
+      from.push_back(model_points[c[k].model_keypoint]);
+      to.push_back(scene_points[c[k].scene_keypoint]);
+    }
+  };
+  const int head = std::min<int>(static_cast<int>(cand.size()), config.pose_candidates + 1);
+  std::vector<int> best;
+  const Eigen::Vector3f& m0 = model_points[c[seed].model_keypoint];
+  const Eigen::Vector3f& s0 = scene_points[c[seed].scene_keypoint];
+  for (int a = 1; a < head; ++a)
+    for (int b = a + 1; b < head; ++b) {
+      const Correspondence& ca = c[cand[a]];
+      const Correspondence& cb = c[cand[b]];
+      if (!consistent(ca, cb, model_points, scene_points, eps)) continue;
+      Pose p;
+      if (!absolute_orientation({m0, model_points[ca.model_keypoint], model_points[cb.model_keypoint]},
+                                {s0, scene_points[ca.scene_keypoint], scene_points[cb.scene_keypoint]},
+                                config.min_spread, p))
+        continue;
+      std::vector<int> in = inliers(p, cand);
+      if (in.size() > best.size()) {
+        best = std::move(in);
+        pose = p;
+      }
+    }
+  if (static_cast<int>(best.size()) < min_size) return {};
+  std::vector<int> pool;  // every correspondence not taken, in descriptor order
+  if (config.pose_refine_all) {
+    for (int j = 0; j < static_cast<int>(c.size()); ++j)
+      if (!taken[j]) pool.push_back(j);
+  } else {
+    pool = cand;  // in the candidates' order: of two matches of one keypoint, the earlier kept
+  }
+  std::vector<Eigen::Vector3f> from, to;
+  for (int iter = 0; iter < 10; ++iter) {
+    points(best, from, to);
+    Pose p;
+    if (!absolute_orientation(from, to, config.min_spread, p)) break;
+    std::vector<int> in = inliers(p, pool);
+    if (in.size() < 3) break;
+    const bool same = in == best;
+    best = std::move(in);
+    pose = p;
+    if (same) break;
+  }
+  if (static_cast<int>(best.size()) < min_size) return {};
+  return best;
+}
+
 }  // namespace
 
 bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
@@ -158,6 +266,22 @@ std::vector<CorrespondenceGroup> group_correspondences(
   std::vector<int> members;
   for (int i = 0; i < n && static_cast<int>(groups.size()) < config.max_groups; ++i) {
     if (taken[i]) continue;
+    if (config.method == "pose") {
+      CorrespondenceGroup g;
+      members = pose_group(c, taken, i, model_points, scene_points, min_size, config, g.pose);
+      if (members.empty()) continue;
+      std::vector<Eigen::Vector3f> from, to;
+      for (int k : members) {
+        g.members.push_back(c[k]);
+        taken[k] = 1;
+        from.push_back(model_points[c[k].model_keypoint]);
+        to.push_back(scene_points[c[k].scene_keypoint]);
+      }
+      g.inliers = g.members;
+      inliers_of(g.pose, from, to, config.inlier_threshold, &g.rms);
+      groups.push_back(std::move(g));
+      continue;
+    }
     members.assign(1, i);
     for (int j = 0; j < n; ++j) {
       if (j == i || taken[j]) continue;

@@ -13,6 +13,7 @@
 //
 // PCL-free: points are given as Eigen vectors.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,7 +31,21 @@ struct GroupingConfig {
   /// Scene (or model) keypoints closer than this are too close to constrain a pose, m; a group
   /// whose keypoints span less than this in their second principal direction is degenerate.
   double min_spread = 0.004;
-  int max_groups = 100;  ///< per model, largest first
+  int max_groups = 100;  ///< groups formed per model at most (seeds best match first)
+  /// How a seed gathers its group. "greedy" (PCL's GeometricConsistencyGrouping): every
+  /// correspondence consistent (equation 1) with all members so far, in descriptor order, then
+  /// the pose of the members. "pose": the correspondences consistent with the seed are the
+  /// candidates; triplets of the seed and two of the first `pose_candidates` candidates give
+  /// poses, and the pose with the most candidates within inlier_threshold is the group (then
+  /// refined by least squares). Greedy admission lets the first wrong candidates that agree with
+  /// the seed (equation 1 with one point is a spherical shell) shut out the right ones.
+  std::string method = "greedy";
+  int pose_candidates = 8;  ///< "pose": candidates paired with the seed
+  std::string pose_order = "descriptor";  ///< "pose": which candidates first: descriptor | near
+  /// "pose": the least-squares refinement gathers its inliers among all correspondences not
+  /// taken (true), or only among the seed's candidates (false), which leaves a right
+  /// correspondence that disagrees with a wrong seed to a later seed.
+  bool pose_refine_all = true;
 
   template <class V>
   void visit(V& v) {
@@ -40,7 +55,19 @@ struct GroupingConfig {
             "absolute orientation: residual of an inlier correspondence", 0.0001, 0.2);
     v.field("min_spread", min_spread, "m",
             "minimum spread of a group's keypoints across their main direction", 0.0, 0.2);
-    v.field("max_groups", max_groups, "", "largest groups kept per model", 1, 100000);
+    v.field("max_groups", max_groups, "", "groups formed per model at most (seeds taken best match first)",
+            1, 100000);
+    v.choice("method", method, {"greedy", "pose"},
+             "how a seed gathers its group: greedy (PCL: consistent with all members) or pose "
+             "(the best pose of the seed and two candidates)");
+    v.field("pose_candidates", pose_candidates, "",
+            "grouping method pose: candidates paired with the seed", 2, 1000);
+    v.choice("pose_order", pose_order, {"descriptor", "near"},
+             "grouping method pose: candidates tried first, the best matches (descriptor) or the "
+             "nearest to the seed in the scene (near)");
+    v.field("pose_refine_all", pose_refine_all, "",
+            "grouping method pose: refine among all correspondences not taken (false: among the "
+            "seed's candidates)");
   }
 };
 

@@ -163,5 +163,87 @@ TEST(Grouping, InconsistentPairsFormNoGroup) {
   EXPECT_TRUE(group_correspondences(s.model, s.scene, s.corr, 3, GroupingConfig{}).empty());
 }
 
+/// The correct correspondences of consistent(n) among `junk` wrong ones with better descriptor
+/// distances: scene keypoints scattered through a 30 cm box around the object, each paired with
+/// a random model keypoint (a cluttered scene's matches).
+Synthetic cluttered(int n, int junk, unsigned seed) {
+  Synthetic s = consistent(n, seed);
+  std::mt19937 rng(seed + 100);
+  std::uniform_real_distribution<float> u(-0.15f, 0.15f);
+  std::uniform_int_distribution<int> model_kp(0, n - 1);
+  const Eigen::Vector3f centre = test_pose().translation().cast<float>();
+  for (int j = 0; j < junk; ++j) {
+    s.scene.push_back(centre + Eigen::Vector3f(u(rng), u(rng), u(rng)));
+    s.corr.push_back({model_kp(rng), n + j, -1.f + 0.001f * j});
+  }
+  return s;
+}
+
+/// Inliers of the largest group whose pose is the true one (0 if none).
+std::size_t correct_inliers(const std::vector<CorrespondenceGroup>& groups) {
+  std::size_t best = 0;
+  for (const auto& g : groups)
+    if ((g.pose.translation() - test_pose().translation()).norm() < 0.002 && rotation_deg(g.pose, test_pose()) < 1.0)
+      best = std::max(best, g.inliers.size());
+  return best;
+}
+
+// Greedy admission (PCL's) takes, for each seed, every correspondence consistent with all members
+// so far, best descriptor first. Among better-ranked wrong matches, those that agree with a right
+// seed by chance (equation 1 with one member is a spherical shell) come in first and then shut
+// the right ones out. The "pose" method admits by the best pose of the seed and two candidates.
+TEST(Grouping, PoseAdmissionGathersTheRightCorrespondencesAmongCluttered) {
+  GroupingConfig greedy;
+  GroupingConfig pose;
+  pose.method = "pose";
+  pose.pose_candidates = 40;
+  GroupingConfig near = pose;
+  near.pose_order = "near";
+  near.pose_candidates = 4;
+  GroupingConfig descriptor_few = pose;
+  descriptor_few.pose_candidates = 4;
+  std::size_t pose_total = 0, greedy_total = 0;
+  for (unsigned seed = 1; seed <= 5; ++seed) {
+    const Synthetic s = cluttered(12, 400, seed);
+    const auto g = group_correspondences(s.model, s.scene, s.corr, 5, greedy);
+    const auto p = group_correspondences(s.model, s.scene, s.corr, 5, pose);
+    const auto n = group_correspondences(s.model, s.scene, s.corr, 5, near);
+    const auto d = group_correspondences(s.model, s.scene, s.corr, 5, descriptor_few);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    // Measured (seeds 1-5): near 12 12 12 12 12; pose 12 8 12 7 12 (a wrong seed ranked before
+    // the right ones found a pose 7-10 mm off and took four or five of them); greedy 5 8 0 0 0;
+    // four best-ranked candidates 0 (all wrong).
+    EXPECT_EQ(correct_inliers(n), 12u);  // the nearest candidates are the object's own
+    EXPECT_GE(correct_inliers(p), 7u);
+    EXPECT_LT(correct_inliers(g), 12u);
+    EXPECT_EQ(correct_inliers(d), 0u);
+    pose_total += correct_inliers(p);
+    greedy_total += correct_inliers(g);
+    for (const auto& group : p) {
+      std::set<int> scene_kp, model_kp;
+      for (const auto& c : group.members) {
+        EXPECT_TRUE(scene_kp.insert(c.scene_keypoint).second);
+        EXPECT_TRUE(model_kp.insert(c.model_keypoint).second);
+      }
+      EXPECT_GE(group.inliers.size(), 5u);
+    }
+  }
+  EXPECT_GT(pose_total, 3 * greedy_total);
+}
+
+TEST(Grouping, PoseAdmissionRecoversACleanGroupLikeGreedy) {
+  const Synthetic s = consistent(20);
+  GroupingConfig pose;
+  pose.method = "pose";
+  for (const char* order : {"descriptor", "near"}) {
+    pose.pose_order = order;
+    const auto groups = group_correspondences(s.model, s.scene, s.corr, 5, pose);
+    ASSERT_EQ(groups.size(), 1u) << order;
+    EXPECT_EQ(groups[0].inliers.size(), 20u);
+    EXPECT_LT((groups[0].pose.translation() - test_pose().translation()).norm(), 1e-5);
+    EXPECT_LT(rotation_deg(groups[0].pose, test_pose()), 1e-3);
+  }
+}
+
 }  // namespace
 }  // namespace modelseg
