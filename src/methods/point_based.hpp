@@ -14,13 +14,20 @@ namespace modelseg {
 
 struct PointBasedConfig {
   SceneFeatureConfig scene;
-  /// The generator's defaults but 20 hypotheses per model (tuning study, validation split:
-  /// 4 / 8 / 20 gave 39.3 / 47.0 / 51.8 %) and ICP pairs up to 10 mm (round 2: 10 / 15 / 20 mm
-  /// gave 60.7 / 60.1 / 56.5 %).
+  /// The generator's defaults but ICP pairs up to 10 mm (tuning study, validation split; round 2:
+  /// 10 / 15 / 20 mm gave 60.7 / 60.1 / 56.5 %) and round 3's grouping: admission by pose, the
+  /// 16 candidates nearest to the seed, up to 1000 groups and 40 hypotheses per model, refined
+  /// among the seed's candidates (12 tuning scenes: 63.1 % with PCL's greedy grouping, 20
+  /// hypotheses, 100 groups; 65.5 % with it, 64.3 % refining among all correspondences).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
-    g.max_hypotheses_per_model = 20;
     g.icp.max_correspondence_distance = 0.01;
+    g.grouping.method = "pose";
+    g.grouping.pose_order = "near";
+    g.grouping.pose_candidates = 16;
+    g.grouping.pose_refine_all = false;
+    g.grouping.max_groups = 1000;
+    g.max_hypotheses_per_model = 40;
     return g;
   }();
   /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose);
