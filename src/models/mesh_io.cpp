@@ -28,6 +28,11 @@ namespace {
 // Plausible bounding-box diagonal of a table-top object model, metres.
 constexpr double kMinDiagonal = 0.005, kMaxDiagonal = 2.0;
 
+std::string lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
 std::string fmt(double v) {
   std::ostringstream s;
   s.precision(4);
@@ -75,8 +80,7 @@ ModelFileKind model_file_kind(const fs::path& file) {
     return ModelFileKind::points;
   }
   // PCD: a header of keyword lines with FIELDS and DATA.
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  const std::string ext = lowercase(file.extension().string());
   if (ext == ".pcd" || (head.find("\nFIELDS ") != std::string::npos && head.find("\nDATA ") != std::string::npos))
     return ModelFileKind::points;
   return ModelFileKind::mesh;
@@ -155,9 +159,7 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
   // Before assimp allocates what the header claims. assimp takes "Ply" or "PLY" for a PLY too
   // (and a "Ply" file without end_header read past its buffer: SEGV, found by fuzz_mesh_ply), so
   // the magic is compared without case; the check then refuses anything but "ply".
-  std::string head = read_file_head(file, 3);
-  for (char& c : head) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (head == "ply") check_ply_header_sizes(file);
+  if (lowercase(read_file_head(file, 3)) == "ply") check_ply_header_sizes(file);
 
   Mesh mesh;
   std::map<std::array<float, 3>, int> weld;  // identical positions welded
@@ -166,9 +168,7 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
     if (added) mesh.vertices.emplace_back(x, y, z);
     return it->second;
   };
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (ext == ".stl" && is_ascii_stl(file)) {  // not assimp's: see models/stl_ascii.hpp
+  if (lowercase(file.extension().string()) == ".stl" && is_ascii_stl(file)) {  // not assimp's: see models/stl_ascii.hpp
     for (const auto& t : read_ascii_stl(file))
       mesh.triangles.emplace_back(vertex_id(t[0].x(), t[0].y(), t[0].z()), vertex_id(t[1].x(), t[1].y(), t[1].z()),
                                   vertex_id(t[2].x(), t[2].y(), t[2].z()));

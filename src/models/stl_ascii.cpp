@@ -32,7 +32,11 @@ class Tokens {
     skip();
     return pos_ >= text_.size();
   }
-  int line() const { return line_; }
+  /// The line of the next token (white space skipped).
+  int line_ahead() {
+    skip();
+    return line_;
+  }
 
   std::string_view next(const char* expected) {
     if (done()) fail("the file ends where " + std::string(expected) + " was expected");
@@ -44,13 +48,13 @@ class Tokens {
   }
 
   void expect(const char* word) {
-    const int at = (skip(), line_);
+    const int at = line_ahead();
     const std::string_view t = next(word);
     if (t != word) fail_at(at, "\"" + quote_cut(std::string(t), 40) + "\" where \"" + word + "\" was expected");
   }
 
   float number(const char* what) {
-    const int at = (skip(), line_);
+    const int at = line_ahead();
     const std::string t(next(what));
     char* end = nullptr;
     const double v = std::strtod(t.c_str(), &end);
@@ -115,7 +119,7 @@ std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem
     tokens.expect("solid");
     tokens.rest_of_line();  // the solid's name
     for (;;) {
-      const int at = (tokens.done(), tokens.line());
+      const int at = tokens.line_ahead();
       const std::string_view t = tokens.next("facet or endsolid");
       if (t == "endsolid") {
         tokens.rest_of_line();
@@ -129,7 +133,7 @@ std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem
       tokens.expect("loop");
       std::array<Eigen::Vector3f, 3> tri;
       for (auto& v : tri) {
-        const int vertex_line = (tokens.done(), tokens.line());
+        const int vertex_line = tokens.line_ahead();
         const std::string_view w = tokens.next("vertex");
         if (w != "vertex")
           tokens.fail_at(vertex_line, "the facet at line " + std::to_string(at) + " has " +
@@ -137,7 +141,7 @@ std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem
                                           quote_cut(std::string(w), 40) + "\" where \"vertex\" was expected)");
         v = Eigen::Vector3f(tokens.number("vertex x"), tokens.number("vertex y"), tokens.number("vertex z"));
       }
-      const int end_line = (tokens.done(), tokens.line());
+      const int end_line = tokens.line_ahead();
       const std::string_view e = tokens.next("endloop");
       if (e == "vertex")
         tokens.fail_at(end_line, "the facet at line " + std::to_string(at) + " has more than 3 vertices");

@@ -108,7 +108,8 @@ bool robust_pose(const std::vector<Eigen::Vector3f>& from, const std::vector<Eig
   return true;
 }
 
-/// Equation 1 for two correspondences, and no keypoint twice.
+/// Equation 1 for two correspondences, | ||p_a^m - p_b^m|| - ||p_a^s - p_b^s|| | <= epsilon, and no
+/// keypoint twice.
 bool consistent(const Correspondence& a, const Correspondence& b, const std::vector<Eigen::Vector3f>& model_points,
                 const std::vector<Eigen::Vector3f>& scene_points, float eps) {
   if (a.scene_keypoint == b.scene_keypoint || a.model_keypoint == b.model_keypoint) return false;
@@ -285,20 +286,10 @@ std::vector<CorrespondenceGroup> group_correspondences(
     members.assign(1, i);
     for (int j = 0; j < n; ++j) {
       if (j == i || taken[j]) continue;
-      bool ok = true;
-      for (int k : members) {
-        // Equation 1: | ||p_k^m - p_j^m|| - ||p_k^s - p_j^s|| | < epsilon; and no keypoint twice.
-        if (c[k].scene_keypoint == c[j].scene_keypoint || c[k].model_keypoint == c[j].model_keypoint) {
-          ok = false;
-          break;
-        }
-        const float dm = (model_points[c[k].model_keypoint] - model_points[c[j].model_keypoint]).norm();
-        const float ds = (scene_points[c[k].scene_keypoint] - scene_points[c[j].scene_keypoint]).norm();
-        if (std::abs(dm - ds) > eps) {
-          ok = false;
-          break;
-        }
-      }
+      // Equation 1 with every member so far (greedy admission, as PCL).
+      const bool ok = std::all_of(members.begin(), members.end(), [&](int k) {
+        return consistent(c[k], c[j], model_points, scene_points, eps);
+      });
       if (ok) members.push_back(j);
     }
     if (static_cast<int>(members.size()) < min_size) continue;
