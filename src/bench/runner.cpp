@@ -382,6 +382,7 @@ std::vector<std::string> write_bench_outputs(BenchPlan& plan, const BenchConfig&
   }
   text("report.md", report_markdown(a, paper, plan.run, figures, legend) +
                         gallery_markdown(run.gallery, plan.methods) + bop_report_section(bop));
+  prune_gallery(plan.out, run.gallery);
 
   json results = to_json(a);
   results["run"] = plan.run;

@@ -121,6 +121,21 @@ void add_gallery_entries(const std::filesystem::path& out_dir, const SceneRecord
   }
 }
 
+int prune_gallery(const std::filesystem::path& out_dir, const std::vector<GalleryEntry>& entries) {
+  const std::filesystem::path dir = out_dir / "gallery";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return 0;
+  std::set<std::string> kept;
+  for (const auto& e : entries) kept.insert(std::filesystem::path(e.file).filename().string());
+  int removed = 0;
+  for (const auto& f : std::filesystem::directory_iterator(dir)) {
+    if (!f.is_regular_file() || kept.count(f.path().filename().string())) continue;
+    std::filesystem::remove(f.path());
+    ++removed;
+  }
+  return removed;
+}
+
 std::string gallery_markdown(const std::vector<GalleryEntry>& entries,
                              const std::vector<std::string>& methods) {
   if (entries.empty()) return "";

@@ -73,6 +73,11 @@ void add_gallery_entries(const std::filesystem::path& out_dir, const SceneRecord
                          const LabelImage& truth_labels, const ScoringModels& models,
                          std::map<std::string, int>& taken, std::vector<GalleryEntry>& entries);
 
+/// Removes the files in DIR/gallery/ that no entry names (crops of an earlier run into the same
+/// folder, which a run that draws fewer or other crops would otherwise leave behind), so that
+/// the folder holds exactly the crops report.md shows. Returns how many it removed.
+int prune_gallery(const std::filesystem::path& out_dir, const std::vector<GalleryEntry>& entries);
+
 /// The report.md section: per method, per stage (in attribution_stages() order), the crops.
 std::string gallery_markdown(const std::vector<GalleryEntry>& entries,
                              const std::vector<std::string>& methods);

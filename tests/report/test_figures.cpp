@@ -1,6 +1,8 @@
 // The cropped Figure 7 panels, their miss outline and legend, and the gallery of misses (issue 17).
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -246,5 +248,14 @@ TEST(Figures, GalleryCropShowsTheOutlineAndTheNearestHypothesis) {
   EXPECT_EQ(md.find("### point-based"), std::string::npos);
   EXPECT_NE(md.find("`rejected` (clutter)"), std::string::npos);
   EXPECT_NE(md.find("20 mm away"), std::string::npos);
+
+  // A crop of an earlier run into the same folder goes; the ones the report shows stay.
+  { std::ofstream(out / "gallery" / "old_scene.point-based.3.png") << "stale"; }
+  EXPECT_EQ(prune_gallery(out, entries), 1);
+  EXPECT_FALSE(fs::exists(out / "gallery" / "old_scene.point-based.3.png"));
+  EXPECT_TRUE(fs::exists(out / entries[0].file));
+  EXPECT_EQ(prune_gallery(out, entries), 0);
+  EXPECT_EQ(prune_gallery(out, {}), 1);  // a run that draws no crops leaves none
+  EXPECT_FALSE(fs::exists(out / entries[0].file));
   fs::remove_all(out);
 }
