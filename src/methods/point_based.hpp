@@ -15,16 +15,17 @@ namespace modelseg {
 struct PointBasedConfig {
   SceneFeatureConfig scene;
   /// The generator's defaults but ICP pairs up to 10 mm (tuning study, validation split; round 2:
-  /// 10 / 15 / 20 mm gave 60.7 / 60.1 / 56.5 %) and round 3's grouping: admission by pose, the
-  /// 16 candidates nearest to the seed, up to 1000 groups and 40 hypotheses per model, refined
-  /// among the seed's candidates (12 tuning scenes: 63.1 % with PCL's greedy grouping, 20
-  /// hypotheses, 100 groups; 65.5 % with it, 64.3 % refining among all correspondences).
+  /// 10 / 15 / 20 mm gave 60.7 / 60.1 / 56.5 %) and grouping by pose (rounds 3 and 4): the
+  /// candidates at the 8 scene keypoints nearest to the seed, up to 1000 groups and 40
+  /// hypotheses per model, refined among the seed's candidates (12 tuning scenes: 63.1 % with
+  /// PCL's greedy grouping, 20 hypotheses, 100 groups; 64.9 % with it; 4 / 6 / 10 / 12 / 16
+  /// keypoints gave 54.8 / 61.3 / 63.7 / 64.3 / 64.3 %).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.icp.max_correspondence_distance = 0.01;
     g.grouping.method = "pose";
     g.grouping.pose_order = "near";
-    g.grouping.pose_candidates = 16;
+    g.grouping.pose_candidates = 8;
     g.grouping.pose_refine_all = false;
     g.grouping.max_groups = 1000;
     g.max_hypotheses_per_model = 40;

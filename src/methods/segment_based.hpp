@@ -38,12 +38,22 @@ struct SegmentBasedConfig {
   /// near the table plane stay out of them.
   SceneFeatureConfig scene;
   /// The generator's defaults but 4 model descriptors tried per patch descriptor (tuning study,
-  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %) and ICP pairs up to
-  /// 10 mm (round 2: 10 / 15 / 20 mm gave 68.5 / 66.1 / 61.9 %).
+  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %), ICP pairs up to 10 mm
+  /// (round 2: 10 / 15 / 20 mm gave 68.5 / 66.1 / 61.9 %) and grouping by pose (round 4): the
+  /// candidates at the 16 scene keypoints nearest to the seed, refined among all correspondences
+  /// not taken, up to 1000 groups and 40 hypotheses per model (12 tuning scenes: 70.8 %, as
+  /// PCL's greedy grouping with 100 groups and 8 hypotheses; on all 24 validation scenes 69.4
+  /// against 68.5 %).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.matching.neighbours = 4;
     g.icp.max_correspondence_distance = 0.01;
+    g.grouping.method = "pose";
+    g.grouping.pose_order = "near";
+    g.grouping.pose_candidates = 16;
+    g.grouping.pose_refine_all = true;
+    g.grouping.max_groups = 1000;
+    g.max_hypotheses_per_model = 40;
     return g;
   }();
   /// Verification of patches below large_patch_points: the recognition defaults, but with a

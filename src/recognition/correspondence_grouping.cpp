@@ -119,14 +119,13 @@ bool consistent(const Correspondence& a, const Correspondence& b, const std::vec
 }
 
 /// Grouping method "pose" for the seed c[seed]: the candidates are the correspondences not taken
-/// that agree with the seed (equation 1); each pair of the first `pose_candidates` candidates
-/// (best matches first, or nearest to the seed in the scene) that agree with each other gives,
-/// with the seed, a pose by absolute orientation; the pose with the most candidates within
-/// inlier_threshold wins (ties: the earlier pair). It is then refined by least squares on its
-/// inliers among all correspondences not taken (pose_refine_all; else among the candidates),
-/// until they no longer change: the group is those
-/// inliers, one per scene and per model keypoint (the better match kept). Empty if fewer than
-/// min_size.
+/// that agree with the seed (equation 1); each pair of candidates at the first `pose_candidates`
+/// scene keypoints (best matches first, or nearest to the seed in the scene) that agree with
+/// each other gives, with the seed, a pose by absolute orientation; the pose with the most
+/// candidates within inlier_threshold wins (ties: the earlier pair). It is then refined by least
+/// squares on its inliers among all correspondences not taken (pose_refine_all; else among the
+/// candidates), until they no longer change: the group is those inliers, one per scene and per
+/// model keypoint (the better match kept). Empty if fewer than min_size.
 std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vector<char>& taken, int seed,
                             const std::vector<Eigen::Vector3f>& model_points,
                             const std::vector<Eigen::Vector3f>& scene_points, int min_size,
@@ -173,14 +172,30 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
       to.push_back(scene_points[c[k].scene_keypoint]);
     }
   };
-  const int head = std::min<int>(static_cast<int>(cand.size()), config.pose_candidates + 1);
+  // The candidates paired with the seed: those at the first pose_candidates scene keypoints in
+  // that order, every match there, none at the seed's own keypoint. Counting keypoints, not
+  // matches: with several model descriptors tried per scene descriptor, the first 16 matches
+  // nearest the seed are the matches of four or five keypoints 5 mm apart, whose triangles are
+  // all too thin for a pose (PCL's real milk scene, 4 matches per keypoint: no group at the
+  // carton's pose); and a seed's triangle with a match at its own keypoint is degenerate.
+  std::vector<int> head, keypoints;
+  for (std::size_t k = 1; k < cand.size(); ++k) {
+    const int kp = c[cand[k]].scene_keypoint;
+    if (kp == c[seed].scene_keypoint) continue;
+    if (std::find(keypoints.begin(), keypoints.end(), kp) == keypoints.end()) {
+      if (static_cast<int>(keypoints.size()) == config.pose_candidates) continue;
+      keypoints.push_back(kp);
+    }
+    head.push_back(cand[k]);
+  }
   std::vector<int> best;
   const Eigen::Vector3f& m0 = model_points[c[seed].model_keypoint];
   const Eigen::Vector3f& s0 = scene_points[c[seed].scene_keypoint];
-  for (int a = 1; a < head; ++a)
-    for (int b = a + 1; b < head; ++b) {
-      const Correspondence& ca = c[cand[a]];
-      const Correspondence& cb = c[cand[b]];
+  for (std::size_t a = 0; a < head.size(); ++a)
+    for (std::size_t b = a + 1; b < head.size(); ++b) {
+      const Correspondence& ca = c[head[a]];
+      const Correspondence& cb = c[head[b]];
+      if (ca.scene_keypoint == cb.scene_keypoint) continue;  // two matches of one keypoint
       if (!consistent(ca, cb, model_points, scene_points, eps)) continue;
       Pose p;
       if (!absolute_orientation({m0, model_points[ca.model_keypoint], model_points[cb.model_keypoint]},

@@ -35,12 +35,12 @@ struct GroupingConfig {
   /// How a seed gathers its group. "greedy" (PCL's GeometricConsistencyGrouping): every
   /// correspondence consistent (equation 1) with all members so far, in descriptor order, then
   /// the pose of the members. "pose": the correspondences consistent with the seed are the
-  /// candidates; triplets of the seed and two of the first `pose_candidates` candidates give
-  /// poses, and the pose with the most candidates within inlier_threshold is the group (then
+  /// candidates; triplets of the seed and two candidates at the first `pose_candidates` scene
+  /// keypoints (every match there; none at the seed's keypoint) give poses, and the pose with the most candidates within inlier_threshold is the group (then
   /// refined by least squares). Greedy admission lets the first wrong candidates that agree with
   /// the seed (equation 1 with one point is a spherical shell) shut out the right ones.
   std::string method = "greedy";
-  int pose_candidates = 8;  ///< "pose": candidates paired with the seed
+  int pose_candidates = 8;  ///< "pose": scene keypoints whose candidates are paired with the seed
   std::string pose_order = "descriptor";  ///< "pose": which candidates first: descriptor | near
   /// "pose": the least-squares refinement gathers its inliers among all correspondences not
   /// taken (true), or only among the seed's candidates (false), which leaves a right
@@ -61,7 +61,7 @@ struct GroupingConfig {
              "how a seed gathers its group: greedy (PCL: consistent with all members) or pose "
              "(the best pose of the seed and two candidates)");
     v.field("pose_candidates", pose_candidates, "",
-            "grouping method pose: candidates paired with the seed", 2, 1000);
+            "grouping method pose: scene keypoints whose candidates are paired with the seed", 2, 1000);
     v.choice("pose_order", pose_order, {"descriptor", "near"},
              "grouping method pose: candidates tried first, the best matches (descriptor) or the "
              "nearest to the seed in the scene (near)");

@@ -123,9 +123,9 @@ TEST_F(MilkSegmentBased, ExplainsTheCartonsPoints) {
 }
 
 // KNOWN FALSE POSITIVE, kept visible as a disabled test: besides the carton (found at its pose,
-// above), the method accepts a second carton 0.87 m away and turned by 172 degrees, on a large
-// patch elsewhere in the scene (at the round-2 defaults: 592 of 862 visible model points
-// supported, 0.69, over the relaxed inlier fraction 0.4 of large patches; 416 clutter points).
+// above), the method accepts a second carton 0.86 m away and turned by 172 degrees, on a large
+// patch elsewhere in the scene (at the round-4 defaults: 626 of 882 visible model points
+// supported, 0.71, over the relaxed inlier fraction 0.4 of large patches; 516 clutter points).
 // The partial-view model is one face of a box, which many flat surfaces resemble. Enable once it
 // is rejected.
 TEST_F(MilkSegmentBased, DISABLED_FindsTheCartonAlone) {

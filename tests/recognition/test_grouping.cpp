@@ -245,5 +245,50 @@ TEST(Grouping, PoseAdmissionRecoversACleanGroupLikeGreedy) {
   }
 }
 
+// Several model descriptors tried per scene descriptor (the segment-based method tries 4): on a
+// smooth surface the better-ranked matches of a scene keypoint are the model keypoints next to
+// the right one, which agree with a right seed (equation 1) within the consensus size.
+// pose_candidates counts scene keypoints (every match at them paired with the seed, none at the
+// seed's own): the 16 matches nearest the seed would be those of four keypoints 5 mm apart,
+// whose triangles are all too thin for a pose (PCL's real milk scene: no group at the carton's
+// pose).
+TEST(Grouping, PoseAdmissionPairsDistinctSceneKeypoints) {
+  Synthetic s;
+  const Pose p = test_pose();
+  for (int i = 0; i < 11; ++i)
+    for (int j = 0; j < 11; ++j) {  // a 5 mm grid on a saddle, 5 x 5 cm
+      const float x = 0.005f * (i - 5), y = 0.005f * (j - 5);
+      const Eigen::Vector3f m(x, y, 20.f * (x * x - 0.5f * y * y));
+      s.model.push_back(m);
+      s.scene.push_back((p * m.cast<double>()).cast<float>());
+    }
+  const int n = static_cast<int>(s.model.size());
+  for (int k = 0; k < n; ++k) {
+    // The three model keypoints nearest to k (not k) rank above the right match.
+    std::vector<int> others;
+    for (int o = 0; o < n; ++o)
+      if (o != k) others.push_back(o);
+    std::partial_sort(others.begin(), others.begin() + 3, others.end(), [&](int a, int b) {
+      return (s.model[a] - s.model[k]).squaredNorm() < (s.model[b] - s.model[k]).squaredNorm();
+    });
+    const float d = 0.1f + 0.001f * k;
+    for (int r = 0; r < 3; ++r) s.corr.push_back({others[r], k, d + 1e-5f * r});
+    s.corr.push_back({k, k, d + 3e-5f});
+  }
+  GroupingConfig near;
+  near.method = "pose";
+  near.pose_order = "near";
+  near.pose_candidates = 16;
+  near.pose_refine_all = false;
+  const auto groups = group_correspondences(s.model, s.scene, s.corr, 12, near);
+  // Measured: six groups, the largest 113 correspondences at 1.6 mm and 5.7 degrees from the
+  // true pose (its seed is a neighbour's match, 5 mm off; ICP takes it from there); with the
+  // 16 nearest matches instead of keypoints, no group at all.
+  ASSERT_FALSE(groups.empty());
+  EXPECT_GE(groups[0].inliers.size(), 100u);
+  EXPECT_LT((groups[0].pose.translation() - test_pose().translation()).norm(), 0.005);
+  EXPECT_LT(rotation_deg(groups[0].pose, test_pose()), 8.0);
+}
+
 }  // namespace
 }  // namespace modelseg
