@@ -173,15 +173,14 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
     }
   };
   // The candidates paired with the seed: those at the first pose_candidates scene keypoints in
-  // that order, every match there, none at the seed's own keypoint. Counting keypoints, not
-  // matches: with several model descriptors tried per scene descriptor, the first 16 matches
-  // nearest the seed are the matches of four or five keypoints 5 mm apart, whose triangles are
-  // all too thin for a pose (PCL's real milk scene, 4 matches per keypoint: no group at the
-  // carton's pose); and a seed's triangle with a match at its own keypoint is degenerate.
+  // that order, every match there (none is at the seed's own keypoint, and two at one keypoint
+  // are never paired: equation 1 refuses a keypoint twice). Counting keypoints, not matches:
+  // with several model descriptors tried per scene descriptor, the first 16 matches nearest the
+  // seed are the matches of four or five keypoints 5 mm apart, whose triangles are all too thin
+  // for a pose (PCL's real milk scene, 4 matches per keypoint: no group at the carton's pose).
   std::vector<int> head, keypoints;
   for (std::size_t k = 1; k < cand.size(); ++k) {
     const int kp = c[cand[k]].scene_keypoint;
-    if (kp == c[seed].scene_keypoint) continue;
     if (std::find(keypoints.begin(), keypoints.end(), kp) == keypoints.end()) {
       if (static_cast<int>(keypoints.size()) == config.pose_candidates) continue;
       keypoints.push_back(kp);
@@ -195,7 +194,6 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
     for (std::size_t b = a + 1; b < head.size(); ++b) {
       const Correspondence& ca = c[head[a]];
       const Correspondence& cb = c[head[b]];
-      if (ca.scene_keypoint == cb.scene_keypoint) continue;  // two matches of one keypoint
       if (!consistent(ca, cb, model_points, scene_points, eps)) continue;
       Pose p;
       if (!absolute_orientation({m0, model_points[ca.model_keypoint], model_points[cb.model_keypoint]},
