@@ -35,11 +35,31 @@ inline const std::filesystem::path& scratch_dir() {
   return dir;
 }
 
-/// Writes the fuzzer's bytes to scratch_dir()/name and returns that path.
+/// Writes the fuzzer's bytes to scratch_dir()/name and returns that path. With
+/// $MODELSEG_FUZZ_KEEP_LAST=N the last N inputs are also kept, in scratch_dir()/recent/<k> with
+/// k = input number modulo N (newest by modification time): a corrupted heap that ASan reports
+/// only later (a write by an uninstrumented library) came from one of them, which valgrind can
+/// then replay (README "Reliability").
 inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size, const std::string& name) {
+  const auto write = [&](const std::filesystem::path& p) {
+    std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
+                                                               static_cast<std::streamsize>(size));
+  };
   const auto path = scratch_dir() / name;
-  std::ofstream(path, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                                 static_cast<std::streamsize>(size));
+  write(path);
+  static const long keep = [] {
+    const char* env = std::getenv("MODELSEG_FUZZ_KEEP_LAST");
+    return env ? std::strtol(env, nullptr, 10) : 0L;
+  }();
+  if (keep > 0) {
+    static long count = 0;
+    static const std::filesystem::path recent = [] {
+      const auto d = scratch_dir() / "recent";
+      std::filesystem::create_directories(d);
+      return d;
+    }();
+    write(recent / std::to_string(count++ % keep));
+  }
   return path;
 }
 

@@ -95,6 +95,12 @@ void check_pcd_header_sizes(const fs::path& file) {
       layout_problem = name + " lists " + std::to_string(entries) + " values for " +
                        std::to_string(layout_fields) + " fields";
   };
+  // PCL lays the point out by SIZE but writes each value by its type, from TYPE, or 4-byte
+  // float for every field when TYPE is missing: "SIZE 1 1 1 1" without TYPE makes its ASCII
+  // reader write 4-byte floats into 1-byte slots, past the body's buffer (found by fuzz_pcd_scene
+  // as a corrupted ASan heap, located by replaying its last inputs under valgrind). So each
+  // field's size must be one its type has.
+  std::vector<char> types;
   std::string line;
   const std::size_t max_header_lines = 10000;  // a real header has about 11
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
@@ -106,9 +112,9 @@ void check_pcd_header_sizes(const fs::path& file) {
         (is(key, "FIELDS") || is(key, "COLUMNS") || is(key, "SIZE") || is(key, "TYPE") || is(key, "COUNT")))
       layout_after_points = line;
     if (is(key, "TYPE")) {
-      std::size_t entries = 0;
-      for (std::string t; s >> t;) ++entries;
-      layout_line("TYPE", entries);
+      types.clear();
+      for (std::string t; s >> t;) types.push_back(t[0]);  // PCL reads the first letter
+      layout_line("TYPE", types.size());
       continue;
     }
     if (is(key, "#") || is(key, "VERSION")) continue;
@@ -179,6 +185,7 @@ void check_pcd_header_sizes(const fs::path& file) {
 
   // The point size and count as PCL computes them: FIELDS alone gives 4-byte fields, COUNT
   // defaults to 1 per field.
+  const bool sizes_given = !h.sizes.empty();
   if (h.sizes.empty()) h.sizes.assign(h.fields, 4);
   if (h.counts.empty()) h.counts.assign(h.sizes.size(), 1);
   bool overflow = false;
@@ -247,6 +254,18 @@ void check_pcd_header_sizes(const fs::path& file) {
   if (!layout_after_points.empty())
     throw InputError(file, "corrupt PCD header: \"" + quote_cut(layout_after_points, 80) +
                                "\" comes after POINTS (the point layout must precede it)");
+  if (layout_problem.empty() && sizes_given) {
+    for (std::size_t i = 0; i < h.sizes.size(); ++i) {
+      const char type = types.empty() ? 'F' : types[i];
+      const bool fits = type == 'F' ? h.sizes[i] == 4 || h.sizes[i] == 8 : type == 'I' || type == 'U';
+      if (type != 'F' && type != 'I' && type != 'U')
+        throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has TYPE \"" +
+                                   quote_cut(std::string(1, type), 4) + "\" (allowed: F, I, U)");
+      if (!fits)
+        throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has SIZE " + std::to_string(h.sizes[i]) +
+                                   (types.empty() ? " and no TYPE (PCL reads 4-byte floats)" : " for TYPE F (floats take 4 or 8)"));
+    }
+  }
   if (!layout_problem.empty()) throw InputError(file, "corrupt PCD header: " + layout_problem);
 }
 

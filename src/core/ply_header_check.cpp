@@ -65,6 +65,15 @@ void check_ply_header_sizes(const fs::path& file) {
   const std::size_t max_header_lines = 10000;  // a real header has about a dozen
   for (std::size_t n = 0; n < max_header_lines && std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
+    // The header is text. A control character splits words for this check (a vertical tab is
+    // white space to istream) but not for assimp: "end_header\v" followed by NUL bytes did not
+    // end assimp's header, which then read past its buffer (SEGV; found by fuzz_mesh_ply). So a
+    // header line holds printable characters and tabs only.
+    for (const char c : line)
+      if ((static_cast<unsigned char>(c) < 0x20 && c != '\t') || c == 0x7f)
+        throw InputError(file, "PLY header line " + std::to_string(n + 1) + " holds the control character " +
+                                   std::to_string(static_cast<int>(static_cast<unsigned char>(c))) +
+                                   " (a header is text: printable characters and tabs)");
     std::istringstream s(line);
     std::string key;
     if (!(s >> key)) continue;

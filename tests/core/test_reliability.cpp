@@ -201,6 +201,20 @@ TEST(ReliablePcdHeader, KeysAreReadAsPclReadsThem) {
   }
   EXPECT_EQ(check("layout-ok.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\n" + tail),
             "(no error)");
+  // Each field's size must be one its type has: PCL writes values by type into slots laid out
+  // by SIZE (4-byte floats into 1-byte slots without TYPE: past the body's buffer).
+  const std::pair<std::string, std::string> types[] = {
+      {"FIELDS x y z rgba\nSIZE 1 1 1 1\nCOUNT 1 1 1 1\n", "field 1 has SIZE 1 and no TYPE (PCL reads 4-byte floats)"},
+      {"FIELDS x y z rgba\nSIZE 4 4 2 4\nTYPE F F F U\nCOUNT 1 1 1 1\n", "field 3 has SIZE 2 for TYPE F (floats take 4 or 8)"},
+      {"FIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F X\nCOUNT 1 1 1 1\n", "field 4 has TYPE \"X\" (allowed: F, I, U)"}};
+  for (const auto& [layout, problem] : types) {
+    e = check("types.pcd", "# .PCD v0.7\nVERSION 0.7\n" + layout + tail);
+    EXPECT_NE(e.find("types.pcd: PCD header: " + problem), std::string::npos) << problem << ": " << e;
+  }
+  for (const std::string& ok : {"FIELDS x y z rgba\nSIZE 4 4 4 4\nCOUNT 1 1 1 1\n",  // no TYPE: floats
+                                "FIELDS x y z rgba\nSIZE 8 8 8 1\nTYPE F F F U\nCOUNT 1 1 1 1\n",
+                                "FIELDS x y z rgba\nSIZE 4 4 4 2\nTYPE F F F I\nCOUNT 1 1 1 1\n"})
+    EXPECT_EQ(check("types-ok.pcd", "# .PCD v0.7\nVERSION 0.7\n" + ok + tail), "(no error)") << ok;
   // A VIEWPOINT PCL cannot read in full (it would keep six uninitialised floats as the pose).
   e = check("viewpoint.pcd", "VIEWPOINT $0 0 0 1 0 0 0\n" + pcd_header("1", "1", "1", "ascii") + "1 2 3 4\n");
   EXPECT_NE(e.find("viewpoint.pcd: PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers"),
@@ -256,6 +270,29 @@ TEST(ReliablePlyHeader, ClaimedElementCountsAreCheckedAgainstTheFile) {
 
 // assimp 5.2 writes past its vertex or face array when a second list follows the first (found
 // by fuzz_mesh_ply; tests/models/test_mesh_guards.cpp has the whole load).
+// A header line with a control character (fuzz_mesh_ply: "end_header\v" and NUL bytes, which
+// ended the header for istream but not for assimp, which then read past its buffer).
+TEST(ReliablePlyHeader, AHeaderLineWithAControlCharacterIsRefused) {
+  const fs::path d = fresh("ply_control");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_ply_header_sizes(d / name); });
+  };
+  const std::string head = "ply\nformat binary_little_endian 1.0\nelement face 64\n";
+  std::string e = check("vt.ply", head + "end_header\v" + std::string(11, '\0'));
+  EXPECT_NE(e.find("vt.ply: PLY header line 4 holds the control character 11"), std::string::npos) << e;
+  e = check("nul.ply", "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float" + std::string(1, '\0') +
+                           " y\nend_header\n1 2\n");
+  EXPECT_NE(e.find("nul.ply: PLY header line 5 holds the control character 0"), std::string::npos) << e;
+  // Tabs and CR LF line ends are text; so is a binary body after "end_header\n".
+  EXPECT_EQ(check("tab.ply", "ply\r\nformat ascii 1.0\r\nelement vertex 1\r\nproperty\tfloat x\r\nend_header\r\n1\r\n"),
+            "(no error)");
+  EXPECT_EQ(check("binary.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 1\nproperty float x\nend_header\n" +
+                                    std::string("\v\0\x01\x02", 4)),
+            "(no error)");
+  fs::remove_all(d);
+}
+
 TEST(ReliablePlyHeader, AnElementDeclaredTwiceIsRefused) {
   const fs::path d = fresh("ply_twice");
   auto check = [&](const std::string& name, const std::string& bytes) {

@@ -116,4 +116,14 @@ TEST(FuzzRegression, PcdSceneWithMoreTypesThanSizes) {
   EXPECT_EQ(e, f.string() + ": corrupt PCD header: FIELDS is declared twice") << e;
 }
 
+// fuzz_pcd_scene's input (a corrupted ASan heap after about 335,000 executions, twice; located
+// by keeping the last 30,000 inputs, MODELSEG_FUZZ_KEEP_LAST, and replaying them under valgrind:
+// an invalid write of 4 bytes in PCL's readBodyASCII). "SIZEUNT 1 1 1 1" is a SIZE line for PCL
+// (keys by prefix) and there is no TYPE line: PCL laid out 1-byte fields and wrote 4-byte floats.
+TEST(FuzzRegression, PcdSceneWithFieldSizesItsTypesDoNotHave) {
+  const fs::path f = dir / "pcd_scene_size_without_type.pcd";
+  const std::string e = scene_error(f);
+  EXPECT_EQ(e, f.string() + ": PCD header: field 1 has SIZE 1 and no TYPE (PCL reads 4-byte floats)") << e;
+}
+
 }  // namespace

@@ -91,11 +91,21 @@ TEST(MeshGuards, ASecondVertexOrFaceListIsRefusedBeforeAssimpWritesPastItsArrays
   msg = input_error([&] { load_mesh(dir / "strip_then_faces.ply", "mm", false); });
   EXPECT_TRUE(contains(msg, "strip_then_faces.ply: PLY header declares a face list twice")) << msg;
   fs::remove_all(dir);
-  // The fuzzer's own input (fuzz/known_crashes/README.md).
+  // The fuzzer's own input (fuzz/known_crashes/README.md): its crossover also left a NUL byte in
+  // a header line, which the header check now refuses first (AHeaderLineWithAControlCharacterIsRefused).
   const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_two_vertex_lists.ply";
   ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
   msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
-  EXPECT_TRUE(contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header declares element vertex twice")) << msg;
+  EXPECT_TRUE(contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header line 10 holds the control character 0")) << msg;
+}
+
+// Found by fuzz_mesh_ply (after 257,990 executions): "end_header" followed by a vertical tab and
+// NUL bytes did not end assimp's header, which read on past its buffer (SEGV in libassimp).
+TEST(MeshGuards, TheFuzzedVerticalTabPlyIsRefused) {
+  const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_vertical_tab.ply";
+  ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
+  const std::string msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
+  EXPECT_TRUE(contains(msg, "assimp_ply_vertical_tab.ply: PLY header line 5 holds the control character 11")) << msg;
 }
 
 // Found by fuzz_mesh_ply: assimp reads "Ply" as a PLY; without end_header it read past its
