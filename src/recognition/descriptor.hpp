@@ -7,7 +7,10 @@
 namespace modelseg {
 
 struct DescriptorConfig {
-  double support_radius = 0.035;  ///< m, SHOT support (and local reference frame) radius (tuning study, validation split: README "Tuning study")
+  double support_radius = 0.035;  ///< m, SHOT support radius (tuning study, validation split: README "Tuning study")
+  /// m, radius of the local reference frame's support (its covariance and, with centroid_axis,
+  /// its x axis); 0 = support_radius, PCL's SHOT (which has one radius for both).
+  double frame_radius = 0.0;
   int threads = 0;                ///< OpenMP threads for SHOT, 0 = all cores
   /// Local reference frame x axis: towards the support's weighted centroid (in the tangent
   /// plane) when it lies at least min_centroid_offset * support_radius from the keypoint, else
@@ -17,17 +20,20 @@ struct DescriptorConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("support_radius", support_radius, "m",
-            "SHOT support radius (also its local reference frame radius)", 0.002, 0.5);
+    v.field("support_radius", support_radius, "m", "SHOT support radius (its histogram's)", 0.002, 0.5);
+    v.field("frame_radius", frame_radius, "m",
+            "radius of SHOT's local reference frame (0 = support_radius)", 0.0, 0.5);
     v.field("threads", threads, "", "OpenMP threads for SHOT, 0 = all cores", 0, 256);
     v.field("centroid_axis", centroid_axis, "",
             "reference frame x axis towards the support's centroid where it is off-centre");
     v.field("min_centroid_offset", min_centroid_offset, "",
             "centroid offset (fraction of the support radius) that makes the x axis", 0.0, 1.0);
   }
+  /// The local reference frame's radius in use.
+  double frame() const { return frame_radius > 0 ? frame_radius : support_radius; }
   /// Descriptors computed with equal configs are comparable (threads do not change them).
   bool compatible(const DescriptorConfig& o) const {
-    return support_radius == o.support_radius && centroid_axis == o.centroid_axis &&
+    return support_radius == o.support_radius && frame() == o.frame() && centroid_axis == o.centroid_axis &&
            min_centroid_offset == o.min_centroid_offset;
   }
 };

@@ -28,7 +28,7 @@ std::string plane_key(const SceneFeatureConfig& c, double min_extent) {
 std::string described_key(const SceneFeatureConfig& c, const DescriptorConfig& d, double min_extent) {
   return plane_key(c, min_extent) + "described:" + exact(c.keypoint_spacing) +
          exact(c.max_keypoint_depth) + exact(c.relief_distance) + exact(c.min_relief_fraction) +
-         exact(d.support_radius) + (d.centroid_axis ? "1;" : "0;") + exact(d.min_centroid_offset) +
+         exact(d.support_radius) + exact(d.frame()) + (d.centroid_axis ? "1;" : "0;") + exact(d.min_centroid_offset) +
          c.neighbour_search + ";";
 }
 

@@ -11,8 +11,8 @@
 //                normal_neighbours
 //   plane        + remove_plane, plane_distance, plane_min_fraction, min extent     scene plane
 //   described    + keypoint_spacing, max_keypoint_depth, relief_distance,           scene keypoints,
-//                  min_relief_fraction, descriptor support_radius, centroid_axis,   scene SHOT
-//                  min_centroid_offset, neighbour_search
+//                  min_relief_fraction, descriptor support_radius, frame(),         scene SHOT
+//                  centroid_axis, min_centroid_offset, neighbour_search
 //
 // (descriptor.threads is read too, but results do not depend on it.) A reused layer carries the
 // timings measured when it was computed, as the sweep's stage cache does (bench/stage_cache.hpp),

@@ -219,7 +219,7 @@ std::vector<int> shot_searching_each_time(const detail::SceneData& d, const std:
   pcl::PointCloud<pcl::ReferenceFrame>::Ptr frames(new pcl::PointCloud<pcl::ReferenceFrame>);
   pcl::SHOTLocalReferenceFrameEstimationOMP<ScenePoint, pcl::ReferenceFrame> lrf;
   lrf.setNumberOfThreads(unsigned(config.threads));
-  lrf.setRadiusSearch(config.support_radius);
+  lrf.setRadiusSearch(config.frame());
   lrf.setSearchMethod(tree);
   lrf.setInputCloud(kp);
   lrf.setSearchSurface(d.surface);
@@ -227,7 +227,7 @@ std::vector<int> shot_searching_each_time(const detail::SceneData& d, const std:
   std::vector<Eigen::Vector3f> kn;
   for (int k : keypoints) kn.push_back((*d.normals)[k].getNormalVector3fMap());
   detail::orient_frames(*frames, kn);
-  const float radius = float(config.support_radius);
+  const float radius = float(config.frame());
   for (std::size_t i = 0; i < keypoints.size(); ++i) {
     pcl::Indices nn;
     std::vector<float> d2;
@@ -269,6 +269,52 @@ TEST(SupportCache, SameShotAsSearchingEachTime) {
       ASSERT_EQ(cached[i].descriptor[j], reference[kept[i]].descriptor[j]) << "keypoint " << i << " bin " << j;
 }
 
+// A local reference frame narrower or wider than the histogram's support (frame_radius): the
+// cache searches the larger radius once and answers the smaller from its prefix; the descriptors
+// are those of searching each radius each time, and differ from the one-radius SHOT's.
+TEST(SupportCache, SameShotAsSearchingEachTimeWithItsOwnFrameRadius) {
+  const auto& d = clutter().data();
+  std::vector<int> keypoints;
+  for (int k : every(*d.surface, 61))
+    if ((*d.normals)[k].getNormalVector3fMap().allFinite()) keypoints.push_back(k);
+  DescriptorConfig one_radius;
+  one_radius.threads = 2;
+  pcl::PointCloud<pcl::SHOT352> plain;
+  const std::vector<int> plain_kept =
+      detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, one_radius, plain);
+  for (double frame : {0.02, 0.05}) {
+    DescriptorConfig config = one_radius;
+    config.frame_radius = frame;
+    EXPECT_FALSE(config.compatible(one_radius));
+    pcl::PointCloud<pcl::SHOT352> reference, cached;
+    const std::vector<int> finite = shot_searching_each_time(d, keypoints, config, reference);
+    const std::vector<int> kept =
+        detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, config, cached);
+    ASSERT_GT(kept.size(), 150u);
+    ASSERT_EQ(kept, finite);
+    for (std::size_t i = 0; i < kept.size(); ++i)
+      for (int j = 0; j < kDescriptorLength; ++j)
+        ASSERT_EQ(cached[i].descriptor[j], reference[kept[i]].descriptor[j])
+            << "frame " << frame << " keypoint " << i << " bin " << j;
+    // Another frame turns the histograms: most descriptors move by more than rounding.
+    std::vector<int> plain_at(keypoints.size(), -1);
+    for (std::size_t i = 0; i < plain_kept.size(); ++i) plain_at[plain_kept[i]] = int(i);
+    int both = 0, moved = 0;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      const int p = plain_at[kept[i]];
+      if (p < 0) continue;
+      float d2 = 0.f;
+      for (int j = 0; j < kDescriptorLength; ++j)
+        d2 += (cached[i].descriptor[j] - plain[p].descriptor[j]) * (cached[i].descriptor[j] - plain[p].descriptor[j]);
+      ++both;
+      moved += d2 > 0.01f;
+    }
+    std::cout << "[ frame ] " << frame << " m: " << moved << " of " << both << " descriptors moved\n";
+    EXPECT_GT(both, 150) << "frame " << frame;
+    EXPECT_GT(moved, both / 2) << "frame " << frame;
+  }
+}
+
 TEST(SupportCache, AnswersItsQueriesFromMemoryAndForwardsTheRest) {
   const auto& d = clutter().data();
   pcl::PointCloud<ScenePoint>::Ptr kp(new pcl::PointCloud<ScenePoint>);
@@ -289,7 +335,8 @@ TEST(SupportCache, AnswersItsQueriesFromMemoryAndForwardsTheRest) {
   for (int i = 0; i < int(kp->size()); ++i) {
     ASSERT_EQ(answer(cache, *kp, i, 0.035), answer(sorted, *kp, i, 0.035));
     ASSERT_EQ(answer(cache, *kp, i, double(float(0.035))), answer(sorted, *kp, i, 0.035));  // same float r^2
-    ASSERT_EQ(answer(cache, *kp, i, 0.02), answer(sorted, *kp, i, 0.02));
+    ASSERT_EQ(answer(cache, *kp, i, 0.02), answer(sorted, *kp, i, 0.02));  // smaller: the prefix
+    ASSERT_EQ(answer(cache, *kp, i, 0.05), answer(sorted, *kp, i, 0.05));  // larger: searched
     ASSERT_EQ(answer(cache, copy, i, 0.035), answer(sorted, copy, i, 0.035));
   }
   EXPECT_THROW(cache.setInputCloud(kp), std::logic_error);

@@ -10,6 +10,7 @@
 // (no bin in common). The normal's sign is reliable (outward on models, towards the camera in
 // scenes), so z follows it, and y flips with it to keep the frame right-handed.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -109,14 +110,17 @@ std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& 
   if (!inner) inner.reset(new pcl::search::KdTree<PointT>(false));
   if (inner->getInputCloud() != surface) inner->setInputCloud(surface);
   // Each keypoint's support searched once, shared by the frame, its x axis and the histogram
-  // (the same sorted neighbours the frame makes every search return: detail/support_cache.hpp).
+  // (the same sorted neighbours the frame makes every search return: detail/support_cache.hpp),
+  // at the larger of the two radii; the frame (DescriptorConfig::frame_radius) and the histogram
+  // (support_radius) each read the neighbours within their own.
   const int threads = config.threads > 0 ? config.threads : omp_get_max_threads();
+  const double frame_radius = config.frame();
   typename pcl::search::Search<PointT>::Ptr tree(
-      new SupportCache<PointT>(inner, kp, config.support_radius, threads));
+      new SupportCache<PointT>(inner, kp, std::max(config.support_radius, frame_radius), threads));
   pcl::PointCloud<pcl::ReferenceFrame>::Ptr frames(new pcl::PointCloud<pcl::ReferenceFrame>);
   pcl::SHOTLocalReferenceFrameEstimationOMP<PointT, pcl::ReferenceFrame> lrf;
   lrf.setNumberOfThreads(static_cast<unsigned>(config.threads));
-  lrf.setRadiusSearch(config.support_radius);
+  lrf.setRadiusSearch(frame_radius);
   lrf.setSearchMethod(tree);
   lrf.setInputCloud(kp);
   lrf.setSearchSurface(surface);
@@ -126,7 +130,7 @@ std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& 
   orient_frames(*frames, kn);
   if (config.centroid_axis) {
     const int n_kp = static_cast<int>(keypoints.size());
-    const float radius = static_cast<float>(config.support_radius);
+    const float radius = static_cast<float>(frame_radius);
 #pragma omp parallel for schedule(dynamic, 32) num_threads(threads)
     for (int i = 0; i < n_kp; ++i) {
       pcl::Indices nn;

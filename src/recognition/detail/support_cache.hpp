@@ -14,8 +14,13 @@
 // A request is answered from memory when it names a keypoint by index in the `queries` cloud
 // (what pcl::Feature does: radiusSearch(cloud, index, ...)), asks for sorted results and all
 // neighbours, and its radius gives the same float squared radius (the only thing a kd-tree's or
-// the grid's test reads); any other request goes to the wrapped search.
+// the grid's test reads): then the answer is the wrapped search's, bit for bit. A smaller radius
+// (a local reference frame narrower than the histogram's support, DescriptorConfig::frame_radius)
+// is answered with the sorted prefix at squared distance <= its squared radius (the grid's rule;
+// a kd-tree would leave out a point at exactly that distance). Any other request goes to the
+// wrapped search.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -62,11 +67,15 @@ class SupportCache : public pcl::search::Search<PointT> {
 
   int radiusSearch(const PointCloud& cloud, pcl::index_t index, double radius, pcl::Indices& k_indices,
                    std::vector<float>& k_sqr_distances, unsigned int max_nn = 0) const override {
+    const float r2 = static_cast<float>(radius * radius);
     if (&cloud == queries_.get() && index >= 0 && index < static_cast<pcl::index_t>(support_.size()) &&
-        max_nn == 0 && this->sorted_results_ && static_cast<float>(radius * radius) == r2_) {
-      k_indices = support_[index];
-      k_sqr_distances = support_d2_[index];
-      return static_cast<int>(k_indices.size());
+        max_nn == 0 && this->sorted_results_ && r2 <= r2_) {
+      const auto& d2 = support_d2_[index];
+      const std::size_t n = r2 == r2_ ? d2.size()
+                                      : static_cast<std::size_t>(std::upper_bound(d2.begin(), d2.end(), r2) - d2.begin());
+      k_indices.assign(support_[index].begin(), support_[index].begin() + static_cast<std::ptrdiff_t>(n));
+      k_sqr_distances.assign(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(n));
+      return static_cast<int>(n);
     }
     return inner_->radiusSearch(cloud[index], radius, k_indices, k_sqr_distances, max_nn);
   }
