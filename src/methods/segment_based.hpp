@@ -35,7 +35,9 @@ namespace modelseg {
 
 struct SegmentBasedConfig {
   /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
-  /// near the table plane stay out of them.
+  /// near the table plane stay out of them. Round 5 of the tuning study measured the flat-keypoint
+  /// test's relief at 9 mm (72.6 % on the 12 tuning scenes against 72.0 % at 6 mm) and kept 6 mm:
+  /// at 9 mm the real milk scene's carton lost its labels (IoU 0.24, MilkSegmentBased).
   SceneFeatureConfig scene;
   /// The generator's defaults but 4 model descriptors tried per patch descriptor (tuning study,
   /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %), ICP pairs up to 10 mm
@@ -43,7 +45,8 @@ struct SegmentBasedConfig {
   /// candidates at the 16 scene keypoints nearest to the seed, refined among all correspondences
   /// not taken, up to 1000 groups and 40 hypotheses per model (12 tuning scenes: 70.8 %, as
   /// PCL's greedy grouping with 100 groups and 8 hypotheses; on all 24 validation scenes 69.4
-  /// against 68.5 %).
+  /// against 68.5 %); matching keeps the generator's default squared SHOT distance, 0.3 since
+  /// round 5 (0.2 / 0.25 / 0.3 gave 63.7 / 70.8 / 72.0 %; 0.35, 71.4 %, was over the budget).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.matching.neighbours = 4;
@@ -69,7 +72,9 @@ struct SegmentBasedConfig {
 
   // Surface patches (section 4).
   int min_seed_points = 200;     ///< smaller segments never seed a patch
-  int min_patch_points = 2500;   ///< a patch grows until it has this many points
+  /// A patch grows until it has this many points (tuning round 5, validation split: 1500 / 2500 /
+  /// 4000 gave 72.6 / 72.6 / 73.8 % on the 12 tuning scenes; 76.8 % with take_whole_fraction 0.9).
+  int min_patch_points = 4000;
   int min_border_pixels = 5;     ///< depth-continuous border for two segments to be adjacent
   DepthContinuity adjacency;     ///< the depth-gap test of adjacency
   /// Segments are added to a patch only if their centroid lies within this multiple of the
@@ -104,11 +109,13 @@ struct SegmentBasedConfig {
   /// first for sensor noise (every model), the second for pose errors, which grow with the
   /// model's size (a rotation error of a rad moves the far end of a model by about a x its
   /// diameter / 2). Defaults: 5 mm for all models, the radius used so far (then the max of
-  /// 5 mm and 0.02 x diameter, which is under 5 mm for every Cranfield part); the tuning study
-  /// sets them.
+  /// 5 mm and 0.02 x diameter, which is under 5 mm for every Cranfield part); tuning round 5
+  /// kept 5 mm (4 / 5 / 8 mm gave 72.0 / 72.6 / 68.5 % on the 12 tuning scenes).
   double coverage_radius_fraction = 0.0;
   double min_coverage_radius = 0.005;  ///< m
-  double take_whole_fraction = 0.8;  ///< a segment covered this much is explained whole
+  /// A segment covered this much is explained whole (round 5: 0.6 / 0.8 / 0.9 / 0.95 gave 68.5 /
+  /// 72.6 / 75.6 / 75.6 % on the 12 tuning scenes).
+  double take_whole_fraction = 0.9;
   int min_explained_points = 150;    ///< a hypothesis must explain this many new points
   int max_iterations = 500;          ///< safety bound on patch attempts
 

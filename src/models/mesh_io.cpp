@@ -158,8 +158,11 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
 
   // Before assimp allocates what the header claims. assimp takes "Ply" or "PLY" for a PLY too
   // (and a "Ply" file without end_header read past its buffer: SEGV, found by fuzz_mesh_ply), so
-  // the magic is compared without case; the check then refuses anything but "ply".
-  if (lowercase(read_file_head(file, 3)) == "ply") check_ply_header_sizes(file);
+  // the magic is compared without case; the check then refuses anything but "ply". A file named
+  // .ply is checked whatever its first bytes: assimp's PLY reader finds "ply" past a first line of
+  // a NUL byte and then ran for over 20 minutes on one 18 kB file (fuzz_mesh_ply's timeout).
+  if (lowercase(read_file_head(file, 3)) == "ply" || lowercase(file.extension().string()) == ".ply")
+    check_ply_header_sizes(file);
 
   Mesh mesh;
   std::map<std::array<float, 3>, int> weld;  // identical positions welded

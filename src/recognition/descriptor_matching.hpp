@@ -22,7 +22,9 @@
 namespace modelseg {
 
 struct DescriptorMatchingConfig {
-  double max_squared_distance = 0.25;  ///< squared SHOT distance cut-off (SHOT is unit length)
+  /// Squared SHOT distance cut-off (SHOT is unit length): 0.3 by tuning round 5 (validation
+  /// split; both SHOT methods chose it; 0.2 / 0.25 / 0.3 gave the baseline 58.3 / 64.9 / 66.7 %).
+  double max_squared_distance = 0.3;
   int neighbours = 2;                  ///< model descriptors tried per scene descriptor
   std::string method = "projected";    ///< "projected" (default), or "brute_force" / "flann" (exact, same result)
   /// "projected" (recognition/projected_matching.hpp): principal axes per model for the bounds.

@@ -152,9 +152,9 @@ TEST_F(SharedFeatures, LayersAreSharedExactlyWhenTheirKeysAreEqual) {
 
   // Another support radius shares the plane, not the descriptors.
   DescriptorConfig wide = descriptor();
-  wide.support_radius = 0.03;
+  wide.support_radius = descriptor().support_radius + 0.01;
   const SceneFeaturesPtr e = cache.features(base, wide, extent());
-  EXPECT_EQ(e->descriptor_config().support_radius, 0.03);
+  EXPECT_EQ(e->descriptor_config().support_radius, wide.support_radius);
   expect_same_features(*e, *compute_scene_features(input_->cloud, base, wide, extent()));
   EXPECT_EQ(cache.reused().at("plane"), 2);
 }

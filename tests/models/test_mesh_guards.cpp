@@ -108,6 +108,16 @@ TEST(MeshGuards, TheFuzzedVerticalTabPlyIsRefused) {
   EXPECT_TRUE(contains(msg, "assimp_ply_vertical_tab.ply: PLY header line 5 holds the control character 11")) << msg;
 }
 
+// Found by fuzz_mesh_ply as a timeout (over 1,100 s on one input; over 60 s alone): a .ply whose
+// first line is a NUL byte, "ply" on the second; assimp's PLY reader took it. A file named .ply is
+// now checked whatever its first bytes.
+TEST(MeshGuards, APlyFileNotStartingWithPlyIsRefused) {
+  const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_slow.ply";
+  ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
+  const std::string msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
+  EXPECT_TRUE(contains(msg, "assimp_ply_slow.ply: PLY header line 1 holds the control character 0")) << msg;
+}
+
 // Found by fuzz_mesh_ply: assimp reads "Ply" as a PLY; without end_header it read past its
 // buffer (SEGV). The header check now sees such a file too.
 TEST(MeshGuards, APlyMagicInOtherCaseIsChecked) {
