@@ -183,7 +183,8 @@ TEST(ModelCloud, BadMeshesGiveErrorsNamingTheFileAndTheProblem) {
   // Corrupt: random bytes, and a binary PLY cut short.
   write_text_atomic(dir / "noise.ply", std::string("\x13\x37garbage\x00\xff not a mesh at all", 30));
   msg = input_error([&] { load_mesh(dir / "noise.ply", "mm"); });
-  EXPECT_TRUE(contains(msg, "noise.ply") && contains(msg, "cannot be read as a mesh")) << msg;
+  // (A file named .ply is header-checked whatever its first bytes: fuzz_mesh_ply's timeout.)
+  EXPECT_TRUE(contains(msg, "noise.ply: PLY header line 1 holds the control character 19")) << msg;
   const std::string shaft = read_text_file(committed("shaft.ply"));
   write_text_atomic(dir / "truncated.ply", shaft.substr(0, shaft.size() / 2));
   msg = input_error([&] { load_mesh(dir / "truncated.ply", "mm"); });
