@@ -257,11 +257,11 @@ void check_pcd_header_sizes(const fs::path& file) {
   if (layout_problem.empty() && sizes_given) {
     for (std::size_t i = 0; i < h.sizes.size(); ++i) {
       const char type = types.empty() ? 'F' : types[i];
-      const bool fits = type == 'F' ? h.sizes[i] == 4 || h.sizes[i] == 8 : type == 'I' || type == 'U';
       if (type != 'F' && type != 'I' && type != 'U')
         throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has TYPE \"" +
                                    quote_cut(std::string(1, type), 4) + "\" (allowed: F, I, U)");
-      if (!fits)
+      // Integers take any size SIZE allows (1, 2, 4, 8, checked above); floats 4 or 8.
+      if (type == 'F' && h.sizes[i] != 4 && h.sizes[i] != 8)
         throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has SIZE " + std::to_string(h.sizes[i]) +
                                    (types.empty() ? " and no TYPE (PCL reads 4-byte floats)" : " for TYPE F (floats take 4 or 8)"));
     }
