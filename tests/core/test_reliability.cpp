@@ -293,6 +293,63 @@ TEST(ReliablePlyHeader, AHeaderLineWithAControlCharacterIsRefused) {
   fs::remove_all(d);
 }
 
+// assimp 5.2 and PCL's PLY reader size a list by its count before reading its values: a face
+// of 4294967294 vertices asked assimp for 32 GB (fuzz_mesh_ply: a float count; a uint or an
+// ASCII count does the same). tests/models/test_mesh_guards.cpp has the whole load.
+TEST(ReliablePlyHeader, AListLongerThanTheRestOfTheFileIsRefused) {
+  const fs::path d = fresh("ply_lists");
+  auto check = [&](const std::string& name, const std::string& bytes) {
+    write_text_atomic(d / name, bytes);
+    return error_of<InputError>([&] { check_ply_header_sizes(d / name); });
+  };
+  const auto header = [](const std::string& format, const std::string& count_type) {
+    return "ply\nformat " + format + " 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+           "element face 2\nproperty list " + count_type + " int vertex_indices\nproperty uchar flags\nend_header\n";
+  };
+  const std::string vertices(36, '\0');
+  const auto face = [](std::uint32_t n, bool big_endian) {  // a uint count, three indices, a flag byte
+    std::string f(4, '\0');
+    for (int k = 0; k < 4; ++k) f[big_endian ? 3 - k : k] = static_cast<char>((n >> (8 * k)) & 0xff);
+    return f + std::string(12, '\0') + "\x01";
+  };
+  // Binary, walked record by record: two faces of three, then a count the file cannot hold.
+  EXPECT_EQ(check("ok.ply", header("binary_little_endian", "uint") + vertices + face(3, false) + face(3, false)), "(no error)");
+  EXPECT_EQ(check("ok_be.ply", header("binary_big_endian", "uint") + vertices + face(3, true) + face(3, true)), "(no error)");
+  std::string e = check("huge.ply", header("binary_little_endian", "uint") + vertices + face(3, false) + face(4294967294u, false));
+  EXPECT_NE(e.find("huge.ply: truncated PLY: element face's record 2 has a list of 4294967294 values, the file holds 13 "
+                   "bytes after its count"), std::string::npos) << e;
+  // The count in the other byte order is 50,331,648, as far past the file's end.
+  e = check("order.ply", header("binary_big_endian", "uint") + vertices + face(3, false) + face(3, false));
+  EXPECT_NE(e.find("order.ply: truncated PLY: element face's record 1 has a list of 50331648 values"), std::string::npos) << e;
+  e = check("negative.ply", header("binary_little_endian", "int") + vertices + face(3, false) + face(0xffffffffu, false));
+  EXPECT_NE(e.find("negative.ply: corrupt PLY: element face's record 2 has a list of negative length"), std::string::npos) << e;
+  e = check("float.ply", header("binary_little_endian", "float") + vertices + face(3, false) + face(3, false));
+  EXPECT_NE(e.find("float.ply: PLY header line \"property list float int vertex_indices\": a list's count type must be an "
+                   "integer type, not \"float\""), std::string::npos) << e;
+  e = check("item.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list uchar quad vertex_indices\nend_header\n0\n");
+  EXPECT_NE(e.find("item.ply: PLY header line \"property list uchar quad vertex_indices\": unknown property type \"quad\""),
+            std::string::npos) << e;
+  // ASCII: a record is one line holding exactly its values.
+  const std::string xyz = "0 0 0\n1 0 0\n0 1 0\n";
+  EXPECT_EQ(check("ok_ascii.ply", header("ascii", "uchar") + xyz + "3 0 1 2 1\r\n3\t0 1 2  0"), "(no error)");
+  e = check("huge_ascii.ply", header("ascii", "uint") + xyz + "3 0 1 2 1\n4294967294 0 1 2 1\n");
+  EXPECT_NE(e.find("huge_ascii.ply: PLY body line 5 (element face's record 2): a list of 4294967294 values, the line "
+                   "holds 4 more"), std::string::npos) << e;
+  e = check("sign.ply", header("ascii", "int") + xyz + "-1 0 1 2 1\n3 0 1 2 1\n");
+  EXPECT_NE(e.find("sign.ply: PLY body line 4 (element face's record 1): a list's count \"-1\" is not a whole number"),
+            std::string::npos) << e;
+  e = check("short_line.ply", header("ascii", "uchar") + "0 0 0\n1 0\n0 1 0\n3 0 1 2 1\n3 0 1 2 1\n");
+  EXPECT_NE(e.find("short_line.ply: PLY body line 2 (element vertex's record 2) holds 2 values, not one for each property"),
+            std::string::npos) << e;
+  e = check("long_line.ply", header("ascii", "uchar") + xyz + "3 0 1 2 1 7\n3 0 1 2 1\n");
+  EXPECT_NE(e.find("long_line.ply: PLY body line 4 (element face's record 1) holds 6 values"), std::string::npos) << e;
+  e = check("nul.ply", header("ascii", "uchar") + xyz + "3 0 1 2 1\n3 0 1" + std::string(1, '\0') + "2 1\n");
+  EXPECT_NE(e.find("nul.ply: PLY body line 5 (element face's record 2) holds the control character 0"), std::string::npos) << e;
+  e = check("missing.ply", header("ascii", "uchar") + xyz + "3 0 1 2 1\n");
+  EXPECT_NE(e.find("missing.ply: truncated PLY: element face's record 2 is missing"), std::string::npos) << e;
+  fs::remove_all(d);
+}
+
 TEST(ReliablePlyHeader, AnElementDeclaredTwiceIsRefused) {
   const fs::path d = fresh("ply_twice");
   auto check = [&](const std::string& name, const std::string& bytes) {

@@ -118,6 +118,26 @@ TEST(MeshGuards, APlyFileNotStartingWithPlyIsRefused) {
   EXPECT_TRUE(contains(msg, "assimp_ply_slow.ply: PLY header line 1 holds the control character 0")) << msg;
 }
 
+// Found by fuzz_mesh_ply (after 4,842 executions): a face list counted by a float. assimp 5.2
+// turns the count into an unsigned int and resizes the face to it before reading it (here
+// 4294967294 values, 32 GB: out of memory); an integer count past the file's end does the same.
+TEST(MeshGuards, AListCountTheFileCannotHoldIsRefused) {
+  const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_float_count.ply";
+  ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
+  std::string msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
+  EXPECT_TRUE(contains(msg, "assimp_ply_float_count.ply: PLY header line \"property list float int vertex_indices\": a "
+                            "list's count type must be an integer type")) << msg;
+  const fs::path dir = temp_dir("guards_list");
+  std::string body(36, '\0');  // three vertices at the origin, then a face counted 4294967294
+  body += std::string("\xfe\xff\xff\xff", 4) + std::string(12, '\0');
+  write_text_atomic(dir / "uint.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                                      "property float y\nproperty float z\nelement face 1\nproperty list uint int "
+                                      "vertex_indices\nend_header\n" + body);
+  msg = input_error([&] { load_mesh(dir / "uint.ply", "mm", false); });
+  EXPECT_TRUE(contains(msg, "uint.ply: truncated PLY: element face's record 1 has a list of 4294967294 values")) << msg;
+  fs::remove_all(dir);
+}
+
 // Found by fuzz_mesh_ply: assimp reads "Ply" as a PLY; without end_header it read past its
 // buffer (SEGV). The header check now sees such a file too.
 TEST(MeshGuards, APlyMagicInOtherCaseIsChecked) {
