@@ -74,7 +74,7 @@ TEST(Catalog, BuildReproducesTheCommittedModelsByteForByte) {
 
 TEST(Catalog, CliBuildReproducesTheCommittedModels) {
   const char* bin = std::getenv("MODELSEG_BINARY");
-  if (!bin) GTEST_SKIP() << "MODELSEG_BINARY not set: run through ctest";
+  if (!bin || !fs::exists(bin)) GTEST_SKIP() << "MODELSEG_BINARY not set or not built (run through ctest)";
   const fs::path out = temp_dir("cli");
   const std::string cmd = std::string(bin) + " models build --out " + out.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
