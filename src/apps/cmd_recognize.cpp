@@ -1,8 +1,10 @@
-// `modelseg recognize`: the point-based baseline (paper sections 3.1 and 3.3) or the ppf method
-// (point pair features with the same ICP, verification and labelling) on one scene.
+// `modelseg recognize`: any registered method (bench/method_registry.hpp) on one scene file, with
+// the model-free segmentation a method needs computed by the configured segmenter or read with
+// --segments.
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
@@ -11,6 +13,7 @@
 #include "apps/command.hpp"
 #include "apps/scene_file_options.hpp"
 #include "bench/bench_config.hpp"
+#include "bench/method_registry.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -20,13 +23,15 @@
 #include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
 #include "models/model_cloud.hpp"
+#include "report/records.hpp"
 #include "segmentation/label_cloud.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace {
 namespace fs = std::filesystem;
 
 struct RecognizeArgs {
-  std::string scene, out, config, labels, units = "m", method = "point-based";
+  std::string scene, out, config, labels, segments, units = "m", method = modelseg::method_names().front();
   modelseg::SceneFileArgs scene_file;
   std::vector<std::string> models;
 };
@@ -83,7 +88,7 @@ nlohmann::json timing_json(const modelseg::StageTiming& t) {
 
 const bool registered = modelseg::register_command(
     {"recognize",
-     "Point-based baseline or ppf (recognition on the whole scene, k-nearest labelling) on one scene",
+     "Run one method on one scene file: hypotheses (model, pose) as JSON, optionally one label per point",
      [](CLI::App& sub) {
        auto args = std::make_shared<RecognizeArgs>();
        sub.add_option("--scene", args->scene,
@@ -97,11 +102,15 @@ const bool registered = modelseg::register_command(
            ->required();
        sub.add_option("--units", args->units, "Units of model files given as files: m, cm or mm")
            ->check(CLI::IsMember({"m", "cm", "mm"}));
-       sub.add_option("--method", args->method, "Method: point-based or ppf")
-           ->check(CLI::IsMember({"point-based", "ppf"}));
+       sub.add_option("--method", args->method, "Method: " + modelseg::method_list())
+           ->check(CLI::IsMember(modelseg::method_names()));
+       sub.add_option("--segments", args->segments,
+                      "For a method that reads the model-free segmentation: a label PCD of the scene "
+                      "(as `modelseg segment --out` writes it, one label per scene point); default: "
+                      "the configured segmenter");
        sub.add_option("--config", args->config,
-                      "JSON configuration; its \"library\" and \"point_based\" (or \"ppf\") sections apply "
-                      "(see modelseg config --reference)");
+                      "JSON configuration; its \"library\", \"virtual_camera\", \"segmentation\" and "
+                      "the method's sections apply (see modelseg config --reference)");
        sub.add_option("--out", args->out, "Output JSON (hypotheses, stage timings), written atomically")
            ->required();
        sub.add_option("--labels", args->labels,
@@ -116,31 +125,48 @@ const bool registered = modelseg::register_command(
          const std::vector<ModelInfo> models = resolve_models(args->models, args->units);
          const SceneGrid scene = make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)),
                                                  config.virtual_camera);
+         const MethodEntry& method = method_entry(args->method);
+         if (!args->segments.empty() && !method.needs_segments)
+           throw InputError(args->segments, "--segments is for a method that reads the model-free "
+                                            "segmentation; " + method.name + " does not");
+         // A given segmentation is read before the library is built: a bad file costs nothing.
+         std::optional<std::vector<std::uint32_t>> given_segments;
+         if (!args->segments.empty()) {
+           const LabelCloud given = load_label_cloud(args->segments);
+           if (given.labels.size() != scene.file.cloud->size())
+             throw InputError(args->segments, "has " + std::to_string(given.labels.size()) +
+                                                  " labels, the scene " + args->scene + " " +
+                                                  std::to_string(scene.file.cloud->size()) + " points");
+           given_segments = scene.to_grid(given.labels);
+         }
          StageTimer timer;
          const ModelLibraryPtr library = build_model_library(models, config.library);
-         const StageTiming library_time = timer.lap("model library");
+         std::vector<StageTiming> timings{timer.lap("model library")};
+         const double library_wall_s = timings.back().wall_s;
+         std::shared_ptr<const void> trained;
+         if (method.train) {
+           trained = method.train(*library, config);
+           timings.push_back(timer.lap(method.train_stage));
+         }
 
          SceneInput input;
          input.name = fs::path(args->scene).stem().string();
          input.cloud = scene.grid;
          input.camera = scene.camera;
-         StageTiming training_time{"ppf training", 0.0, 0.0};
-         MethodResult result;
-         if (args->method == "ppf") {
-           StageTimer train_timer;
-           const PpfModelsPtr ppf_models = train_ppf_models(*library, config.ppf.generator);
-           training_time = train_timer.lap("ppf training");
-           result = run_ppf(input, *library, *ppf_models, config.ppf);
-         } else {
-           result = run_point_based(input, *library, config.point_based);
+         std::vector<std::string> warnings = scene.warnings;
+         if (method.needs_segments) {
+           input.segments = given_segments ? *given_segments
+                                           : run_segmenter(*scene.grid, args->scene, config.segmentation, &warnings);
+           timings.push_back(timer.lap("segmentation"));
          }
-         result.warnings.insert(result.warnings.begin(), scene.warnings.begin(), scene.warnings.end());
+         MethodResult result = method.run(MethodCall{input, *library, config, trained.get(), {}});
+         result.warnings.insert(result.warnings.begin(), warnings.begin(), warnings.end());
          for (auto& h : result.hypotheses) h.pose = scene.to_file_frame(h.pose);
          result.labels = scene.to_points(result.labels);
 
          nlohmann::json j;
          j["scene"] = args->scene;
-         j["method"] = args->method;
+         j["method"] = method.name;
          j["models"] = nlohmann::json::array();
          for (int i = 0; i < library->size(); ++i)
            j["models"].push_back({{"name", library->name(i)}, {"file", library->info(i).file.string()},
@@ -153,16 +179,12 @@ const bool registered = modelseg::register_command(
                         {"virtual", scene.virtual_camera.has_value()}};
          j["hypotheses"] = nlohmann::json::array();
          for (std::size_t i = 0; i < result.hypotheses.size(); ++i) {
-           const Hypothesis& h = result.hypotheses[i];
-           j["hypotheses"].push_back({{"label", i + 1}, {"model", h.model}, {"pose", pose_to_json(h.pose)},
-                                      {"score", h.score}, {"correspondences", h.correspondences},
-                                      {"visible", h.visible}, {"supported", h.supported},
-                                      {"unsupported", h.unsupported}, {"explained", h.explained},
-                                      {"clutter", h.clutter}, {"conflicts", h.conflicts}});
+           nlohmann::json h = hypothesis_json(result.hypotheses[i]);
+           h["label"] = i + 1;
+           j["hypotheses"].push_back(std::move(h));
          }
          j["timings"] = nlohmann::json::array();
-         j["timings"].push_back(timing_json(library_time));
-         if (args->method == "ppf") j["timings"].push_back(timing_json(training_time));
+         for (const auto& t : timings) j["timings"].push_back(timing_json(t));
          double total = 0.0;
          for (const auto& t : result.timings) {
            j["timings"].push_back(timing_json(t));
@@ -170,16 +192,20 @@ const bool registered = modelseg::register_command(
          }
          j["scene_wall_s"] = total;
          j["warnings"] = result.warnings;
-         j["config"] = {{"library", modelseg::to_json(config.library)},
-                        {"virtual_camera", modelseg::to_json(config.virtual_camera)}};
-         if (args->method == "ppf") j["config"]["ppf"] = modelseg::to_json(config.ppf);
-         else j["config"]["point_based"] = modelseg::to_json(config.point_based);
+         // The sections that decide the result: the library, the virtual camera, and what the
+         // method's registry entry reads.
+         const nlohmann::json all = to_json(config);
+         j["config"] = {{"library", all.at("library")}, {"virtual_camera", all.at("virtual_camera")}};
+         for (const auto& part : method.reads) {
+           const nlohmann::json::json_pointer ptr(part);
+           if (part != "/models" && all.contains(ptr)) j["config"][ptr.back()] = all.at(ptr);
+         }
          if (!args->labels.empty()) save_label_cloud(args->labels, *scene.file.cloud, result.labels);
          write_json_atomic(args->out, j);
          for (const auto& w : result.warnings) std::cerr << "modelseg: warning: " << w << "\n";
          std::cout << args->out << ": " << result.hypotheses.size() << " hypotheses accepted";
          for (const auto& h : result.hypotheses) std::cout << " [" << h.model << "]";
-         std::cout << ", " << total << " s for the scene (library " << library_time.wall_s << " s)\n";
+         std::cout << ", " << total << " s for the scene (library " << library_wall_s << " s)\n";
        });
      }});
 }  // namespace

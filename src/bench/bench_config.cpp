@@ -11,13 +11,10 @@ namespace modelseg {
 void check_methods(const BenchConfig& config, const std::string& source) {
   if (config.methods.empty()) throw ConfigError(source + ": methods must name at least one method");
   std::set<std::string> seen;
-  const auto& known = known_methods();
+  const auto known = method_names();
   for (const auto& m : config.methods) {
-    if (std::find(known.begin(), known.end(), m) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw ConfigError(source + ": methods names \"" + m + "\", allowed: " + list);
-    }
+    if (std::find(known.begin(), known.end(), m) == known.end())
+      throw ConfigError(source + ": methods names \"" + m + "\", allowed: " + method_list());
     if (!seen.insert(m).second) throw ConfigError(source + ": methods lists \"" + m + "\" twice");
   }
 }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/method_registry.hpp"
 #include "evaluation/attribution.hpp"
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
@@ -23,12 +24,6 @@
 #include "segmentation/colour_segmentation.hpp"
 
 namespace modelseg {
-
-/// The method names `methods` may list, in the order the reports show them.
-inline const std::vector<std::string>& known_methods() {
-  static const std::vector<std::string> names{"point-based", "segment-based", "ppf"};
-  return names;
-}
 
 /// How the harness scores a method (section "evaluation").
 struct EvaluationConfig {
@@ -56,8 +51,9 @@ struct EvaluationConfig {
 struct BenchConfig {
   /// Dataset folder with scenes/, groundtruth/ and models/models.json; "" = the repository's.
   std::string dataset;
-  /// The paper's two methods and the alternative a user would pick, point pair features (issue 13).
-  std::vector<std::string> methods{"point-based", "segment-based", "ppf"};
+  /// The methods to run, in order (bench/method_registry.hpp; default: its default ones, the
+  /// paper's two and the alternative a user would pick).
+  std::vector<std::string> methods = default_methods();
   std::vector<std::string> categories;  ///< only these categories; empty = all
   std::vector<std::string> scenes;      ///< only these scenes (names); empty = all
   std::vector<std::string> models;      ///< recognise only these models; empty = the catalogue's
@@ -78,7 +74,8 @@ struct BenchConfig {
   void visit(V& v) {
     v.field("dataset", dataset, "",
             "dataset folder (scenes/, groundtruth/, models/models.json); empty = the bundled one");
-    v.field("methods", methods, "", "methods to run, in order: point-based, segment-based, ppf");
+    static const std::string methods_doc = "methods to run, in order: " + method_list();
+    v.field("methods", methods, "", methods_doc.c_str());
     v.field("categories", categories, "", "only scenes of these categories; empty = all");
     v.field("scenes", scenes, "", "only these scenes (e.g. simple_01); empty = all");
     v.field("models", models, "",

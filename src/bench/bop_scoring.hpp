@@ -11,7 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/runner.hpp"
+#include "bench/plan.hpp"
+#include "report/records.hpp"
 
 namespace modelseg {
 

@@ -138,9 +138,9 @@ int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::o
       if (u.config.figures && fs::exists(u.plan.out / "panels" / (s.name + ".png")))
         run.figures.push_back("panels/" + s.name + ".png");
     }
-    u.plan.run["merged_from"] = json::array();
-    for (const auto& d : dirs) u.plan.run["merged_from"].push_back(fs::absolute(d).lexically_normal().string());
-    u.plan.run["wall_s_note"] = "sum over the shards";
+    run.info["merged_from"] = json::array();
+    for (const auto& d : dirs) run.info["merged_from"].push_back(fs::absolute(d).lexically_normal().string());
+    run.info["wall_s_note"] = "sum over the shards";
     write_bench_outputs(u.plan, u.config, run);
     per_unit.push_back({{"wall_s", run.wall_s}, {"failed", run.failed}});
   }

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "bench/runner.hpp"
+#include "bench/pipeline.hpp"
 #include "dataset/groundtruth.hpp"
 
 namespace modelseg {

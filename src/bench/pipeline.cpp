@@ -1,4 +1,4 @@
-// make_pipeline: the real stages of a benchmark run.
+// The real stages of a benchmark run: loading a scene, the scoring models, make_pipeline.
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -9,14 +9,13 @@
 #include <pcl/point_types.h>
 
 #include "bench/model_filter.hpp"
-#include "bench/runner.hpp"
+#include "bench/pipeline.hpp"
+#include "bench/stage_cache.hpp"
 #include "core/error.hpp"
 #include "core/timer.hpp"
 #include "dataset/scene_io.hpp"
 #include "methods/scene_grid.hpp"
 #include "models/catalog.hpp"
-#include "recognition/scene_feature_cache.hpp"
-#include "segmentation/segmenter.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -96,39 +95,13 @@ ScoringModels make_scoring_models(const ModelLibrary& library, const EvaluationC
 }
 
 Pipeline make_pipeline(const BenchConfig& config, const BenchPlan& plan) {
-  const double t0 = wall_seconds();
-  const Catalog catalog = load_catalog(plan.dataset_root / "models" / "models.json");
-  ModelLibraryPtr library = build_model_library(catalog, plan.models, config.library);
-  Pipeline p;
-  const double t1 = wall_seconds();
-  p.scoring_models = make_scoring_models(*library, config.evaluation);
-  p.scoring_setup_wall_s = wall_seconds() - t1;
-  const VirtualCameraConfig virtual_camera = config.virtual_camera;
-  const std::vector<std::string> models = config.models;  // scored for these only (bench/model_filter.hpp)
-  p.load = [virtual_camera, models](const DatasetScene& s) { return keep_models(load_scene(s, virtual_camera), models); };
-  const SegmentationConfig seg = config.segmentation;
-  p.segment = [seg](const LoadedScene& s) {
-    if (!s.cloud) throw std::invalid_argument("no scene cloud to segment");
-    return run_segmenter(*s.cloud, s.cloud_file, seg);
-  };
-  const PointBasedConfig point_based = config.point_based;
-  const SegmentBasedConfig segment_based = config.segment_based;
-  const PpfConfig ppf = config.ppf;
-  // The ppf detectors are trained once per run (OpenCV 4.6 cannot store them), if ppf runs.
-  PpfModelsPtr ppf_models;
-  if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
-    ppf_models = train_ppf_models(*library, ppf.generator);
-  // The methods of a scene share its features (recognition/scene_feature_cache.hpp).
-  const auto current = std::make_shared<CurrentSceneFeatures>();
-  p.run = [=](const std::string& method, const SceneInput& given) -> MethodResult {
-    SceneInput input = given;
-    if (!input.features && input.cloud) input.features = current->for_cloud(input.cloud);
-    if (method == "point-based") return run_point_based(input, *library, point_based);
-    if (method == "segment-based") return run_segment_based(input, *library, segment_based);
-    if (method == "ppf" && ppf_models) return run_ppf(input, *library, *ppf_models, ppf);
-    throw std::invalid_argument("unknown method \"" + method + "\"");
-  };
-  p.setup_wall_s = wall_seconds() - t0;
+  // One setting's stage cache: the one way stages are computed and scene features shared. The
+  // pipeline's functions own it.
+  const auto cache = std::make_shared<StageCache>();
+  Pipeline p = cache->pipeline(config, plan);
+  p.load = [cache, load = std::move(p.load)](const DatasetScene& s) { return load(s); };
+  p.segment = [cache, segment = std::move(p.segment)](const LoadedScene& s) { return segment(s); };
+  p.run = [cache, run = std::move(p.run)](const std::string& m, const SceneInput& in) { return run(m, in); };
   return p;
 }
 

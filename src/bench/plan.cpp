@@ -2,8 +2,9 @@
 #include <algorithm>
 #include <set>
 
-#include "bench/run_info.hpp"
-#include "bench/runner.hpp"
+#include "report/run_info.hpp"
+#include "bench/plan.hpp"
+#include "report/records.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"

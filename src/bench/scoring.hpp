@@ -5,7 +5,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "bench/runner.hpp"
+#include "bench/pipeline.hpp"
+#include "report/records.hpp"
 
 namespace modelseg {
 

@@ -8,9 +8,7 @@
 #include "core/config.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
-#include "methods/point_based.hpp"
-#include "methods/ppf.hpp"
-#include "methods/segment_based.hpp"
+#include "bench/method_registry.hpp"
 #include "models/catalog.hpp"
 #include "recognition/scene_feature_cache.hpp"
 #include "segmentation/segmenter.hpp"
@@ -36,11 +34,8 @@ std::string stage_key(const json& config, const std::vector<std::string>& parts,
   return sha256_text(picked.dump());
 }
 
-std::string ppf_detectors_key(const json& config) {
-  return stage_key(config, {"/library", "/models", "/ppf/generator"},
-                   {"/ppf/generator/scene_sample_step", "/ppf/generator/scene_distance",
-                    "/ppf/generator/max_scene_cells", "/ppf/generator/cluster_translation",
-                    "/ppf/generator/cluster_rotation", "/ppf/generator/max_hypotheses_per_model"});
+std::string training_key(const json& config, const MethodEntry& method) {
+  return stage_key(config, method.train_reads, method.train_drop);
 }
 
 json StageCacheStats::to_json() const {
@@ -57,30 +52,28 @@ struct StageCache::Impl {
   // Process-wide (by stage key).
   std::map<std::string, ModelLibraryPtr> libraries;
   std::map<std::string, std::shared_ptr<const ScoringModels>> scoring;
-  std::map<std::string, PpfModelsPtr> ppf_models;
+  std::map<std::string, std::shared_ptr<const void>> trained;  ///< by method + training key
   // Scene-level (by scene name + stage key), cleared by next_scene().
+  std::string scene;  ///< the scene whose entries are kept
   std::map<std::string, LoadedScene> scenes;
   std::map<std::string, std::vector<std::uint32_t>> segments;
-  std::map<std::string, SceneFeaturesPtr> features;
   /// The layers of the scene's features, shared by every method and setting (by scene cloud;
   /// recognition/scene_feature_cache.hpp).
   std::map<const void*, SceneFeatureCachePtr> shared_features;
-  std::map<std::string, PointBasedRecognition> recognitions;
-  std::map<std::string, MethodResult> segment_based;
-  std::map<std::string, MethodResult> ppf;
+  std::map<std::string, std::shared_ptr<const void>> kept;  ///< methods' intermediate results
+  std::map<std::string, MethodResult> results;              ///< by method + its key
 };
 
 StageCache::StageCache() : impl_(std::make_unique<Impl>()) {}
 StageCache::~StageCache() = default;
 
 void StageCache::next_scene() {
+  impl_->scene.clear();
   impl_->scenes.clear();
   impl_->segments.clear();
-  impl_->features.clear();
   impl_->shared_features.clear();
-  impl_->recognitions.clear();
-  impl_->segment_based.clear();
-  impl_->ppf.clear();
+  impl_->kept.clear();
+  impl_->results.clear();
 }
 
 namespace {
@@ -127,7 +120,9 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   const std::string load_key = stage_key(keyed, {"/virtual_camera", "/models"});
   const VirtualCameraConfig virtual_camera = config.virtual_camera;
   const std::vector<std::string> filter = config.models;  // scored for these only (bench/model_filter.hpp)
-  p.load = [&c, &stats, load_key, virtual_camera, filter](const DatasetScene& s) {
+  p.load = [this, &c, &stats, load_key, virtual_camera, filter](const DatasetScene& s) {
+    if (s.name != c.scene) next_scene();  // a run moves on scene by scene: keep one scene's stages
+    c.scene = s.name;
     return through(c.scenes, s.name + "/" + load_key, "load", stats,
                    [&] { return keep_models(load_scene(s, virtual_camera), filter); });
   };
@@ -139,51 +134,35 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
                    [&] { return run_segmenter(*s.cloud, s.cloud_file, seg); });
   };
 
-  const std::string features_key = stage_key(keyed, {"/library/descriptor", "/point_based/scene"});
-  const std::string recognition_key =
-      stage_key(keyed, {"/library", "/models", "/point_based"}, {"/point_based/labeling"});
-  const std::string segment_based_key =
-      stage_key(keyed, {"/library", "/models", "/segmentation", "/segment_based"});
-  const std::string ppf_key = stage_key(keyed, {"/library", "/models", "/ppf"});
-  // The ppf detectors (trained once per library and training keys, only if ppf runs).
-  PpfModelsPtr ppf_models;
-  if (std::find(config.methods.begin(), config.methods.end(), "ppf") != config.methods.end())
-    ppf_models = through(c.ppf_models, ppf_detectors_key(keyed), "ppf detectors", stats,
-                         [&] { return train_ppf_models(*library, config.ppf.generator); });
-  const PointBasedConfig point_based = config.point_based;
-  const SegmentBasedConfig segment_based = config.segment_based;
-  const PpfConfig ppf = config.ppf;
-  p.run = [&c, &stats, library, point_based, segment_based, ppf, ppf_models, features_key,
-           recognition_key, segment_based_key,
-           ppf_key](const std::string& method, const SceneInput& given) -> MethodResult {
+  // What the configured methods train, once per library and training keys.
+  std::map<std::string, std::shared_ptr<const void>> trained;
+  for (const auto& name : config.methods) {
+    const MethodEntry& m = method_entry(name);
+    if (!m.train) continue;
+    trained[name] = through(c.trained, name + "/" + training_key(keyed, m), m.train_stage.c_str(), stats,
+                            [&] { return m.train(*library, config); });
+  }
+  const auto settings = std::make_shared<const BenchConfig>(config);
+  p.run = [&c, &stats, library, settings, keyed, trained](const std::string& method,
+                                                           const SceneInput& given) -> MethodResult {
+    const MethodEntry& m = method_entry(method);
     SceneInput input = given;
     if (!input.features && input.cloud) {
       auto& shared = c.shared_features[input.cloud.get()];
       if (!shared) shared = std::make_shared<SceneFeatureCache>(input.cloud);
       input.features = shared;
     }
-    if (method == "point-based") {
-      const auto& recognition =
-          through(c.recognitions, input.name + "/" + recognition_key, "point-based recognition", stats, [&] {
-            if (!input.cloud)
-              throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
-            const SceneFeaturesPtr features =
-                through(c.features, input.name + "/" + features_key, "scene features", stats, [&] {
-                  return shared_scene_features(input.features, input.cloud, point_based.scene,
-                                               library->config().descriptor,
-                                               largest_model_diameter(*library));
-                });
-            return recognize_point_based(input, *library, point_based, features);
-          });
-      return label_point_based(recognition, *library, point_based.labeling);
-    }
-    if (method == "segment-based")
-      return through(c.segment_based, input.name + "/" + segment_based_key, "segment-based", stats,
-                     [&] { return run_segment_based(input, *library, segment_based); });
-    if (method == "ppf" && ppf_models)
-      return through(c.ppf, input.name + "/" + ppf_key, "ppf", stats,
-                     [&] { return run_ppf(input, *library, *ppf_models, ppf); });
-    throw std::invalid_argument("unknown method \"" + method + "\"");
+    const auto t = trained.find(method);
+    MethodCall call{input, *library, *settings, t == trained.end() ? nullptr : t->second.get(), {}};
+    call.keep = [&c, &stats, &keyed, name = input.name](const std::string& stage,
+                                                        const std::vector<std::string>& parts,
+                                                        const std::vector<std::string>& drop,
+                                                        const std::function<std::shared_ptr<const void>()>& make) {
+      return through(c.kept, name + "/" + stage + "/" + stage_key(keyed, parts, drop), stage.c_str(), stats,
+                     make);
+    };
+    return through(c.results, input.name + "/" + method + "/" + stage_key(keyed, m.reads), method.c_str(),
+                   stats, [&] { return m.run(call); });
   };
   return p;
 }

@@ -1,23 +1,24 @@
 #pragma once
-// Reuse of pipeline stages across the settings of a sweep (issue 9). Each stage's result is
-// kept under the hash of the configuration keys that stage reads (stage_key), so two settings
-// that differ only in later keys share it:
+// The stages of a run, each kept under the hash of the configuration keys it reads (stage_key),
+// so that settings of a sweep that differ only in later keys share it. Every command's pipeline
+// is one of these (make_pipeline is a cache used by one setting):
 //
-//   stage            reads                                                   reuse
-//   load             (the scene files)                                        every setting
-//   model library    library, models (+ the on-disk cache, as bench)          same library keys
-//   scoring models   library, models, evaluation                              same keys
-//   segmentation     segmentation                                             model-free + segment-based input
-//   scene features   library.descriptor, point_based.scene                    point-based; its layers
-//                    (normals, plane) shared with the other methods: recognition/scene_feature_cache.hpp
-//   recognition      library, models, point_based minus labeling              point-based: only kNN labelling reruns
-//   segment-based    library, models, segmentation, segment_based             the whole method result
+//   stage              reads                                                  kept
+//   load               (the scene files), virtual_camera, models               per scene
+//   model library      library, models (+ the on-disk cache)                   per process
+//   scoring models     library, models, evaluation                             per process
+//   segmentation       segmentation                                            per scene
+//   a method's         what its registry entry trains by (MethodEntry::        per process
+//     training           train_reads, e.g. ppf's detectors)
+//   a method's result  its registry entry's reads (MethodEntry::reads)         per scene
+//   a method's         the parts it names (MethodCall::keep: the baseline's    per scene
+//     intermediates      scene features, its recognition before labelling)
 //
 // Scoring always reruns (it reads evaluation and is cheap). Scene-level entries are kept for one
-// scene at a time (a sweep goes scene by scene, every setting of a scene in a row), so memory
-// stays that of one scene whatever the grid; library-level entries live for the process.
-// A reused result is the same object the stage computed, so records are identical to separate
-// runs' (timings are the stage's own, measured when it ran).
+// scene at a time (runs go scene by scene, every setting of a scene in a row; loading another
+// scene forgets the last one's), so memory stays that of one scene whatever the grid. A reused
+// result is the same object the stage computed, so records are identical to separate runs'
+// (timings are the stage's own, measured when it ran).
 
 #include <map>
 #include <memory>
@@ -26,7 +27,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/runner.hpp"
+#include "bench/method_registry.hpp"
+#include "bench/pipeline.hpp"
 
 namespace modelseg {
 
@@ -35,10 +37,8 @@ namespace modelseg {
 std::string stage_key(const nlohmann::json& config, const std::vector<std::string>& parts,
                       const std::vector<std::string>& drop = {});
 
-/// The key of the ppf detectors: the library, the models and the generator's training keys
-/// (sampling_step, distance_step, angles); its other keys are read at match time, so settings
-/// that differ only there share one training.
-std::string ppf_detectors_key(const nlohmann::json& config);
+/// The key of what `method` trains (its train_reads minus train_drop) in `config`.
+std::string training_key(const nlohmann::json& config, const MethodEntry& method);
 
 struct StageCacheStats {
   std::map<std::string, int> computed;  ///< stage -> results computed
@@ -54,7 +54,7 @@ class StageCache {
   void next_scene();
   const StageCacheStats& stats() const { return stats_; }
 
-  /// A Pipeline like make_pipeline's whose stages go through this cache. The cache must outlive
+  /// The pipeline of one setting, its stages going through this cache. The cache must outlive
   /// the pipeline.
   Pipeline pipeline(const BenchConfig& config, const BenchPlan& plan);
 

@@ -96,8 +96,8 @@ std::vector<BenchRun> run_units(std::vector<RunUnit>& units, const std::optional
       BenchRun& run = runs[j];
       if (!pipelines[j]) {
         pipelines[j] = factory ? factory(u, cache) : cache.pipeline(u.config, u.plan);
-        u.plan.run["setup_wall_s"] = pipelines[j]->setup_wall_s;
-        u.plan.run["scoring_setup_wall_s"] = pipelines[j]->scoring_setup_wall_s;
+        run.info["setup_wall_s"] = pipelines[j]->setup_wall_s;
+        run.info["scoring_setup_wall_s"] = pipelines[j]->scoring_setup_wall_s;
         run.wall_s += pipelines[j]->setup_wall_s;
         run.scoring_wall_s += pipelines[j]->scoring_setup_wall_s;
       }

@@ -1,5 +1,7 @@
 #include "core/timer.hpp"
 
+#include <cstdio>
+
 #include <chrono>
 #include <ctime>
 
@@ -24,6 +26,16 @@ StageTiming StageTimer::lap(const std::string& stage) {
   wall0_ = w;
   cpu0_ = c;
   return t;
+}
+
+std::string clock_text(double seconds) {
+  const long s = seconds < 0 ? 0 : long(seconds + 0.5);
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
+  return buf;
 }
 
 }  // namespace modelseg

@@ -26,4 +26,7 @@ class StageTimer {
 double wall_seconds();
 double process_cpu_seconds();
 
+/// A duration as a clock reads it: "m:ss", or "h:mm:ss" from an hour on (rounded to seconds).
+std::string clock_text(double seconds);
+
 }  // namespace modelseg

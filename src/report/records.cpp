@@ -204,18 +204,6 @@ SceneMatching matching_from(const Fields& f) {
   return m;
 }
 
-json hypothesis_json(const Hypothesis& h) {
-  return {{"model", h.model},
-          {"pose", pose_to_json(h.pose)},
-          {"score", h.score},
-          {"correspondences", h.correspondences},
-          {"supported", h.supported},
-          {"unsupported", h.unsupported},
-          {"conflicts", h.conflicts},
-          {"visible", h.visible},
-          {"explained", h.explained},
-          {"accepted", h.accepted}};
-}
 
 Hypothesis hypothesis_from(const Fields& h) {
   Hypothesis out;
@@ -264,6 +252,19 @@ std::map<int, InstanceAttribution> attribution_from(const Fields& f) {
 }
 
 }  // namespace
+
+json hypothesis_json(const Hypothesis& h) {
+  return {{"model", h.model},
+          {"pose", pose_to_json(h.pose)},
+          {"score", h.score},
+          {"correspondences", h.correspondences},
+          {"supported", h.supported},
+          {"unsupported", h.unsupported},
+          {"conflicts", h.conflicts},
+          {"visible", h.visible},
+          {"explained", h.explained},
+          {"accepted", h.accepted}};
+}
 
 json to_json(const SceneRecord& r) {
   json hyps = json::array();

@@ -50,6 +50,10 @@ struct SceneRecord {
 };
 
 nlohmann::json to_json(const SceneRecord& r);
+
+/// One hypothesis as records and `modelseg recognize` store it: model, pose (4 x 4, model ->
+/// camera, metres), score and the verification's counts.
+nlohmann::json hypothesis_json(const Hypothesis& h);
 /// Parses a record; InputError naming `source` when a field is missing or has the wrong type.
 SceneRecord scene_record_from_json(const nlohmann::json& j, const std::string& source);
 

@@ -6,8 +6,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench_config.hpp"
-#include "bench/progress.hpp"
-#include "bench/run_info.hpp"
+#include "report/progress.hpp"
+#include "report/run_info.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"

@@ -225,13 +225,14 @@ TEST(StageCache, PpfSettingsThatDifferOnlyAtMatchTimeShareTheTraining) {
   poses.ppf.generator.max_hypotheses_per_model = a.ppf.generator.max_hypotheses_per_model + 4;
   poses.ppf.generator.cluster_rotation = a.ppf.generator.cluster_rotation * 2;
   model.ppf.generator.sampling_step = a.ppf.generator.sampling_step * 1.3;
-  const std::string key = ppf_detectors_key(to_json(a));
-  EXPECT_EQ(ppf_detectors_key(to_json(scene)), key);
-  EXPECT_EQ(ppf_detectors_key(to_json(poses)), key);
-  EXPECT_NE(ppf_detectors_key(to_json(model)), key);
+  const MethodEntry& ppf = method_entry("ppf");
+  const std::string key = training_key(to_json(a), ppf);
+  EXPECT_EQ(training_key(to_json(scene), ppf), key);
+  EXPECT_EQ(training_key(to_json(poses), ppf), key);
+  EXPECT_NE(training_key(to_json(model), ppf), key);
   BenchConfig angles = a;
   angles.ppf.generator.angles = a.ppf.generator.angles + 6;
-  EXPECT_NE(ppf_detectors_key(to_json(angles)), key);
+  EXPECT_NE(training_key(to_json(angles), ppf), key);
 }
 
 TEST(Merge, BenchShardsMergeToExactlyTheSingleProcessOutputForN1To3) {

@@ -1,4 +1,4 @@
-#include "bench/progress.hpp"
+#include "report/progress.hpp"
 
 #include <unistd.h>
 
@@ -13,15 +13,7 @@ Progress::Progress(std::ostream& out, int scenes, bool terminal)
 
 bool Progress::stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
 
-std::string Progress::clock(double seconds) {
-  const long s = seconds < 0 ? 0 : long(seconds + 0.5);
-  char buf[32];
-  if (s >= 3600)
-    std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
-  else
-    std::snprintf(buf, sizeof buf, "%ld:%02ld", s / 60, s % 60);
-  return buf;
-}
+std::string Progress::clock(double seconds) { return clock_text(seconds); }
 
 std::string Progress::bar(int done, int total, double elapsed, const std::string& what, int width) {
   const int filled = total > 0 ? int((long long)width * done / total) : width;

@@ -1,4 +1,4 @@
-#include "bench/run_info.hpp"
+#include "report/run_info.hpp"
 
 #include <unistd.h>
 
@@ -11,33 +11,24 @@
 #include <vector>
 
 #include "core/io.hpp"
+#include "core/process.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
 
 namespace {
-/// Output of a shell command (stderr discarded), "" when it fails.
+/// Output of a shell command without its trailing newline (stderr discarded), "" when it fails.
 std::string command_output(const std::string& command) {
-  std::string out;
-  FILE* p = ::popen((command + " 2>/dev/null").c_str(), "r");
-  if (!p) return "";
-  std::array<char, 256> buf{};
-  while (std::fgets(buf.data(), int(buf.size()), p)) out += buf.data();
-  if (::pclose(p) != 0) return "";
-  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
-  return out;
-}
-
-std::string quoted(const fs::path& p) {
-  std::string s = "'";
-  for (char c : p.string()) s += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return s + "'";
+  CommandResult r = run_command(command);
+  if (r.exit_code != 0) return "";
+  while (!r.output.empty() && (r.output.back() == '\n' || r.output.back() == '\r')) r.output.pop_back();
+  return r.output;
 }
 }  // namespace
 
 std::string git_commit(const fs::path& source_dir) {
   if (const char* env = std::getenv("MODELSEG_GIT_COMMIT"); env && *env) return env;
-  const std::string git = "git -C " + quoted(source_dir) + " ";
+  const std::string git = "git -C " + shell_quote(source_dir.string()) + " ";
   const std::string head = command_output(git + "rev-parse HEAD");
   if (head.empty()) return "unknown";
   const std::string dirty = command_output(git + "status --porcelain --untracked-files=no");

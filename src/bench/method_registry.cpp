@@ -1,0 +1,115 @@
+// The method registry: see method_registry.hpp.
+#include "bench/method_registry.hpp"
+
+#include <stdexcept>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include "bench/bench_config.hpp"
+#include "methods/point_based.hpp"
+#include "methods/ppf.hpp"
+#include "methods/segment_based.hpp"
+#include "recognition/scene_feature_cache.hpp"
+
+namespace modelseg {
+namespace {
+
+/// The point-based baseline (paper sections 3.1, 3.3). Its recognition is kept apart from the
+/// kNN labelling, so settings that differ in the labelling only recognise once; its scene
+/// features (normals, plane, keypoints, SHOT) are kept by the keys they read.
+MethodEntry point_based() {
+  MethodEntry e;
+  e.name = "point-based";
+  e.description = "the paper's baseline: SHOT recognition on the whole scene, k-nearest labelling";
+  e.reads = {"/library", "/models", "/point_based"};
+  e.run = [](const MethodCall& call) {
+    const PointBasedConfig& config = call.config.point_based;
+    const auto recognition = keep<PointBasedRecognition>(
+        call, "point-based recognition", {"/library", "/models", "/point_based"}, {"/point_based/labeling"},
+        [&] {
+          if (!call.input.cloud)
+            throw std::invalid_argument("run_point_based: scene \"" + call.input.name + "\" has no cloud");
+          const auto features = keep<SceneFeatures>(
+              call, "scene features", {"/library/descriptor", "/point_based/scene"}, {}, [&] {
+                return shared_scene_features(call.input.features, call.input.cloud, config.scene,
+                                             call.library.config().descriptor,
+                                             largest_model_diameter(call.library));
+              });
+          return std::make_shared<const PointBasedRecognition>(
+              recognize_point_based(call.input, call.library, config, features));
+        });
+    return label_point_based(*recognition, call.library, config.labeling);
+  };
+  return e;
+}
+
+/// The paper's segment-based bottom-up method (section 4) on the model-free segmentation.
+MethodEntry segment_based() {
+  MethodEntry e;
+  e.name = "segment-based";
+  e.description = "the paper's method: recognition on surface patches of the model-free segmentation";
+  e.needs_segments = true;
+  e.reads = {"/library", "/models", "/segmentation", "/segment_based"};
+  e.run = [](const MethodCall& call) {
+    return run_segment_based(call.input, call.library, call.config.segment_based);
+  };
+  return e;
+}
+
+/// OpenCV's point pair features, then the baseline's ICP, verification and labelling. The
+/// detectors are trained once per library and training keys; the other generator keys are read
+/// at match time, so settings that differ only there share one training.
+MethodEntry ppf() {
+  MethodEntry e;
+  e.name = "ppf";
+  e.description = "point pair features (OpenCV) with the baseline's ICP, verification and labelling";
+  e.reads = {"/library", "/models", "/ppf"};
+  e.train_stage = "ppf training";
+  e.train_reads = {"/library", "/models", "/ppf/generator"};
+  e.train_drop = {"/ppf/generator/scene_sample_step", "/ppf/generator/scene_distance",
+                  "/ppf/generator/max_scene_cells", "/ppf/generator/cluster_translation",
+                  "/ppf/generator/cluster_rotation", "/ppf/generator/max_hypotheses_per_model"};
+  e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
+    return train_ppf_models(library, config.ppf.generator);
+  };
+  e.run = [](const MethodCall& call) {
+    if (!call.trained) throw std::invalid_argument("ppf: the detectors were not trained");
+    return run_ppf(call.input, call.library, *static_cast<const PpfModels*>(call.trained), call.config.ppf);
+  };
+  return e;
+}
+
+}  // namespace
+
+const std::vector<MethodEntry>& method_registry() {
+  static const std::vector<MethodEntry> entries{point_based(), segment_based(), ppf()};
+  return entries;
+}
+
+const MethodEntry& method_entry(const std::string& name) {
+  for (const auto& e : method_registry())
+    if (e.name == name) return e;
+  throw std::invalid_argument("unknown method \"" + name + "\" (known: " + method_list() + ")");
+}
+
+std::string method_list() {
+  std::string list;
+  for (const auto& e : method_registry()) list += (list.empty() ? "" : ", ") + e.name;
+  return list;
+}
+
+std::vector<std::string> method_names() {
+  std::vector<std::string> names;
+  for (const auto& e : method_registry()) names.push_back(e.name);
+  return names;
+}
+
+std::vector<std::string> default_methods() {
+  std::vector<std::string> names;
+  for (const auto& e : method_registry())
+    if (e.by_default) names.push_back(e.name);
+  return names;
+}
+
+}  // namespace modelseg
