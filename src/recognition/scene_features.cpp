@@ -13,6 +13,7 @@
 #include "dataset/scene_io.hpp"
 #include "recognition/camera_fit.hpp"
 #include "recognition/detail/grid_radius_search.hpp"
+#include "recognition/detail/relief.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
@@ -40,30 +41,26 @@ namespace {
 /// Share of the off-plane points that must lie on the camera's side of a supporting plane.
 constexpr double kMinSupportedFraction = 0.1;
 
-/// Whether the surface around organized point `o` has relief (see SceneFeatureConfig): scene
-/// points sampled on a pixel grid (about 11 x 11 samples) within the support radius.
+/// Whether the surface around organized point `o` has relief (detail/relief.hpp): scene points
+/// sampled on a pixel grid (about 11 x 11 samples) within the support radius.
 bool has_relief(const SceneCloud& cloud, const pcl::PointCloud<pcl::Normal>& normals,
                 const CameraIntrinsics& cam, int o, double radius, const SceneFeatureConfig& config) {
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const int u0 = o % w, v0 = o / w;
   const Eigen::Vector3f k = cloud[o].getVector3fMap();
-  const Eigen::Vector3f n = normals[o].getNormalVector3fMap();
   const int r_px = std::max(1, static_cast<int>(std::ceil(cam.fx * radius / k.z())));
   const int step = std::max(1, r_px / 5);
-  // Kinect depth noise grows with the square of the depth: so does the relief threshold.
-  const float r2 = float(radius * radius),
-              relief = float(config.relief_distance * std::max(1.0, double(k.z()) * k.z()));
-  int total = 0, raised = 0;
+  const float r2 = float(radius * radius);
+  detail::ReliefTest relief(k, normals[o].getNormalVector3fMap(), config.relief_distance,
+                            config.min_relief_fraction);
   for (int v = std::max(0, v0 - r_px); v <= std::min(h - 1, v0 + r_px); v += step)
     for (int u = std::max(0, u0 - r_px); u <= std::min(w - 1, u0 + r_px); u += step) {
       const auto& p = cloud.at(u, v);
       if (!std::isfinite(p.z)) continue;
-      const Eigen::Vector3f d = p.getVector3fMap() - k;
-      if (d.squaredNorm() > r2) continue;
-      ++total;
-      raised += std::abs(d.dot(n)) > relief;
+      if ((p.getVector3fMap() - k).squaredNorm() > r2) continue;
+      relief.add(p.getVector3fMap());
     }
-  return total > 0 && raised >= config.min_relief_fraction * total;
+  return relief.passed();
 }
 
 /// Marks the points of the largest plane (see SceneFeatureConfig::remove_plane); false if none

@@ -8,6 +8,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "recognition/detail/grid_radius_search.hpp"
+#include "recognition/detail/relief.hpp"
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
@@ -78,16 +79,13 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
 #pragma omp parallel for schedule(dynamic, 16) num_threads(descriptor.threads)
     for (int c = 0; c < nc; ++c) {
       const auto& kp = (*surface)[candidates[c]];
-      const Eigen::Vector3f k = kp.getVector3fMap();
-      const Eigen::Vector3f n = (*normals)[candidates[c]].getNormalVector3fMap();
-      const float relief =
-          float(config.relief_distance * std::max(1.0, double(k.z()) * double(k.z())));
       pcl::Indices nn;
       std::vector<float> d2;
       tree->radiusSearch(kp, radius, nn, d2);
-      int raised = 0;
-      for (int j : nn) raised += std::abs(((*surface)[j].getVector3fMap() - k).dot(n)) > relief;
-      keep[c] = !nn.empty() && raised >= config.min_relief_fraction * double(nn.size());
+      detail::ReliefTest relief(kp.getVector3fMap(), (*normals)[candidates[c]].getNormalVector3fMap(),
+                                config.relief_distance, config.min_relief_fraction);
+      for (int j : nn) relief.add((*surface)[j].getVector3fMap());
+      keep[c] = relief.passed();
     }
     std::vector<int> kept;
     for (int c = 0; c < nc; ++c)
