@@ -172,10 +172,11 @@ std::string figure6_csv(const Aggregates& a, const PaperResults* paper) {
   return t.str();
 }
 
-std::string report_markdown(const Aggregates& a, const PaperResults* paper, const json& run,
-                            const std::vector<std::string>& figures, const std::string& legend) {
+namespace {
+
+/// The run: version, date, machine, dataset, methods, times; where the paper's numbers are from.
+std::string run_section(const Aggregates& a, const PaperResults* paper, const json& run) {
   std::ostringstream md;
-  const auto methods = real_methods(a);
   md << "# modelseg benchmark report\n\n";
   md << md_header({"run", ""});
   md << md_row({"version", text_of(run, "version") + " (commit " + text_of(run, "git_commit") + ")"});
@@ -214,8 +215,13 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
        << "`; set `MODELSEG_PAPER_RESULTS` or the config key `paper_results`): the tables below "
           "have no paper columns.\n\n";
   }
+  return md.str();
+}
 
-  // Table 1.
+/// The paper's Table 1: recognition rate per model, with the paper's and the difference.
+std::string table1_section(const Aggregates& a, const PaperResults* paper) {
+  std::ostringstream md;
+  const auto methods = real_methods(a);
   md << "## Recognition rate per model (the paper's Table 1)\n\n"
      << "Percent of the ground-truth instances found (matched one-to-one by the configured pose "
         "criterion), the mean over the categories of the per-category rates.\n\n";
@@ -260,8 +266,13 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
       md << "\n";
     }
   }
+  return md.str();
+}
 
-  // Figure 6.
+/// The paper's Figure 6: recognition rate per model and category, per method.
+std::string figure6_section(const Aggregates& a, const PaperResults* paper, const std::vector<std::string>& figures) {
+  std::ostringstream md;
+  const auto methods = real_methods(a);
   md << "## Recognition rate per model and category (the paper's Figure 6)\n\n";
   for (const auto& f : figures)
     if (f.find("figure6") != std::string::npos) md << "![Figure 6](" << f << ")\n\n";
@@ -289,8 +300,13 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     }
     md << "\n";
   }
+  return md.str();
+}
 
-  // Detection and confusion.
+/// Detections (true and false positives, precision) and confusions between models.
+std::string detections_section(const Aggregates& a) {
+  std::ostringstream md;
+  const auto methods = real_methods(a);
   md << "## Detections\n\n";
   md << md_header({"method", "category", "scenes", "hypotheses", "true positives",
                    "false positives", "false positives / scene", "precision", "confusions"});
@@ -319,8 +335,12 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
           md << md_row({m, hm, im, std::to_string(n)});
         }
   md << (any ? "\n" : "None.\n\n");
+  return md.str();
+}
 
-  // Segmentation.
+/// Segmentation scores per method and category.
+std::string segmentation_section(const Aggregates& a) {
+  std::ostringstream md;
   md << "## Segmentation scores\n\n"
      << "Mean over the scenes of each category (\"all\": over all scenes). `model-free` is the "
         "input segmentation the segment-based method starts from. f_os, f_us and "
@@ -365,8 +385,12 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
       md << "\n";
     }
   }
+  return md.str();
+}
 
-  // Timings.
+/// Time per scene per method and category, and per stage.
+std::string timings_section(const Aggregates& a, const PaperResults* paper) {
+  std::ostringstream md;
   md << "## Timings\n\nMean seconds per scene (wall clock; cpu = all threads).";
   if (paper && !paper->timing.empty())
     md << " The paper's times were measured on " << paper->timing_machine << ".";
@@ -407,11 +431,21 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
       md << "\n";
     }
   }
+  return md.str();
+}
 
+/// Recognition by visible fraction and the failure attribution.
+std::string diagnostics_sections(const Aggregates& a) {
+  std::ostringstream md;
+  const auto methods = real_methods(a);
   md << visibility_markdown(a.visibility, methods);
   md << attribution_markdown(a.attribution, methods, a.categories);
+  return md.str();
+}
 
-  // Errors.
+/// The scenes that failed, with their errors.
+std::string errors_section(const Aggregates& a) {
+  std::ostringstream md;
   md << "## Errors\n\n";
   if (a.errors.empty()) {
     md << "None: every scene ran.\n\n";
@@ -425,8 +459,13 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
     }
     md << "\n";
   }
+  return md.str();
+}
 
-  // Panels.
+/// The paper's Figure 7: the per-scene panels with their legend.
+std::string panels_section(const Aggregates& a, const std::vector<std::string>& figures, const std::string& legend) {
+  std::ostringstream md;
+  const auto methods = real_methods(a);
   bool panels = false;
   for (const auto& f : figures)
     if (f.find("figure6") == std::string::npos) {
@@ -449,6 +488,21 @@ std::string report_markdown(const Aggregates& a, const PaperResults* paper, cons
       md << "![" << f << "](" << f << ")\n\n";
     }
   return md.str();
+}
+
+}  // namespace
+
+std::string report_markdown(const Aggregates& a, const PaperResults* paper, const json& run,
+                            const std::vector<std::string>& figures, const std::string& legend) {
+  return run_section(a, paper, run) +
+         table1_section(a, paper) +
+         figure6_section(a, paper, figures) +
+         detections_section(a) +
+         segmentation_section(a) +
+         timings_section(a, paper) +
+         diagnostics_sections(a) +
+         errors_section(a) +
+         panels_section(a, figures, legend);
 }
 
 }  // namespace modelseg
