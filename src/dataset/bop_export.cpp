@@ -86,6 +86,12 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
       info[std::to_string(obj)] = models_info_entry(m, meshes[m.name]);
     }
     write_json_atomic(tmp / "models" / "models_info.json", info);
+    // bop_toolkit's evaluation reads models_eval/ (in the BOP datasets: the same models, resampled
+    // uniformly for the errors). The errors here are computed on the models themselves, so
+    // models_eval/ holds the same files.
+    fs::create_directories(tmp / "models_eval");
+    for (const auto& f : fs::directory_iterator(tmp / "models"))
+      fs::copy_file(f.path(), tmp / "models_eval" / f.path().filename());
 
     // Scenes.
     std::map<int, json> cameras, gts, infos;

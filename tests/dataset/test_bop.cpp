@@ -55,6 +55,12 @@ TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTrut
                         "test_targets_bop19.json", "bop.json"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "test" / "000005"));
+  // bop_toolkit's evaluation reads the models from models_eval/: the same files as models/.
+  for (const auto& f : fs::directory_iterator(d / "models")) {
+    const fs::path eval = d / "models_eval" / f.path().filename();
+    ASSERT_TRUE(fs::exists(eval)) << eval;
+    EXPECT_EQ(read_text_file(eval), read_text_file(f.path())) << eval;
+  }
   const json info = read_json(d / "models" / "models_info.json");
   // The shaft (obj 4) has the 7 discrete symmetries of its square collar, the round peg (obj 6)
   // a continuous one about z; diameters are in mm.
