@@ -10,7 +10,7 @@
 //   };
 //
 // and that one list serves reading JSON overrides (read_config), printing the effective
-// configuration (to_json) and the README's configuration reference (describe_config).
+// configuration (to_json) and the configuration reference, docs/configuration.md (describe_config).
 // Nested stages appear as v.section("shot", shot).
 //
 // JSON files may override any subset of fields. An unknown key, a wrong type or an

@@ -57,7 +57,7 @@ struct PlyElement {
 // (Debian's libassimp 5.2.4) sizes its vertex array by the first `element vertex` and its face
 // array by the first face list (`face` or `tristrips`), then writes every later record past
 // their ends (heap corruption; "malloc(): corrupted top size" aborts the process; fixed upstream
-// after 5.2, assimp issue 5729). Found by fuzz_mesh_ply as a corrupted ASan heap.
+// after 5.2, assimp issue 5729; docs/reliability.md).
 void check_ply_element_kinds(const fs::path& file, const std::vector<PlyElement>& elements) {
   std::map<std::string, std::string> first;  // kind -> the first element of that kind
   for (const auto& e : elements) {

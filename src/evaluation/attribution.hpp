@@ -1,5 +1,5 @@
 #pragma once
-// Failure attribution (issue 10): for every ground-truth instance, the stage of the method's
+// Failure attribution: for every ground-truth instance, the stage of the method's
 // pipeline where it was lost, decided from the method's diagnostics (recognition/diagnostics.hpp)
 // and the ground truth. The ground truth is used here only, for the diagnosis; no method sees it.
 //

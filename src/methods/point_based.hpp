@@ -14,14 +14,10 @@ namespace modelseg {
 
 struct PointBasedConfig {
   SceneFeatureConfig scene;
-  /// The generator's defaults but ICP pairs up to 10 mm (tuning study, validation split; round 2:
-  /// 10 / 15 / 20 mm gave 60.7 / 60.1 / 56.5 %) and grouping by pose (rounds 3 and 4): the
-  /// candidates at the 8 scene keypoints nearest to the seed, up to 1000 groups and 40
-  /// hypotheses per model, refined among the seed's candidates (12 tuning scenes: 63.1 % with
-  /// PCL's greedy grouping, 20 hypotheses, 100 groups; 64.9 % with it; 4 / 6 / 10 / 12 / 16
-  /// keypoints gave 54.8 / 61.3 / 63.7 / 64.3 / 64.3 %). Matching keeps the generator's default
-  /// squared SHOT distance, 0.3 since round 5 (with the 30 mm support radius: 67.3 %; 0.2 / 0.25
-  /// / 0.3 / 0.35 at 35 mm gave 58.3 / 64.9 / 66.7 / 67.3 %, 0.35 the slower).
+  /// The generator's defaults but ICP pairs up to 10 mm and grouping by pose: the candidates at
+  /// the 8 scene keypoints nearest to the seed, up to 1000 groups and 40 hypotheses per model,
+  /// refined among the seed's candidates. Matching keeps the generator's squared SHOT distance
+  /// (0.3). Chosen on the validation split (docs/tuning-study.md).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.icp.max_correspondence_distance = 0.01;
@@ -34,9 +30,7 @@ struct PointBasedConfig {
     return g;
   }();
   /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose);
-  /// 7 by the tuning study (validation split; round 2: 3 / 4 / 5 gave 60.1 / 61.3 / 61.3 %;
-  /// round 5, with matches up to 0.3: 4 / 5 / 6 / 7 / 8 / 9 gave 67.3 / 67.3 / 67.9 / 69.0 /
-  /// 66.7 / 64.9 % on the 12 tuning scenes).
+  /// 7, chosen on the validation split (docs/tuning-study.md).
   int grouping_threshold = 7;
   VerificationConfig verification;
   LabelingConfig labeling;

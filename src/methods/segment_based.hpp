@@ -35,18 +35,15 @@ namespace modelseg {
 
 struct SegmentBasedConfig {
   /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
-  /// near the table plane stay out of them. Round 5 of the tuning study measured the flat-keypoint
-  /// test's relief at 9 mm (72.6 % on the 12 tuning scenes against 72.0 % at 6 mm) and kept 6 mm:
-  /// at 9 mm the real milk scene's carton lost its labels (IoU 0.24, MilkSegmentBased).
+  /// near the table plane stay out of them. The flat-keypoint test's relief is 6 mm: 9 mm scores
+  /// slightly higher on the validation tuning scenes but loses the real milk scene's carton
+  /// labels (IoU 0.24, MilkSegmentBased; docs/tuning-study.md).
   SceneFeatureConfig scene;
-  /// The generator's defaults but 4 model descriptors tried per patch descriptor (tuning study,
-  /// validation split: 1 / 2 / 4 neighbours gave 57.1 / 57.1 / 60.7 %), ICP pairs up to 10 mm
-  /// (round 2: 10 / 15 / 20 mm gave 68.5 / 66.1 / 61.9 %) and grouping by pose (round 4): the
-  /// candidates at the 16 scene keypoints nearest to the seed, refined among all correspondences
-  /// not taken, up to 1000 groups and 40 hypotheses per model (12 tuning scenes: 70.8 %, as
-  /// PCL's greedy grouping with 100 groups and 8 hypotheses; on all 24 validation scenes 69.4
-  /// against 68.5 %); matching keeps the generator's default squared SHOT distance, 0.3 since
-  /// round 5 (0.2 / 0.25 / 0.3 gave 63.7 / 70.8 / 72.0 %; 0.35, 71.4 %, was over the budget).
+  /// The generator's defaults but 4 model descriptors tried per patch descriptor, ICP pairs up
+  /// to 10 mm and grouping by pose: the candidates at the 16 scene keypoints nearest to the
+  /// seed, refined among all correspondences not taken, up to 1000 groups and 40 hypotheses per
+  /// model. Matching keeps the generator's squared SHOT distance (0.3). Chosen on the
+  /// validation split (docs/tuning-study.md).
   HypothesisGeneratorConfig generator = [] {
     HypothesisGeneratorConfig g;
     g.matching.neighbours = 4;
@@ -61,9 +58,8 @@ struct SegmentBasedConfig {
   }();
   /// Verification of patches below large_patch_points: the recognition defaults, but with a
   /// stricter inlier fraction (0.75), since the adaptive grouping keeps lowering its threshold
-  /// until something is accepted; large patches relax it (section 4.1). The tuning study
-  /// (validation split) kept it: 0.6 / 0.75 / 0.9 gave 56.0 / 57.1 / 58.9 %, a smaller gain
-  /// than the two keys it combined (neighbours, max_grouping_threshold).
+  /// until something is accepted; large patches relax it (section 4.1). Kept by the tuning
+  /// study (validation split, docs/tuning-study.md).
   VerificationConfig verification = [] {
     VerificationConfig v;
     v.min_inlier_fraction = 0.75;
@@ -72,8 +68,8 @@ struct SegmentBasedConfig {
 
   // Surface patches (section 4).
   int min_seed_points = 200;     ///< smaller segments never seed a patch
-  /// A patch grows until it has this many points (tuning round 5, validation split: 1500 / 2500 /
-  /// 4000 gave 72.6 / 72.6 / 73.8 % on the 12 tuning scenes; 76.8 % with take_whole_fraction 0.9).
+  /// A patch grows until it has this many points (chosen on the validation split together with
+  /// take_whole_fraction, docs/tuning-study.md).
   int min_patch_points = 4000;
   int min_border_pixels = 5;     ///< depth-continuous border for two segments to be adjacent
   DepthContinuity adjacency;     ///< the depth-gap test of adjacency
@@ -90,8 +86,8 @@ struct SegmentBasedConfig {
   double plane_inlier_fraction = 0.95; ///< 1 = never skip a segment
 
   // Adaptive correspondence grouping (section 4.1).
-  /// First threshold tried (capped by the correspondences); 12 by the tuning study (validation
-  /// split; 12 / 25 / 50 gave 59.5 / 57.1 / 53.6 %).
+  /// First threshold tried (capped by the correspondences); 12, chosen on the validation split
+  /// (docs/tuning-study.md).
   int max_grouping_threshold = 12;
   int min_grouping_threshold = 3;   ///< below this recognition fails (3: a pose needs three)
   int grouping_threshold_step = 1;
@@ -108,13 +104,12 @@ struct SegmentBasedConfig {
   /// Coverage radius = min_coverage_radius + coverage_radius_fraction x model diameter: the
   /// first for sensor noise (every model), the second for pose errors, which grow with the
   /// model's size (a rotation error of a rad moves the far end of a model by about a x its
-  /// diameter / 2). Defaults: 5 mm for all models, the radius used so far (then the max of
-  /// 5 mm and 0.02 x diameter, which is under 5 mm for every Cranfield part); tuning round 5
-  /// kept 5 mm (4 / 5 / 8 mm gave 72.0 / 72.6 / 68.5 % on the 12 tuning scenes).
+  /// diameter / 2). Defaults: 5 mm for all models and no share of the diameter (kept by the
+  /// tuning study on the validation split, docs/tuning-study.md).
   double coverage_radius_fraction = 0.0;
   double min_coverage_radius = 0.005;  ///< m
-  /// A segment covered this much is explained whole (round 5: 0.6 / 0.8 / 0.9 / 0.95 gave 68.5 /
-  /// 72.6 / 75.6 / 75.6 % on the 12 tuning scenes).
+  /// A segment covered this much is explained whole (chosen on the validation split,
+  /// docs/tuning-study.md).
   double take_whole_fraction = 0.9;
   int min_explained_points = 150;    ///< a hypothesis must explain this many new points
   int max_iterations = 500;          ///< safety bound on patch attempts

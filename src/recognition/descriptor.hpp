@@ -7,13 +7,11 @@
 namespace modelseg {
 
 struct DescriptorConfig {
-  /// m, SHOT support radius (tuning study, validation split: README "Tuning study"; round 5:
-  /// 30 / 35 / 40 mm gave the baseline 66.7 / 64.9 / 60.1 % on the 12 tuning scenes)
+  /// m, SHOT support radius (chosen on the validation split, docs/tuning-study.md)
   double support_radius = 0.03;
   /// m, radius of the local reference frame's support (its covariance and, with centroid_axis,
-  /// its x axis); 0 = support_radius, PCL's SHOT (which has one radius for both). Round 5 of
-  /// the tuning study kept 0: 25 / 30 / 40 / 45 mm at the 35 mm support gave the baseline
-  /// 63.1 / 61.9 / 60.7 / 56.5 % against 64.9 %.
+  /// its x axis); 0 = support_radius, PCL's SHOT (which has one radius for both). The tuning
+  /// study kept 0: no other frame radius scored as well (validation split, docs/tuning-study.md).
   double frame_radius = 0.0;
   int threads = 0;                ///< OpenMP threads for SHOT, 0 = all cores
   /// Local reference frame x axis: towards the support's weighted centroid (in the tangent

@@ -22,8 +22,8 @@
 namespace modelseg {
 
 struct DescriptorMatchingConfig {
-  /// Squared SHOT distance cut-off (SHOT is unit length): 0.3 by tuning round 5 (validation
-  /// split; both SHOT methods chose it; 0.2 / 0.25 / 0.3 gave the baseline 58.3 / 64.9 / 66.7 %).
+  /// Squared SHOT distance cut-off (SHOT is unit length): 0.3, the choice of both SHOT methods
+  /// on the validation split (docs/tuning-study.md).
   double max_squared_distance = 0.3;
   int neighbours = 2;                  ///< model descriptors tried per scene descriptor
   std::string method = "projected";    ///< "projected" (default), or "brute_force" / "flann" (exact, same result)

@@ -28,7 +28,7 @@ namespace modelseg {
 struct ModelLibraryConfig {
   /// Dense sampling of meshes (models/sampling.hpp); point-file models are used as they are.
   SamplingConfig sampling;
-  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the model keypoints (tuning study round 2, validation split: README "Tuning study")
+  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the model keypoints (validation split, docs/tuning-study.md)
   DescriptorConfig descriptor;
   double sparse_spacing = 0.004;  ///< m, voxel leaf of the sparse copy used by ICP and verification
   /// Meshes are described as the sensor sees them (the local pipeline of Aldoma et al., IEEE

@@ -44,8 +44,8 @@ namespace modelseg {
 
 struct PpfGeneratorConfig {
   /// Model sampling step relative to the model's bounding-box diagonal (OpenCV's
-  /// relativeSamplingStep). 0.065, chosen by the tuning study on the validation split (README
-  /// "Tuning study"; OpenCV's example and Drost et al.'s tau_d: 0.05).
+  /// relativeSamplingStep). 0.065, chosen by the tuning study on the validation split
+  /// (docs/tuning-study.md; OpenCV's example and Drost et al.'s tau_d: 0.05).
   double sampling_step = 0.065;
   /// OpenCV's relativeDistanceStep (0.05 as its documentation); OpenCV 4.6 stores it but
   /// quantises pair distances by sampling_step.
@@ -56,8 +56,8 @@ struct PpfGeneratorConfig {
   /// relativeSceneSampleStep; 1/40 as in OpenCV's sample ppf_load_match.cpp).
   double scene_sample_step = 0.025;
   /// Scene sampling step relative to the model diameter (what OpenCV documents for
-  /// relativeSceneDistance). 0.0825, chosen by the tuning study on the validation split (round 2;
-  /// OpenCV's sample: 0.05, over the time budget there).
+  /// relativeSceneDistance). 0.0825, chosen by the tuning study on the validation split
+  /// (docs/tuning-study.md; OpenCV's sample: 0.05, over the study's time budget).
   double scene_distance = 0.0825;
   /// At most this many grid cells per axis of the scene box (memory: (cells + 1)^3 vectors).
   int max_scene_cells = 200;
@@ -66,8 +66,8 @@ struct PpfGeneratorConfig {
   /// angle step, 2 pi / angles).
   double cluster_translation = 0.05;
   double cluster_rotation = 0.20943951;
-  /// Poses per model (most votes first) sent to ICP and verification; 16 by the tuning study
-  /// (validation split, round 2: 4 / 8 / 16 gave 12.5 / 17.3 / 22.0 %).
+  /// Poses per model (most votes first) sent to ICP and verification; 16, chosen on the
+  /// validation split (docs/tuning-study.md).
   int max_hypotheses_per_model = 16;
 
   template <class V>

@@ -1,5 +1,5 @@
 #pragma once
-// Faster nearest neighbours in SHOT space (issue 12, opt-in: matching.method "projected"):
+// Faster nearest neighbours in SHOT space (matching.method "projected", the default):
 // descriptors projected on the first `projected_dimensions` principal axes of each model's
 // descriptors (PCA learned on the library) give, with the norms of what the projection leaves
 // out, a LOWER BOUND of every squared distance,

@@ -1,5 +1,5 @@
 #pragma once
-// Scene features computed once per scene and shared (issue 12). The point-based baseline, the
+// Scene features computed once per scene and shared. The point-based baseline, the
 // segment-based method and ppf all start from the scene's normals (and kd-tree and camera);
 // point-based and ppf also from its supporting plane. compute_scene_features is split into those
 // layers (scene_features.hpp), and this cache keeps each layer under the configuration values

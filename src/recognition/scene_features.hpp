@@ -22,7 +22,7 @@
 namespace modelseg {
 
 struct SceneFeatureConfig {
-  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the scene keypoints (tuning study round 2, validation split: README "Tuning study")
+  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the scene keypoints (validation split, docs/tuning-study.md)
   /// Integral-image normals: depth change (m) that marks an edge, and smoothing window (pixels).
   double normal_max_depth_change = 0.02;
   double normal_smoothing = 10.0;

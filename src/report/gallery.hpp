@@ -1,5 +1,5 @@
 #pragma once
-// The gallery of misses in report.md (issue 17): for each method, a few missed ground-truth
+// The gallery of misses in report.md: for each method, a few missed ground-truth
 // instances per loss stage of the failure attribution (evaluation/attribution.hpp), each as a
 // small full-resolution crop of the colour image with the instance's ground-truth outline
 // (green) and the nearest hypothesis the method made (its scoring model's points projected with

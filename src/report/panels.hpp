@@ -6,7 +6,7 @@
 // brightness), so a correct explanation looks like the ground truth; the model-free segments
 // get a palette colour per segment.
 //
-// Issue 17: the runner crops every column to the ground-truth objects' bounding box (label_box)
+// The runner crops every column to the ground-truth objects' bounding box (label_box)
 // with a margin, at full resolution, and draws the miss outline (miss_outline) in white on the
 // method columns, so that what a method missed stands out. The legend (one colour per model in
 // catalogue order, instances as darker shades) is a table in report.md, not pixels: there is no

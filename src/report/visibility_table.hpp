@@ -1,7 +1,7 @@
 #pragma once
 // Recognition by visible fraction: how much of each ground-truth instance the camera sees
-// decides most of what a method finds (README "Results": at the same settings the baseline
-// finds most instances seen whole and few of those mostly hidden). Counted from the scene
+// decides most of what a method finds (docs/results.md: the SHOT methods find most instances
+// seen whole and few of those mostly hidden). Counted from the scene
 // records alone, over fixed bins of the visible fraction v (visible pixels / pixels the instance
 // would cover unoccluded, dataset/groundtruth.hpp):
 //   [0, 0.3)  [0.3, 0.6)  [0.6, 0.9)  [0.9, 1]

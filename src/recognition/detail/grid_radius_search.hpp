@@ -1,5 +1,5 @@
 #pragma once
-// Radius search through an organized scene's pixel grid (issue 12: SHOT on the organized image).
+// Radius search through an organized scene's pixel grid (SHOT's supports on the organized image).
 //
 // SHOT's local reference frame, its centroid x axis and its histogram (recognition/detail/shot.hpp)
 // each ask for the surface points within the support radius of a keypoint. A kd-tree answers by

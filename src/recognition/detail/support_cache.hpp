@@ -1,5 +1,5 @@
 #pragma once
-// Each keypoint's SHOT support found once (issue 12).
+// Each keypoint's SHOT support found once.
 //
 // compute_shot (recognition/detail/shot.hpp) asks its search for the same support four times per
 // keypoint: pcl::SHOTLocalReferenceFrameEstimationOMP searches once in computeFeature and throws
