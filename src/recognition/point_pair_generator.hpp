@@ -1,0 +1,40 @@
+#pragma once
+// Hypothesis generation by the project's point pair feature recognizer, the alternative to
+// steps 2 to 4 of the paper's recognition pipeline (section 3.1): the scene's points off the
+// removed table plane, with their integral-image normals (oriented towards the camera, i.e.
+// outwards as the models'), vote against each trained model (recognition/point_pair_voting.hpp),
+// and the votes' poses are clustered (recognition/pose_clustering.hpp) into hypotheses for the
+// project's ICP and verification. Verification is the final re-scoring by the visible model
+// surface (Vidal et al. 2018 re-score clusters by the model points that fit the scene).
+//
+// This header is PCL-free.
+
+#include <cstdint>
+#include <vector>
+
+#include "recognition/hypothesis.hpp"
+#include "recognition/model_library.hpp"
+#include "recognition/point_pair_model.hpp"
+#include "recognition/point_pair_voting.hpp"
+#include "recognition/pose_clustering.hpp"
+#include "recognition/scene_features.hpp"
+
+namespace modelseg {
+
+struct PointPairStats {
+  int scene_points = 0;              ///< points voting (off the plane, finite normal)
+  std::vector<VotingStats> voting;   ///< per model
+  std::vector<int> poses;            ///< accumulator peaks, per model
+  std::vector<int> clusters;         ///< clusters kept, per model
+};
+
+/// Pose hypotheses (not refined, not verified; `correspondences` holds the cluster's summed
+/// votes), in model order, most votes first. `models` must be trained on `library` (same
+/// models, same order).
+std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const ModelLibrary& library,
+                                              const PointPairModels& models,
+                                              const PointPairVotingConfig& voting,
+                                              const PoseClusteringConfig& clustering,
+                                              PointPairStats* stats = nullptr);
+
+}  // namespace modelseg
