@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
+#include <unordered_set>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -56,6 +57,13 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
     std::vector<int> nb;
     std::vector<float> nd;
     std::array<std::uint64_t, 16> keys;
+    // (feature key, alpha_s bin) already voted with from this reference point.
+    struct TokenHash {
+      std::size_t operator()(const std::pair<std::uint64_t, int>& t) const {
+        return std::hash<std::uint64_t>{}(t.first * 0x9E3779B97F4A7C15ULL + std::uint64_t(t.second));
+      }
+    };
+    std::unordered_set<std::pair<std::uint64_t, int>, TokenHash> voted;
 #pragma omp for schedule(dynamic, 8)
     for (int r = 0; r < n_refs; ++r) {
       const int i = refs[r];
@@ -63,7 +71,9 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
       pcl::PointXYZ q;
       q.getVector3fMap() = sp[i];
       tree.radiusSearch(q, radius, nb, nd);
+      std::sort(nb.begin(), nb.end());  // pairs in index order: which of two alike pairs votes is fixed
       touched.clear();
+      voted.clear();
       auto vote = [&](int cell) {
         if (acc[cell]++ == 0) touched.push_back(cell);
         ++votes;
@@ -75,7 +85,9 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
         ++pairs;
         const double alpha_s = pair_alpha(frame, sp[j]);
         const int k = neighbour_feature_keys(f, model.quantisation, margin, keys);
+        const int alpha_s_bin = alpha_bin(alpha_s, bins);
         for (int kk = 0; kk < k; ++kk) {
+          if (config.single_vote && !voted.insert({keys[kk], alpha_s_bin}).second) continue;
           const auto range = model.table.find(keys[kk]);
           for (const PointPairEntry* e = range.first; e != range.second; ++e) {
             const double alpha = alpha_s - e->alpha;

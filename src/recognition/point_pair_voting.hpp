@@ -12,6 +12,9 @@
 //      neighbour voting: noise moves a feature over a bin edge); each entry (m_r, alpha_m) votes
 //      for (m_r, alpha = wrap(alpha_s - alpha_m)) in the reference point's accumulator, in alpha's
 //      bin and, when within neighbour_margin of its edge, the neighbouring bin (wrapping at +-pi);
+//      with single_vote, a reference point votes once per (key, alpha_s bin): further scene pairs
+//      alike in both (the many near-identical pairs of a plane or a cylinder) would only repeat
+//      the same votes (Vidal et al. 2018's duplicate-vote flags; pairs visited in index order);
 //   4. the accumulator's peak (most votes; ties: lowest model point, then lowest bin) gives one
 //      pose, T_s^-1 Rx(alpha) T_m with alpha the bin's centre, carrying its votes.
 // Poses are then clustered (recognition/pose_clustering.hpp).
@@ -37,6 +40,9 @@ struct PointPairVotingConfig {
   /// of its bin's edge also votes across that edge. 0.5 = always the nearer neighbour (up to
   /// 16 keys and 2 alpha bins per pair); 0 = Drost's single key and bin. bins.
   double neighbour_margin = 0.5;
+  /// One vote per (feature key, alpha_s bin) and reference point (Vidal et al. 2018); false:
+  /// every pair votes (Drost et al.).
+  bool single_vote = true;
 
   template <class V>
   void visit(V& v) {
@@ -45,6 +51,8 @@ struct PointPairVotingConfig {
     v.field("neighbour_margin", neighbour_margin, "bins",
             "neighbour voting: values this close to a bin edge also vote across it (0 = off, 0.5 = always)",
             0.0, 0.5);
+    v.field("single_vote", single_vote, "",
+            "a reference point votes once per (feature key, alpha_s bin): alike pairs do not repeat votes");
   }
 };
 

@@ -1,0 +1,48 @@
+// The project's point pair feature method: see point_pairs.hpp.
+#include "methods/point_pairs.hpp"
+
+#include <stdexcept>
+
+#include "methods/method_diagnostics.hpp"
+#include "methods/verify_and_label.hpp"
+#include "methods/voting_scene_steps.hpp"
+
+namespace modelseg {
+
+namespace {
+
+bool same_training(const PointPairModelConfig& a, const PointPairModelConfig& b) {
+  return a.sampling_distance == b.sampling_distance && a.distance_step == b.distance_step &&
+         a.angle_bins == b.angle_bins && a.sampling_normal_angle == b.sampling_normal_angle;
+}
+
+}  // namespace
+
+MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& library,
+                             const PointPairModels& models, const PointPairConfig& config) {
+  if (!input.cloud) throw std::invalid_argument("run_point_pairs: scene \"" + input.name + "\" has no cloud");
+  if (!same_training(models.config, config.model))
+    throw std::invalid_argument("run_point_pairs: models were trained with other training keys");
+  MethodResult result;
+  const SceneFeaturesPtr features = voting_scene_features(input, library, config.scene, result);
+
+  StageTimer timer;
+  std::vector<Hypothesis> hypotheses =
+      point_pair_hypotheses(*features, library, models, config.voting, config.clustering);
+  result.timings.push_back(timer.lap("point pair voting"));
+
+  std::vector<Pose> initial;
+  initial.reserve(hypotheses.size());
+  for (const Hypothesis& h : hypotheses) initial.push_back(h.pose);
+  refine_hypotheses_icp(*features, library, hypotheses, config.icp);
+  result.timings.push_back(timer.lap("icp"));
+
+  const VerificationResult verified = verify_and_label(
+      *features, input, hypotheses, library, config.verification, config.labeling, result);
+  // The failure attribution's diagnostics: every clustered pose, refined, and the verdicts (the
+  // same record as ppf's).
+  result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
+  return result;
+}
+
+}  // namespace modelseg
