@@ -16,6 +16,10 @@
 
 namespace modelseg {
 
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
 std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector<Eigen::Vector3f>& points,
                                   const std::vector<Eigen::Vector3f>& normals,
                                   const PointPairVotingConfig& config, VotingStats* stats) {
@@ -46,6 +50,8 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
   const int model_points = static_cast<int>(model.points.size());
   const double margin = config.neighbour_margin;
   const float radius = static_cast<float>(model.diameter);
+  const float inv_step = static_cast<float>(bins / (2.0 * kPi));
+  const float fmargin = static_cast<float>(margin);
 
   std::vector<VotedPose> peak(n_refs);
   std::vector<char> has_peak(n_refs, 0);
@@ -86,15 +92,26 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
         const double alpha_s = pair_alpha(frame, sp[j]);
         const int k = neighbour_feature_keys(f, model.quantisation, margin, keys);
         const int alpha_s_bin = alpha_bin(alpha_s, bins);
+        const float us = static_cast<float>((alpha_s + kPi) * inv_step);
         for (int kk = 0; kk < k; ++kk) {
           if (config.single_vote && !voted.insert({keys[kk], alpha_s_bin}).second) continue;
           const auto range = model.table.find(keys[kk]);
+          // alpha_bin and alpha_neighbour_bin of alpha_s - alpha_m, inlined: u is the angle in
+          // bins from -pi, wrapped once into [0, bins) (the difference lies in (-2 pi, 2 pi)).
           for (const PointPairEntry* e = range.first; e != range.second; ++e) {
-            const double alpha = alpha_s - e->alpha;
+            float u = us - e->alpha * inv_step;
+            if (u < 0.0f) u += bins; else if (u >= bins) u -= bins;
+            const int b = std::min(static_cast<int>(u), bins - 1);
             const int base = e->reference * bins;
-            vote(base + alpha_bin(alpha, bins));
-            const int other = alpha_neighbour_bin(alpha, bins, margin);
-            if (other >= 0) vote(base + other);
+            vote(base + b);
+            if (margin > 0) {
+              const float frac = u - b;
+              if (frac < 0.5f) {
+                if (frac <= fmargin) vote(base + (b == 0 ? bins - 1 : b - 1));
+              } else if (1.0f - frac <= fmargin) {
+                vote(base + (b + 1 == bins ? 0 : b + 1));
+              }
+            }
           }
         }
       }
