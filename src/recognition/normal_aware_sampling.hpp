@@ -1,6 +1,6 @@
 #pragma once
 // Normal-aware voxel subsampling of oriented points (Vidal, Lin and Marti, "6D Pose Estimation
-// using an Improved Method based on Point Pair Features", ICCAR 2018, section "preprocessing"):
+// using an Improved Method based on Point Pair Features", ICCAR 2018, their preprocessing):
 // a plain voxel grid keeps one point per cell and so loses one side of a thin plate or an edge's
 // second face, whose point pairs are the most telling. Here, within each cell of edge `leaf`, the
 // points are visited nearest the cell's centre first, and a point is kept when its normal makes

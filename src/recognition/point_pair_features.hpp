@@ -1,7 +1,7 @@
 #pragma once
 // The point pair feature of Drost et al. ("Model Globally, Match Locally: Efficient and Robust
-// 3D Object Recognition", CVPR 2010, section 3.2) and its quantisation, and the planar rotation
-// angle alpha of the voting scheme (section 3.3), as the project's own recognizer uses them
+// 3D Object Recognition", CVPR 2010) and its quantisation, and the planar rotation angle alpha
+// of its voting scheme, as the project's own recognizer uses them
 // (recognition/point_pair_model.hpp, recognition/point_pair_voting.hpp).
 //
 // For two oriented points (m1, n1), (m2, n2) with d = m2 - m1:

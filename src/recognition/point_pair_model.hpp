@@ -1,6 +1,6 @@
 #pragma once
 // Training of the project's point pair feature recognizer (Drost et al., "Model Globally, Match
-// Locally", CVPR 2010, section 3.3 "Global Model Description"): the model is subsampled
+// Locally", CVPR 2010, the global model description): the model is subsampled
 // (normal-aware, Vidal et al. 2018: recognition/normal_aware_sampling.hpp) and every ordered
 // pair of its points within the model diameter is stored in a table, from the pair's quantised
 // feature (recognition/point_pair_features.hpp) to the entry (reference point, alpha_m).

@@ -1,6 +1,6 @@
 #pragma once
 // Scene voting of the project's point pair feature recognizer (Drost et al., "Model Globally,
-// Match Locally", CVPR 2010, section 3.3 "Voting Scheme"), with the improvements of Vidal et al.
+// Match Locally", CVPR 2010, the voting scheme), with the improvements of Vidal et al.
 // ("6D Pose Estimation using an Improved Method based on Point Pair Features", ICCAR 2018):
 //   1. the scene is subsampled as the model was (normal-aware voxel grid of the model's leaf,
 //      recognition/normal_aware_sampling.hpp);
@@ -33,8 +33,8 @@
 namespace modelseg {
 
 struct PointPairVotingConfig {
-  /// Share of the subsampled scene points used as reference points (Drost et al.'s experiments:
-  /// 1/5). Not tuned.
+  /// Share of the subsampled scene points used as reference points (1/5, a setting of Drost et
+  /// al.'s experiments). Not tuned.
   double reference_fraction = 0.2;
   /// Neighbour voting (Vidal et al. 2018): a feature dimension (and alpha) within this many bins
   /// of its bin's edge also votes across that edge. 0.5 = always the nearer neighbour (up to

@@ -1,6 +1,6 @@
 #pragma once
 // Pose clustering of the point pair feature recognizer (Drost et al., "Model Globally, Match
-// Locally", CVPR 2010, section 3.4 "Pose Clustering"), on the full rotation distance and with
+// Locally", CVPR 2010, its pose clustering), on the full rotation distance and with
 // sign-aligned quaternion averaging (OpenCV 4.6 compares only the sizes of the rotation angles
 // and averages raw quaternions, opencv_contrib issue 3223):
 //   - poses are visited most votes first (ties: input order); a pose joins the first cluster
@@ -8,7 +8,7 @@
 //     differs by at most max_rotation, the angle of R1^T R2; otherwise it starts a cluster;
 //   - with model symmetries S (identity first) a pose P is compared as P S for every S, and
 //     joins as the P S closest in rotation among those within both limits, so the votes of
-//     indistinguishable poses of a symmetric part add up (Vidal et al. 2018);
+//     indistinguishable poses of a symmetric part add up (issue 31's symmetry-aware averaging);
 //   - a cluster's pose is the vote-weighted mean of its members: translations averaged,
 //     quaternions sign-aligned with the first member's, summed and normalised;
 //   - a cluster's score is the sum of its members' votes; clusters are returned most votes first
