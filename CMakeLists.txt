@@ -91,16 +91,18 @@ endfunction()
 
 find_package(OpenSSL REQUIRED)
 modelseg_area(core DEPS Eigen3::Eigen nlohmann_json::nlohmann_json OpenSSL::Crypto ${PCL_COMMON_LIBRARIES})
-modelseg_area(models DEPS modelseg_core assimp::assimp ${PCL_IO_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
-              ${PCL_SEARCH_LIBRARIES} ${PCL_FEATURES_LIBRARIES} GLU)
-modelseg_area(dataset DEPS modelseg_models ${PCL_IO_LIBRARIES} PNG::PNG)
-# Synthesis: Embree 3 ray casting (depth, projector shadows) and Bullet rigid bodies (resting poses).
+# Models: meshes, their samples, and Embree 3 ray casting against them (models/raycaster.hpp: the
+# scene renderer's depth and shadows, and BOP's VSD in evaluation/).
 find_package(embree 3 REQUIRED)
+modelseg_area(models DEPS modelseg_core assimp::assimp ${PCL_IO_LIBRARIES} ${PCL_KDTREE_LIBRARIES}
+              ${PCL_SEARCH_LIBRARIES} ${PCL_FEATURES_LIBRARIES} GLU embree)
+modelseg_area(dataset DEPS modelseg_models ${PCL_IO_LIBRARIES} PNG::PNG)
+# Synthesis: the Kinect-like renderer and Bullet rigid bodies (resting poses).
 find_package(Bullet REQUIRED)
 add_library(modelseg_bullet INTERFACE)
 target_include_directories(modelseg_bullet SYSTEM INTERFACE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(modelseg_bullet INTERFACE ${BULLET_LIBRARIES})
-modelseg_area(synthesis DEPS modelseg_dataset OpenMP::OpenMP_CXX embree modelseg_bullet ${PCL_KDTREE_LIBRARIES})
+modelseg_area(synthesis DEPS modelseg_dataset OpenMP::OpenMP_CXX modelseg_bullet ${PCL_KDTREE_LIBRARIES})
 modelseg_area(segmentation DEPS modelseg_dataset ${PCL_SEGMENTATION_LIBRARIES} ${PCL_FEATURES_LIBRARIES} ${PCL_IO_LIBRARIES}
               ${PCL_FILTERS_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(recognition DEPS modelseg_models ${PCL_FEATURES_LIBRARIES} ${PCL_KEYPOINTS_LIBRARIES} ${PCL_SEGMENTATION_LIBRARIES}
@@ -111,7 +113,7 @@ modelseg_area(recognition DEPS modelseg_models ${PCL_FEATURES_LIBRARIES} ${PCL_K
 find_package(OpenCV 4 REQUIRED COMPONENTS core surface_matching)
 target_link_libraries(modelseg_recognition PRIVATE opencv_core opencv_surface_matching)
 modelseg_area(methods DEPS modelseg_recognition modelseg_segmentation modelseg_dataset)
-modelseg_area(evaluation DEPS modelseg_dataset modelseg_synthesis ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
+modelseg_area(evaluation DEPS modelseg_dataset ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(report DEPS modelseg_evaluation PNG::PNG)
 modelseg_area(bench DEPS modelseg_methods modelseg_evaluation modelseg_report modelseg_synthesis)
 

@@ -7,7 +7,7 @@
 #include <numeric>
 
 #include "evaluation/pose_error.hpp"
-#include "synthesis/raycaster.hpp"
+#include "models/raycaster.hpp"
 
 namespace modelseg {
 

@@ -42,7 +42,7 @@ struct BopThresholds {
   BopThresholds();
 };
 
-/// A model's mesh in its own frame, ready to be rendered at any pose (Embree, synthesis/raycaster).
+/// A model's mesh in its own frame, ready to be rendered at any pose (Embree, models/raycaster.hpp).
 class ModelRenderer {
  public:
   explicit ModelRenderer(const Mesh& mesh);

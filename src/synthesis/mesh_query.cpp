@@ -8,7 +8,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>
 
-#include "synthesis/raycaster.hpp"
+#include "models/raycaster.hpp"
 
 namespace modelseg {
 

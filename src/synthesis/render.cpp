@@ -9,7 +9,7 @@
 #include <pcl/point_types.h>
 
 #include "synthesis/noise.hpp"
-#include "synthesis/raycaster.hpp"
+#include "models/raycaster.hpp"
 
 namespace modelseg {
 namespace {

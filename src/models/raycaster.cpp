@@ -1,4 +1,4 @@
-#include "synthesis/raycaster.hpp"
+#include "models/raycaster.hpp"
 
 #include <embree3/rtcore.h>
 
