@@ -133,6 +133,11 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   check_segmentation_inputs(config.segmentation, plan.scenes);
 
   plan.paper = find_paper_results(config.paper_results);
+  std::string not_the_papers;
+  if (plan.paper && config.paper_results.empty()) {
+    not_the_papers = paper_mismatch(*plan.paper, plan.categories, plan.models);
+    if (!not_the_papers.empty()) plan.paper.reset();
+  }
   check_output_dir(out);
 
   // What decides a record: the config without the run-only keys, and the dataset's bytes.
@@ -160,6 +165,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
                                                       ? default_paper_results_path().string()
                                                       : config.paper_results)},
               {"paper_results_found", plan.paper.has_value()}};
+  if (!not_the_papers.empty()) plan.run["paper_results_skipped"] = "not the paper's dataset: " + not_the_papers;
   return plan;
 }
 

@@ -31,6 +31,8 @@ struct BenchPlan {
   /// dataset checksum. --resume reuses records with the same hash only.
   std::string config_hash;
   nlohmann::json run;                   ///< results.json's "run" block (filled as it goes)
+  /// The paper's numbers, for the tables' paper columns: when found and the dataset is the
+  /// paper's (its categories and models all in the paper), or when the config names the file.
   std::optional<PaperResults> paper;
 };
 

@@ -331,7 +331,10 @@ int bench_command(const BenchConfig& config, const fs::path& out, bool resume,
   progress_out << "bench: " << plan.scenes.size() << " scenes, methods";
   for (const auto& m : plan.methods) progress_out << " " << m;
   progress_out << ", output " << out.string() << "\n";
-  if (!plan.paper)
+  if (plan.run.contains("paper_results_skipped"))
+    progress_out << "bench: " << plan.run["paper_results_skipped"].get<std::string>()
+                 << ": tables without paper columns\n";
+  else if (!plan.paper)
     progress_out << "bench: the paper's numbers were not found ("
                  << plan.run["paper_results"].get<std::string>()
                  << "): tables without paper columns\n";

@@ -25,7 +25,8 @@ std::string console_summary(const Aggregates& a, const PaperResults* paper, cons
     if (x.size() < n) x.append(n - x.size(), ' ');
     return x;
   };
-  s << "\nRecognition rate, % (mean over categories; paper in brackets)\n" << left("model", 16);
+  s << "\nRecognition rate, % (mean over categories" << (paper ? "; paper in brackets" : "") << ")\n"
+    << left("model", 16);
   for (const auto& m : methods) s << pad(m, 24);
   s << "\n";
   std::vector<std::string> models = a.models;

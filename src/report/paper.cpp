@@ -1,4 +1,6 @@
 #include "report/paper.hpp"
+
+#include <algorithm>
 #include "core/source_dir.hpp"
 
 #include <cstdlib>
@@ -48,6 +50,19 @@ PaperResults load_paper_results(const fs::path& file) {
     throw bad(std::string("unexpected layout: ") + e.what());
   }
   return p;
+}
+
+std::string paper_mismatch(const PaperResults& paper, const std::vector<std::string>& categories,
+                           const std::vector<std::string>& models) {
+  for (const auto& c : categories)
+    if (std::find(paper.categories.begin(), paper.categories.end(), c) == paper.categories.end())
+      return "the paper has no category \"" + c + "\"";
+  for (const auto& m : models) {
+    bool known = false;
+    for (const auto& [method, rows] : paper.table1) known = known || rows.count(m) > 0;
+    if (!known) return "the paper has no model \"" + m + "\"";
+  }
+  return "";
 }
 
 std::optional<PaperResults> find_paper_results(const std::string& configured) {

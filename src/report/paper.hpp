@@ -37,6 +37,12 @@ std::filesystem::path default_paper_results_path();
 /// Reads the file. InputError naming it when it is unreadable or malformed.
 PaperResults load_paper_results(const std::filesystem::path& file);
 
+/// Why a dataset is not the paper's, for its tables to leave the paper's columns out: "" when
+/// the paper reports every one of `categories` (its Figure 6) and `models` (its Table 1), else
+/// the first category or model it does not know.
+std::string paper_mismatch(const PaperResults& paper, const std::vector<std::string>& categories,
+                           const std::vector<std::string>& models);
+
 /// The configured file ("" = default_paper_results_path()); std::nullopt when the default is
 /// absent. A file named explicitly must exist (InputError otherwise).
 std::optional<PaperResults> find_paper_results(const std::string& configured);

@@ -210,6 +210,8 @@ std::string run_section(const Aggregates& a, const PaperResults* paper, const js
 
   if (paper) {
     md << "The paper's numbers are from `" << paper->file.string() << "`.\n\n";
+  } else if (run.contains("paper_results_skipped")) {
+    md << "The tables have no paper columns: " << text_of(run, "paper_results_skipped") << ".\n\n";
   } else {
     md << "**The paper's numbers were not found** (looked for `" << text_of(run, "paper_results")
        << "`; set `MODELSEG_PAPER_RESULTS` or the config key `paper_results`): the tables below "

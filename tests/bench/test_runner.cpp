@@ -236,6 +236,33 @@ TEST(Runner, WithoutThePaperFileTablesHaveNoPaperColumns) {
   fs::remove_all(root);
 }
 
+// The paper's columns only for the paper's dataset: found by default, the paper's file is used
+// when it reports every category and model of the run, and left out (saying why) otherwise.
+TEST(Runner, PaperColumnsOnlyForADatasetOfThePapersCategoriesAndModels) {
+  const fs::path root = test::make_mini_dataset("notpaper");
+  const std::string paper = (fs::path(source_dir()) / "tests" / "bench" / "paper_results.json").string();
+  ::setenv("MODELSEG_PAPER_RESULTS", paper.c_str(), 1);
+  BenchConfig c = test::mini_config(root);
+  c.paper_results.clear();
+  c.models = {"faceplate", "shaft"};  // the test copy of the paper reports these two
+  std::ostringstream log;
+  Outcome o = run_once(c, root / "paper", false, std::make_shared<test::FakeState>(), log);
+  EXPECT_TRUE(o.plan.paper.has_value());
+  EXPECT_FALSE(o.plan.run.contains("paper_results_skipped"));
+  EXPECT_NE(read(root / "paper" / "table1.csv").find("paper"), std::string::npos);
+
+  test::write_scene(root, "kitchen", "kitchen_a");  // a category the paper never had
+  o = run_once(c, root / "kitchen", false, std::make_shared<test::FakeState>(), log);
+  ::unsetenv("MODELSEG_PAPER_RESULTS");
+  EXPECT_FALSE(o.plan.paper.has_value());
+  EXPECT_EQ(o.plan.run.value("paper_results_skipped", ""),
+            "not the paper's dataset: the paper has no category \"kitchen\"");
+  EXPECT_EQ(read(root / "kitchen" / "table1.csv").find("paper"), std::string::npos);
+  EXPECT_NE(read(root / "kitchen" / "report.md").find("The tables have no paper columns: not the paper's dataset"),
+            std::string::npos);
+  fs::remove_all(root);
+}
+
 TEST(Runner, PanelsShowEveryMethodSideBySide) {
   const fs::path root = test::make_mini_dataset("panels");
   BenchConfig c = test::mini_config(root);
