@@ -173,7 +173,7 @@ if(MODELSEG_FUZZ)
   # fuzzed formats), not the areas with PCL's feature and recognition code: a cold build of the
   # fuzz targets then compiles about 20 files instead of about 150 (README "Reliability").
   set(MODELSEG_FUZZ_READER_SOURCES
-      dataset/scene_cloud.cpp dataset/scene_io.cpp dataset/groundtruth.cpp dataset/png_io.cpp
+      dataset/scene_cloud.cpp dataset/scene_io.cpp dataset/cloud_fields.cpp dataset/groundtruth.cpp dataset/png_io.cpp
       models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp models/stl_ascii.cpp
       report/compare.cpp report/records.cpp report/csv.cpp
       evaluation/segmentation_metrics.cpp evaluation/contingency.cpp evaluation/boundary.cpp)

@@ -9,7 +9,6 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
-#include <pcl/conversions.h>
 #include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -19,6 +18,7 @@
 #include "core/error.hpp"
 #include "core/pcd_header_check.hpp"
 #include "core/ply_header_check.hpp"
+#include "dataset/cloud_fields.hpp"
 #include "models/catalog.hpp"
 #include "models/mesh_io.hpp"
 
@@ -38,6 +38,13 @@ std::string format_number(double x) {
   return s.str();
 }
 
+/// "12 (0.75%)" of `total`.
+std::string share(std::size_t n, std::size_t total) {
+  return std::to_string(n) + " (" + format_number(total == 0 ? 0.0 : 100.0 * double(n) / double(total)) + "%)";
+}
+
+std::string interval(double a, double b) { return "[" + format_number(a) + ", " + format_number(b) + "]"; }
+
 /// PCL's readers print their own complaints; the project reports errors in its own words.
 class QuietConsole {
  public:
@@ -49,6 +56,38 @@ class QuietConsole {
  private:
   pcl::console::VERBOSITY_LEVEL level_;
 };
+
+enum class SceneFormat { pcd, ply };
+
+/// PLY by its first bytes ("ply"), PCD by its first line as PCL's PCDReader reads a header (the
+/// first non-empty line's first word starts with "#" or a PCD key, PCL matching keys by prefix);
+/// anything else is refused here, before a reader makes a vaguer complaint of it ("has no x, y,
+/// z fields" for a NumPy array). A few formats users give instead are named.
+SceneFormat scene_format(const fs::path& file) {
+  const std::string head = read_file_head(file, 4096);
+  if (head.empty()) throw InputError(file, "is empty, expected a PCD or PLY scene file");
+  if (head.compare(0, 3, "ply") == 0) return SceneFormat::ply;
+  static const std::pair<std::string, const char*> known[] = {
+      {"\x93NUMPY", "a NumPy array (.npy)"},
+      {"PK\x03\x04", "a ZIP archive (a NumPy .npz?)"},
+      {"\x89PNG", "a PNG image"},
+      {"LASF", "a LAS point cloud"},
+  };
+  for (const auto& [magic, what] : known)
+    if (head.compare(0, magic.size(), magic) == 0)
+      throw InputError(file, std::string("is not a PCD or PLY file: it is ") + what +
+                                 "; save the points as PLY or PCD (e.g. with Open3D's o3d.io.write_point_cloud)");
+  std::istringstream lines(head);
+  std::string line;
+  while (std::getline(lines, line) && line.empty()) {
+  }
+  std::istringstream words(line);
+  std::string key;
+  words >> key;
+  for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+    if (!key.empty() && key.rfind(k, 0) == 0) return SceneFormat::pcd;
+  throw InputError(file, "is not a PCD or PLY file (it starts with neither \"ply\" nor a PCD header line)");
+}
 
 }  // namespace
 
@@ -77,7 +116,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   out.path = file;
 
   // Units: the option, else the PLY's comment, else metres.
-  const bool is_ply = read_file_head(file, 3) == "ply";
+  const bool is_ply = scene_format(file) == SceneFormat::ply;
   const std::string comment = is_ply ? ply_units_comment(file) : "";
   if (!options.units.empty()) {
     out.units = options.units;
@@ -129,33 +168,14 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   }
   if (rc < 0)
     throw InputError(file, std::string("cannot be read: truncated or corrupt ") + (is_ply ? "PLY" : "PCD") + " file");
-  if (!has_field(blob, "x") || !has_field(blob, "y") || !has_field(blob, "z"))
-    throw InputError(file, "has no x, y, z fields");
-  if (blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height)
-    throw InputError(file, "truncated: fewer points than the header declares");
-  if (blob.width == 0 || blob.height == 0) throw InputError(file, "has no points");  // PCL's conversion indexes point 0
-  // PCL's conversion copies each field from its offset in every point: a field reaching past the
-  // point (a corrupt header PCL accepted) reads past the body (found by fuzz_pcd_scene).
-  for (const auto& f : blob.fields) {
-    const std::uint64_t end = std::uint64_t{f.offset} + static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(f.count, 1);
-    if (end > blob.point_step)
-      throw InputError(file, "corrupt header: field " + quote_cut(f.name, 40) + " ends at byte " + std::to_string(end) +
-                                 " of a " + std::to_string(blob.point_step) + "-byte point");
-  }
-  if (std::uint64_t{blob.row_step} < std::uint64_t{blob.width} * blob.point_step)
-    throw InputError(file, "corrupt header: rows of " + std::to_string(blob.row_step) + " bytes hold fewer than " +
-                               std::to_string(blob.width) + " points");
-  out.has_colour = has_field(blob, "rgb") || has_field(blob, "rgba");
-  out.has_normals = has_field(blob, "normal_x");
+  if (blob.width == 0 || blob.height == 0) throw InputError(file, "has no points");
+  SceneFields fields;
+  const SceneCloudPtr cloud = scene_cloud_from_fields(blob, file, &fields);
+  out.has_colour = fields.has_colour;
+  out.has_normals = fields.has_normals;
+  out.coordinate_type = fields.coordinates;
+  out.colour_fields = fields.colour;
   out.organized = blob.height > 1;
-
-  auto cloud = std::make_shared<SceneCloud>();
-  {
-    QuietConsole quiet;  // "Failed to find match for field 'rgba'" for clouds without colour
-    pcl::fromPCLPointCloud2(blob, *cloud);
-  }
-  if (!out.has_colour)
-    for (auto& p : cloud->points) p.r = p.g = p.b = 0, p.a = 255;
 
   // The sensor.
   if (options.viewpoint) {
@@ -191,7 +211,9 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     if (!std::isfinite(range[i])) range[i] = std::numeric_limits<double>::infinity();
     finite_range.push_back(range[i]);
   }
-  if (finite_range.empty()) throw InputError(file, "has no finite point");
+  const std::size_t invalid_points = cloud->size() - finite_range.size();
+  if (finite_range.empty())
+    throw InputError(file, "has no finite point (all " + std::to_string(cloud->size()) + " are NaN or infinite)");
   auto mid = finite_range.begin() + static_cast<std::ptrdiff_t>(finite_range.size() / 2);
   std::nth_element(finite_range.begin(), mid, finite_range.end());
   const double median = *mid;
@@ -219,6 +241,21 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   mid = kept.begin() + static_cast<std::ptrdiff_t>(kept.size() / 2);
   std::nth_element(kept.begin(), mid, kept.end());
   const double depth = *mid;
+  // What was measured, for the messages below: the points at the origin (coordinates that
+  // reached the file as zeros), the invalid ones and the bounding box, in metres.
+  std::size_t zero_points = 0;
+  Eigen::Vector3d low = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), high = -low;
+  for (const auto& p : cloud->points) {
+    if (!std::isfinite(p.x)) continue;
+    zero_points += p.x == 0.f && p.y == 0.f && p.z == 0.f;
+    low = low.cwiseMin(p.getVector3fMap().cast<double>());
+    high = high.cwiseMax(p.getVector3fMap().cast<double>());
+  }
+  const std::string types = "x, y, z " + (fields.coordinates == "mixed" ? std::string("of mixed types") : "of type " + fields.coordinates);
+  if (zero_points == kept.size())
+    throw InputError(file, "every point is at x = y = z = 0 (" + std::to_string(kept.size()) + " point" +
+                               (kept.size() == 1 ? "" : "s") + ", " + types + "): the file holds no positions" +
+                               (invalid_points > 0 ? " (and " + std::to_string(invalid_points) + " invalid points)" : ""));
   if (!(depth >= min_plausible_depth && depth <= max_plausible_depth)) {
     std::string hint;
     const double in_m = depth;  // in the unit read
@@ -230,7 +267,11 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
       hint = "expected metres (or give --units)";
     throw InputError(file, "implausible units: median distance from the sensor is " + format_number(depth) +
                                " m read as " + out.units + " (plausible: " + format_number(min_plausible_depth) +
-                               " to " + format_number(max_plausible_depth) + " m); " + hint);
+                               " to " + format_number(max_plausible_depth) + " m); " + hint + "; measured over " +
+                               std::to_string(cloud->size()) + " points: " + share(zero_points, cloud->size()) +
+                               " at x = y = z = 0, " + share(invalid_points + out.implausible_points, cloud->size()) +
+                               " invalid or out of range; bounding box x " + interval(low.x(), high.x()) + ", y " +
+                               interval(low.y(), high.y()) + ", z " + interval(low.z(), high.z()) + " m (" + types + ")");
   }
   cloud->is_dense = out.implausible_points == 0 && out.finite_points == static_cast<int>(cloud->size());
   out.cloud = cloud;
