@@ -143,6 +143,27 @@ TEST_F(SceneFields, CoordinatesOfEveryTypeInEveryFormatGiveTheSamePoints) {
   }
 }
 
+// PLY's other spelling of its types (int8 ... float64, as some writers use) reads the same.
+TEST_F(SceneFields, PlyTypeNamesInTheirSizedSpellingReadTheSame) {
+  const auto points = millimetre_patch();
+  for (const FileFormat format : {FileFormat::ply_ascii, FileFormat::ply_binary}) {
+    for (test::FieldType type : test::all_field_types()) {
+      SCOPED_TRACE(std::string(test::format_name(format)) + " " + type.canonical);
+      type.ply = type.canonical;
+      CloudLayout layout;
+      layout.xyz = type;
+      layout.colour = ColourLayout::channels;
+      layout.colour_type.ply = "uint8";
+      const fs::path f = file(format, "sized_" + type.canonical);
+      test::write_typed_cloud(f, format, layout, points);
+      const SceneFile read = read_scene(f, millimetres());
+      EXPECT_EQ(read.coordinate_type, type.canonical);
+      expect_points(read, points, 0.001);
+      expect_colours(read, points, false);
+    }
+  }
+}
+
 // PCD's 8-byte integers (TYPE I or U, SIZE 8), which no PLY type has.
 TEST_F(SceneFields, PcdSixtyFourBitIntegerCoordinates) {
   const auto points = millimetre_patch();
