@@ -3,7 +3,8 @@
 // Written by hand because PCL's own conversion (pcl::fromPCLPointCloud2) copies a field only
 // when its datatype is the point type's: float64 or integer x, y, z (Open3D's PLY default,
 // `SIZE 8 TYPE F` in a PCD) and float or ushort red, green, blue are skipped without a word, and
-// the points arrive as zeros and the colour as black.
+// the points arrive as zeros and the colour as black. The fields are read value by value with
+// core/point_fields.hpp.
 #include "dataset/cloud_fields.hpp"
 
 #include <algorithm>
@@ -11,7 +12,6 @@
 #include <cstdint>
 #include <cstring>
 #include <limits>
-#include <optional>
 #include <sstream>
 #include <vector>
 
@@ -21,6 +21,7 @@
 #include <pcl/point_types.h>
 
 #include "core/error.hpp"
+#include "core/point_fields.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -29,105 +30,11 @@ namespace {
 
 using Field = pcl::PCLPointField;
 
-/// The type's name as the file formats say it, or "" for a datatype PCL does not define.
-std::string type_name(std::uint8_t t) {
-  switch (t) {
-    case Field::INT8: return "int8";
-    case Field::UINT8: return "uint8";
-    case Field::INT16: return "int16";
-    case Field::UINT16: return "uint16";
-    case Field::INT32: return "int32";
-    case Field::UINT32: return "uint32";
-    case Field::INT64: return "int64";
-    case Field::UINT64: return "uint64";
-    case Field::FLOAT32: return "float32";
-    case Field::FLOAT64: return "float64";
-    case Field::BOOL: return "bool";
-    default: return "";
-  }
-}
-
-std::string describe_type(std::uint8_t t) {
-  const std::string name = type_name(t);
-  return name.empty() ? "an unknown type (datatype " + std::to_string(int(t)) + ")" : "type " + name;
-}
-
-bool is_numeric(std::uint8_t t) { return t != Field::BOOL && !type_name(t).empty(); }
-
-template <typename T>
-double load(const std::uint8_t* p) {
-  T v;
-  std::memcpy(&v, p, sizeof v);
-  return static_cast<double>(v);
-}
-
-/// The value at `p` of a numeric datatype, as a double (exact for every type but 64-bit
-/// integers beyond 2^53, far beyond any coordinate).
-double read_number(const std::uint8_t* p, std::uint8_t t) {
-  switch (t) {
-    case Field::INT8: return load<std::int8_t>(p);
-    case Field::UINT8: return load<std::uint8_t>(p);
-    case Field::INT16: return load<std::int16_t>(p);
-    case Field::UINT16: return load<std::uint16_t>(p);
-    case Field::INT32: return load<std::int32_t>(p);
-    case Field::UINT32: return load<std::uint32_t>(p);
-    case Field::INT64: return load<std::int64_t>(p);
-    case Field::UINT64: return load<std::uint64_t>(p);
-    case Field::FLOAT32: return load<float>(p);
-    case Field::FLOAT64: return load<double>(p);
-    default: return std::numeric_limits<double>::quiet_NaN();
-  }
-}
-
-const Field* find_field(const pcl::PCLPointCloud2& blob, const std::string& name) {
-  for (const auto& f : blob.fields)
-    if (f.name == name) return &f;
-  return nullptr;
-}
-
-std::string named(const std::string& name) { return "\"" + quote_cut(name, 40) + "\""; }
-
-/// `f` holds one value per point (COUNT 1, a PLY scalar property).
-void require_one_value(const fs::path& file, const Field& f, const std::string& role) {
-  if (f.count != 1)
-    throw InputError(file, "field " + named(f.name) + " has " + std::to_string(f.count) + " values per point (" + role +
-                               " needs one: COUNT 1, a PLY scalar property)");
-}
-
-/// `f` is one number per point of any numeric type.
-void require_number(const fs::path& file, const Field& f, const std::string& role) {
-  require_one_value(file, f, role);
-  if (!is_numeric(f.datatype))
-    throw InputError(file, "field " + named(f.name) + " has " + describe_type(f.datatype) + ", which cannot be read as " +
-                               role + " (readable: int8, uint8, int16, uint16, int32, uint32, int64, uint64, float32, float64)");
-}
-
-/// The blob's layout holds its points: each field within the point, each row within the data.
-void check_layout(const pcl::PCLPointCloud2& blob, const fs::path& file) {
-  if (blob.data.size() < static_cast<std::size_t>(blob.row_step) * blob.height)
-    throw InputError(file, "truncated: fewer points than the header declares");
-  // A field reaching past the point (a corrupt header PCL accepted) would be read past the body
-  // (found by fuzz_pcd_scene).
-  for (const auto& f : blob.fields) {
-    const std::uint64_t end = std::uint64_t{f.offset} + static_cast<std::uint64_t>(pcl::getFieldSize(f.datatype)) * std::max<std::uint32_t>(f.count, 1);
-    if (end > blob.point_step)
-      throw InputError(file, "corrupt header: field " + quote_cut(f.name, 40) + " ends at byte " + std::to_string(end) +
-                                 " of a " + std::to_string(blob.point_step) + "-byte point");
-  }
-  if (std::uint64_t{blob.row_step} < std::uint64_t{blob.width} * blob.point_step)
-    throw InputError(file, "corrupt header: rows of " + std::to_string(blob.row_step) + " bytes hold fewer than " +
-                               std::to_string(blob.width) + " points");
-}
-
 /// One numeric field of every point: reader(i) is point i's value (i in file order).
 class FieldReader {
  public:
   FieldReader(const pcl::PCLPointCloud2& blob, const Field& f) : blob_(blob), f_(f) {}
-  double operator()(std::size_t i) const {
-    const std::size_t v = i / blob_.width, u = i % blob_.width;
-    return read_number(blob_.data.data() + v * blob_.row_step + u * blob_.point_step + f_.offset, f_.datatype);
-  }
-  const Field& field() const { return f_; }
+  double operator()(std::size_t i) const { return point_field_value(blob_, f_, i); }
 
  private:
   const pcl::PCLPointCloud2& blob_;
@@ -151,9 +58,9 @@ std::string format_value(double v) {
 
 /// Packed colour: `rgba` or `rgb`, 4 bytes of 0xAARRGGBB.
 void read_packed_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, const Field& f, SceneCloud& cloud) {
-  require_one_value(file, f, "a packed colour");
+  require_single_value(file, f, "a packed colour");
   if (f.datatype != Field::FLOAT32 && f.datatype != Field::UINT32 && f.datatype != Field::INT32)
-    throw InputError(file, "field " + named(f.name) + " has " + describe_type(f.datatype) +
+    throw InputError(file, "field " + point_field_label(f.name) + " has " + describe_point_field_type(f.datatype) +
                                ", which cannot be read as a packed colour (readable: float32, uint32, int32 holding 0xAARRGGBB)");
   const bool alpha = f.name == "rgba";
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -171,10 +78,10 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
                          SceneCloud& cloud, const std::vector<bool>& valid) {
   bool any_float = false;
   for (const Field* f : channels) {
-    require_one_value(file, *f, "a colour channel");
+    require_single_value(file, *f, "a colour channel");
     if (f->datatype != Field::UINT8 && f->datatype != Field::UINT16 && f->datatype != Field::FLOAT32 &&
         f->datatype != Field::FLOAT64)
-      throw InputError(file, "field " + named(f->name) + " has " + describe_type(f->datatype) +
+      throw InputError(file, "field " + point_field_label(f->name) + " has " + describe_point_field_type(f->datatype) +
                                  ", which cannot be read as a colour channel (readable: uint8 0-255, uint16 0-65535, "
                                  "float32 or float64 0-1 or 0-255)");
     any_float = any_float || f->datatype == Field::FLOAT32 || f->datatype == Field::FLOAT64;
@@ -191,7 +98,7 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
         if (!valid[i]) continue;
         const double c = read(i);
         if (!(c >= 0.0 && c <= 255.0))
-          throw InputError(file, "field " + named(f->name) + " holds " + format_value(c) + " at point " +
+          throw InputError(file, "field " + point_field_label(f->name) + " holds " + format_value(c) + " at point " +
                                      std::to_string(i + 1) + " of " + std::to_string(cloud.size()) +
                                      " (a float colour channel holds 0-1 or 0-255)");
         largest = std::max(largest, c);
@@ -215,13 +122,13 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
 }  // namespace
 
 SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs::path& file, SceneFields* fields) {
-  check_layout(blob, file);
-  const Field* xyz[3] = {find_field(blob, "x"), find_field(blob, "y"), find_field(blob, "z")};
+  check_point_field_layout(blob, file);
+  const Field* xyz[3] = {find_point_field(blob, "x"), find_point_field(blob, "y"), find_point_field(blob, "z")};
   if (!xyz[0] || !xyz[1] || !xyz[2]) throw InputError(file, "has no x, y, z fields");
-  for (const Field* f : xyz) require_number(file, *f, "a coordinate");
+  for (const Field* f : xyz) require_number_field(file, *f, "a coordinate");
   SceneFields info;
   info.coordinates = xyz[0]->datatype == xyz[1]->datatype && xyz[1]->datatype == xyz[2]->datatype
-                         ? type_name(xyz[0]->datatype)
+                         ? point_field_type_name(xyz[0]->datatype)
                          : "mixed";
 
   auto cloud = std::make_shared<SceneCloud>();
@@ -241,30 +148,30 @@ SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs:
 
   // Normals: PCL's names or Open3D's; a set in part is no normals.
   for (const auto& names : {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
-    const Field* n[3] = {find_field(blob, names[0]), find_field(blob, names[1]), find_field(blob, names[2])};
+    const Field* n[3] = {find_point_field(blob, names[0]), find_point_field(blob, names[1]), find_point_field(blob, names[2])};
     if (!n[0] || !n[1] || !n[2]) continue;
-    for (const Field* f : n) require_number(file, *f, "a normal component");
+    for (const Field* f : n) require_number_field(file, *f, "a normal component");
     info.has_normals = true;
   }
 
   // Colour: packed or in channels, never both.
-  const Field* packed = find_field(blob, "rgba");
-  if (!packed) packed = find_field(blob, "rgb");
+  const Field* packed = find_point_field(blob, "rgba");
+  if (!packed) packed = find_point_field(blob, "rgb");
   std::vector<const Field*> channels;
   std::vector<std::string> present, missing;
   for (const char* name : {"red", "green", "blue"}) {
-    const Field* f = find_field(blob, name);
+    const Field* f = find_point_field(blob, name);
     (f ? present : missing).push_back(name);
     channels.push_back(f);
   }
   if (packed && !present.empty())
-    throw InputError(file, "has both a packed colour field " + named(packed->name) + " and a separate field " +
-                               named(present[0]) +
+    throw InputError(file, "has both a packed colour field " + point_field_label(packed->name) + " and a separate field " +
+                               point_field_label(present[0]) +
                                ": which one is the colour is ambiguous (in a PLY, red, green and blue must have one type)");
   if (packed) {
     read_packed_colour(blob, file, *packed, *cloud);
     info.has_colour = true;
-    info.colour = packed->name + " (" + type_name(packed->datatype) + ")";
+    info.colour = packed->name + " (" + point_field_type_name(packed->datatype) + ")";
   } else if (!present.empty()) {
     if (!missing.empty()) {
       std::string have, lack;
@@ -273,12 +180,12 @@ SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs:
       throw InputError(file, "has colour field" + std::string(present.size() > 1 ? "s " : " ") + have +
                                  " but no " + lack + " (a colour needs red, green and blue)");
     }
-    if (const Field* alpha = find_field(blob, "alpha")) channels.push_back(alpha);
+    if (const Field* alpha = find_point_field(blob, "alpha")) channels.push_back(alpha);
     read_channel_colour(blob, file, channels, *cloud, valid);
     info.has_colour = true;
     std::string types;
     for (const Field* f : channels)
-      if (types.find(type_name(f->datatype)) == std::string::npos) types += (types.empty() ? "" : ", ") + type_name(f->datatype);
+      if (types.find(point_field_type_name(f->datatype)) == std::string::npos) types += (types.empty() ? "" : ", ") + point_field_type_name(f->datatype);
     info.colour = std::string(channels.size() == 4 ? "red green blue alpha" : "red green blue") + " (" + types + ")";
   }
   if (fields) *fields = info;

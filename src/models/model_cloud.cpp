@@ -7,7 +7,6 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/common/io.h>
-#include <pcl/conversions.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
@@ -17,6 +16,7 @@
 
 #include "core/error.hpp"
 #include "core/pcd_header_check.hpp"
+#include "core/point_fields.hpp"
 #include "core/ply_header_check.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
@@ -61,28 +61,37 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   if (!has_field(raw, "x") || !has_field(raw, "y") || !has_field(raw, "z"))
     throw InputError(file, "point cloud has no x, y, z fields");
 
-  if (raw.width == 0 || raw.height == 0) throw InputError(file, "point cloud has no points");  // PCL's conversion indexes point 0
-  pcl::PointCloud<pcl::PointXYZ> xyz;
-  pcl::fromPCLPointCloud2(raw, xyz);
-  const bool file_normals = has_field(raw, "normal_x") && has_field(raw, "normal_y") && has_field(raw, "normal_z");
-  pcl::PointCloud<pcl::Normal> normals_in;
-  if (file_normals) pcl::fromPCLPointCloud2(raw, normals_in);
+  if (raw.width == 0 || raw.height == 0) throw InputError(file, "point cloud has no points");
+  // The fields of any numeric type (PCL's conversion would leave double x, y, z as zeros), the
+  // normals under PCL's names or Open3D's (nx ny nz).
+  check_point_field_layout(raw, file);
+  const pcl::PCLPointField* xyz[3] = {find_point_field(raw, "x"), find_point_field(raw, "y"), find_point_field(raw, "z")};
+  for (const auto* f : xyz) require_number_field(file, *f, "a coordinate");
+  const pcl::PCLPointField* nf[3] = {nullptr, nullptr, nullptr};
+  for (const auto& names : {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
+    if (nf[0]) break;
+    const pcl::PCLPointField* n[3] = {find_point_field(raw, names[0]), find_point_field(raw, names[1]), find_point_field(raw, names[2])};
+    if (!n[0] || !n[1] || !n[2]) continue;
+    for (int k = 0; k < 3; ++k) require_number_field(file, *n[k], "a normal component"), nf[k] = n[k];
+  }
+  const bool file_normals = nf[0] != nullptr;
 
   // Finite points, in metres; the file's normals if every one of them is usable.
   std::vector<Eigen::Vector3d> pts;
   std::vector<SurfaceSample> with_normals;
   bool normals_ok = file_normals;
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
-  for (std::size_t i = 0; i < xyz.size(); ++i) {
-    const auto& q = xyz[i];
-    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z)) continue;
-    const Eigen::Vector3d p(q.x, q.y, q.z);
+  const std::size_t n_points = static_cast<std::size_t>(raw.width) * raw.height;
+  for (std::size_t i = 0; i < n_points; ++i) {
+    const Eigen::Vector3d p(point_field_value(raw, *xyz[0], i), point_field_value(raw, *xyz[1], i),
+                            point_field_value(raw, *xyz[2], i));
+    if (!p.allFinite()) continue;
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
     pts.push_back(p * scale);
     if (file_normals) {
-      const auto& m = normals_in[i];
-      const Eigen::Vector3d n(m.normal_x, m.normal_y, m.normal_z);
+      const Eigen::Vector3d n(point_field_value(raw, *nf[0], i), point_field_value(raw, *nf[1], i),
+                              point_field_value(raw, *nf[2], i));
       if (!n.allFinite() || n.norm() < 1e-6) normals_ok = false;
       if (normals_ok) with_normals.push_back({p * scale, n.normalized()});
     }

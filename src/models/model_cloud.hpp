@@ -16,12 +16,14 @@
 
 namespace modelseg {
 
-/// A point-cloud model converted from `units` to metres. Non-finite points are dropped. Normals
-/// come from the file (PCD normal_x/y/z, PLY nx/ny/nz) when all are finite and non-zero; else
+/// A point-cloud model converted from `units` to metres, its x, y, z and normals of any numeric
+/// type (core/point_fields.hpp: float64 as Open3D writes them, integers). Non-finite points are
+/// dropped. Normals come from the file (normal_x/y/z or nx/ny/nz) when all are finite and
+/// non-zero; else
 /// they are estimated (pcl::NormalEstimation, config.normal_neighbours nearest neighbours)
 /// and oriented as config.normal_orientation says; points whose normal cannot be estimated
-/// are dropped. InputError naming the file if it is unreadable, corrupt, empty or implausibly
-/// sized for its units.
+/// are dropped. InputError naming the file if it is unreadable, corrupt, empty, implausibly
+/// sized for its units, or has a coordinate or normal field that is no single number per point.
 ModelCloudPtr load_point_model(const std::filesystem::path& file, const std::string& units,
                                const SamplingConfig& config);
 
