@@ -1,5 +1,7 @@
 #include "segmentation/label_cloud.hpp"
 
+#include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include <pcl/PCLPointCloud2.h>
@@ -10,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/pcd_header_check.hpp"
+#include "core/point_fields.hpp"
 
 namespace modelseg {
 
@@ -42,17 +45,28 @@ LabelCloud load_label_cloud(const std::filesystem::path& pcd_file) {
   pcl::PCDReader reader;
   if (reader.read(pcd_file.string(), blob) != 0)
     throw InputError(pcd_file, "is not a readable PCD file");
-  bool has_label = false;
-  for (const auto& f : blob.fields) has_label = has_label || f.name == "label";
-  if (!has_label) throw InputError(pcd_file, "has no 'label' field");
-  if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");  // PCL's conversion indexes point 0
-  pcl::PointCloud<pcl::Label> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
+  const pcl::PCLPointField* label = find_point_field(blob, "label");
+  if (!label) throw InputError(pcd_file, "has no 'label' field");
+  if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");
+  // The label of any numeric type, read value by value (core/point_fields.hpp): PCL's conversion
+  // to pcl::Label copies only a uint32 field and leaves the labels of any other type at 0.
+  check_point_field_layout(blob, pcd_file);
+  require_number_field(pcd_file, *label, "a segment label");
   LabelCloud out;
-  out.width = int(cloud.width);
-  out.height = int(cloud.height);
-  out.labels.reserve(cloud.size());
-  for (const auto& p : cloud) out.labels.push_back(p.label);
+  out.width = int(blob.width);
+  out.height = int(blob.height);
+  const std::size_t n = static_cast<std::size_t>(blob.width) * blob.height;
+  out.labels.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = point_field_value(blob, *label, i);
+    if (!(v >= 0.0 && v <= 4294967295.0 && v == std::floor(v))) {
+      std::ostringstream value;
+      value << v;
+      throw InputError(pcd_file, "field \"label\" holds " + value.str() + " at point " + std::to_string(i + 1) +
+                                     " (a segment label is a whole number, 0 to 4294967295)");
+    }
+    out.labels.push_back(static_cast<std::uint32_t>(v));
+  }
   return out;
 }
 

@@ -21,8 +21,10 @@ struct LabelCloud {
   std::vector<std::uint32_t> labels;
 };
 
-/// Reads the labels of a PCD with a `label` field; InputError naming the file if it is missing,
-/// unreadable or has no label field.
+/// Reads the labels of a PCD with a `label` field of any numeric type (uint32 as PCL writes it,
+/// uint16 or int32 as other tools do, a float holding whole numbers); InputError naming the
+/// file if it is missing, unreadable, has no label field, or a label that is not a whole number
+/// from 0 to 4294967295.
 LabelCloud load_label_cloud(const std::filesystem::path& pcd_file);
 
 }  // namespace modelseg

@@ -75,6 +75,7 @@ struct CloudLayout {
   FieldType colour_type = field_type("uint8");
   bool alpha = false;
   std::vector<std::string> comments;  ///< PLY `comment` lines
+  std::size_t width = 0;  ///< PCD only: an organized cloud of this width (0: one row)
 };
 
 namespace detail {
@@ -177,7 +178,9 @@ inline void write_typed_cloud(const std::filesystem::path& file, FileFormat form
     for (const auto& t : types) out += std::string(" ") + t.pcd;
     out += "\nCOUNT";
     for (std::size_t k = 0; k < names.size(); ++k) out += " 1";
-    out += "\nWIDTH " + std::to_string(points.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
+    const std::size_t width = layout.width ? layout.width : points.size();
+    out += "\nWIDTH " + std::to_string(width) + "\nHEIGHT " + std::to_string(points.size() / width) +
+           "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
            std::to_string(points.size()) + "\nDATA " + (is_binary(format) ? "binary" : "ascii") + "\n";
   }
   for (const auto& p : points) {
