@@ -15,8 +15,10 @@
 //       properties into this field.
 //       separate `red green blue [alpha]` fields: uint8 (0-255 as they are), uint16 (0-65535,
 //       scaled to 0-255: v / 257 rounded), float32 or float64 (if no value of the cloud's
-//       colour fields exceeds 1, the colour is 0-1 and is scaled by 255 and rounded; otherwise
-//       it is 0-255 and rounded). Without alpha the alpha is 255.
+//       float colour fields exceeds 1, the colour is 0-1 and is scaled by 255 and rounded;
+//       otherwise it is 0-255 and rounded; a value below 0, above 255 or not a number is an
+//       error; points with invalid coordinates are not looked at). Without alpha the alpha is
+//       255.
 //     Without colour every point is black (r = g = b = 0, a = 255).
 // A field the conversion needs but cannot convert (more than one value per point, a type not
 // listed, a colour value outside its range, a colour given twice or in part) is an InputError

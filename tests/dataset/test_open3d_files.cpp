@@ -58,6 +58,10 @@ TEST(Open3dFiles, EachReadsAsThePointsAndColoursGivenToOpen3d) {
       {"scan_compressed.pcd", "float32", 0.0, true},
       {"scan_ascii.pcd", "float32", 3e-8, true},  // 10 significant digits: within a float's step
       {"scan_ascii.ply", "float64", 5.3e-7, true},  // 6 digits (Open3D's ASCII PLY): half a step, and a float's
+      // The tensor API: float red green blue of 0-1.
+      {"tensor_float_colour.ply", "float32", 0.0, true},
+      {"tensor_double_float_colour.ply", "float64", 0.0, true},
+      {"tensor_float_colour_ascii.ply", "float32", 5.3e-7, true},
   };
   for (const Fixture& f : fixtures) {
     SCOPED_TRACE(f.name);
@@ -65,6 +69,9 @@ TEST(Open3dFiles, EachReadsAsThePointsAndColoursGivenToOpen3d) {
     EXPECT_EQ(s.coordinate_type, f.coordinate_type);
     EXPECT_EQ(s.has_normals, f.normals_and_colour);
     EXPECT_EQ(s.has_colour, f.normals_and_colour);
+    if (std::string(f.name).rfind("tensor", 0) == 0) {
+      EXPECT_EQ(s.colour_fields, "red green blue (float32)");
+    }
     EXPECT_FALSE(s.organized);
     EXPECT_EQ(s.finite_points, 240);
     ASSERT_EQ(s.cloud->size(), want.size());

@@ -3,8 +3,9 @@
 
 A small scan as Open3D saves one: 240 points on a curved patch 0.2-0.35 m in front of a sensor
 at the origin looking along -z, with normals and colours, saved by o3d.io.write_point_cloud as
-PLY (binary and ASCII) and PCD (binary, ASCII and binary_compressed), and as a PLY of points
-only. expected.txt holds what was given to Open3D: x y z nx ny nz (float64, 17 digits) and the
+PLY (binary and ASCII) and PCD (binary, ASCII and binary_compressed), as a PLY of points only,
+and by the tensor API (o3d.t.io.write_point_cloud, colours as float red green blue, positions
+float32 or float64). expected.txt holds what was given to Open3D: x y z nx ny nz (float64, 17 digits) and the
 colour as 0-255 integers (Open3D takes colours as 0-1 floats; each is given as (k + 0.25) / 255,
 so a writer that rounds and one that truncates both store k).
 
@@ -51,14 +52,39 @@ def main():
         "scan_compressed.pcd": (cloud, dict(write_ascii=False, compressed=True)),
         "points_only.ply": (bare, dict(write_ascii=False)),
     }
+    # The tensor API (o3d.t) writes colours of float type as float red green blue (0-1).
+    tensor = {}
+    for dtype in (o3d.core.float32, o3d.core.float64):
+        t = o3d.t.geometry.PointCloud()
+        t.point.positions = o3d.core.Tensor(points, dtype)
+        t.point.normals = o3d.core.Tensor(normals, dtype)
+        t.point.colors = o3d.core.Tensor((colours + 0.25) / 255.0, o3d.core.float32)
+        tensor[dtype] = t
+    tensor_files = {
+        "tensor_float_colour.ply": (tensor[o3d.core.float32], dict(write_ascii=False)),
+        "tensor_float_colour_ascii.ply": (tensor[o3d.core.float32], dict(write_ascii=True)),
+        "tensor_double_float_colour.ply": (tensor[o3d.core.float64], dict(write_ascii=False)),
+    }
+    for name, (c, options) in tensor_files.items():
+        path = os.path.join(HERE, name)
+        assert o3d.t.io.write_point_cloud(path, c, **options), path
+    files.update(tensor_files)
     for name, (c, options) in files.items():
         path = os.path.join(HERE, name)
-        assert o3d.io.write_point_cloud(path, c, **options), path
-        back = o3d.io.read_point_cloud(path)
-        assert len(back.points) == len(points), name
-        assert np.allclose(np.asarray(back.points), points, atol=1e-7), name
-        if c.has_colors():
-            assert (np.rint(np.asarray(back.colors) * 255).astype(int) == colours).all(), name
+        if name not in tensor_files:
+            assert o3d.io.write_point_cloud(path, c, **options), path
+        if name in tensor_files:
+            # Open3D's legacy reader takes float colours for 0-255 (255 times too dark): read
+            # these back as the tensor API wrote them.
+            back = o3d.t.io.read_point_cloud(path)
+            back_points, back_colours = back.point.positions.numpy(), back.point.colors.numpy()
+        else:
+            back = o3d.io.read_point_cloud(path)
+            back_points, back_colours = np.asarray(back.points), np.asarray(back.colors)
+        assert len(back_points) == len(points), name
+        assert np.allclose(back_points, points, atol=1e-6), name
+        if name in tensor_files or c.has_colors():
+            assert (np.rint(back_colours * 255).astype(int) == colours).all(), name
     with open(os.path.join(HERE, "expected.txt"), "w") as out:
         out.write("# x y z nx ny nz (float64, as given to Open3D) r g b (0-255)\n")
         for p, n, c in zip(points, normals, colours):
