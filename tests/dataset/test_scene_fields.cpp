@@ -308,7 +308,8 @@ TEST_F(SceneFields, FloatColourIsZeroToOneUnlessAValueExceedsOne) {
   EXPECT_EQ(int((*white.cloud)[7].g), 255);
 }
 
-// The PLY colour of float red green blue was "the scene has no colour" before: it has colour.
+// Float red green blue properties of a PLY are colour: every point has one (not "the scene has
+// no colour").
 TEST_F(SceneFields, FloatRedGreenBlueIsColour) {
   auto points = metre_patch();
   CloudLayout layout;

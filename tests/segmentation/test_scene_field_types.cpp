@@ -1,7 +1,7 @@
 // Field types the segmentation meets in users' files: a scene's colour as float or ushort red,
-// green, blue channels (dataset/cloud_fields.hpp) segments as its packed-colour version does (the
-// float one was "the scene has no colour" and depth only), and a segment-label PCD
-// (segmentation/label_cloud.hpp) with a label of any numeric type reads the same labels.
+// green, blue channels (dataset/cloud_fields.hpp) segments as its packed-colour version does (not
+// depth only, as a scene without colour), and a segment-label PCD (segmentation/label_cloud.hpp)
+// with a label of any numeric type reads the same labels.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -81,8 +81,7 @@ TEST(SceneFieldTypes, FloatAndUshortColourSegmentAsPackedColourDoes) {
     EXPECT_EQ(segment_scene(*f.cloud, {}, &w), reference);
     EXPECT_TRUE(w.empty());
   }
-  // Without colour (what float channels gave when they were dropped) the red and the blue
-  // part of the plane are not told apart.
+  // Without colour the red and the blue part of the plane are not told apart.
   layout.colour = test::ColourLayout::none;
   test::write_typed_cloud(dir.path / "none.pcd", test::FileFormat::pcd_binary, layout, points);
   std::vector<std::string> w;
