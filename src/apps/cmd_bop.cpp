@@ -1,4 +1,4 @@
-// BOP interoperability (issue 14): `modelseg export-bop RESULTS_DIR --out DIR` writes every
+// BOP interoperability (docs/bop.md): `modelseg export-bop RESULTS_DIR --out DIR` writes every
 // method's hypotheses as BOP19 results files; `modelseg dataset import-bop` and
 // `modelseg dataset export-bop` (added to the dataset command here) convert datasets.
 #include <iostream>

@@ -1,5 +1,5 @@
 #pragma once
-// `modelseg merge DIR... --out DIR` (issue 9): combines the outputs of `bench --shard K/N` or
+// `modelseg merge DIR... --out DIR` (docs/scale.md): combines the outputs of `bench --shard K/N` or
 // `sweep --shard K/N` runs into exactly what one process would have written (timings and the
 // run blocks aside). Checked before anything is written: every DIR has a finished shard's
 // manifest (DIR/shard.json); all are of one kind, one N, one configuration (every setting's

@@ -291,7 +291,7 @@ std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchC
   }
   figures.insert(figures.end(), run.figures.begin(), run.figures.end());
   const double bop_t0 = wall_seconds(), bop_c0 = process_cpu_seconds();
-  const json bop = bop_run_scores(plan, config, run.records, run.warnings);  // BOP19 AR (issue 14)
+  const json bop = bop_run_scores(plan, config, run.records, run.warnings);  // BOP19 AR (docs/bop.md)
   info["bop_wall_s"] = wall_seconds() - bop_t0;
   info["bop_cpu_s"] = process_cpu_seconds() - bop_c0;
   info["warnings"] = run.warnings;

@@ -1,5 +1,5 @@
 #pragma once
-// Sharding a run over processes (issue 9). A run's work is a list of (setting, scene) items in a
+// Sharding a run over processes (docs/scale.md). A run's work is a list of (setting, scene) items in a
 // fixed order: setting by setting (a plain bench has one setting), scenes in dataset order, item
 // i = setting * scenes + scene. `--shard K/N` runs the items i with i % N == K - 1 (items K,
 // K+N, K+2N, ... counted from 1) and writes their records plus DIR/shard.json, the manifest

@@ -1,5 +1,5 @@
 #pragma once
-// `modelseg sweep` and sharded `modelseg bench` (issue 9): runs the (setting, scene) items of a
+// `modelseg sweep` and sharded `modelseg bench` (docs/scale.md): runs the (setting, scene) items of a
 // run (bench/shard.hpp) through one StageCache (bench/stage_cache.hpp), scene by scene with every
 // setting of a scene in a row, so the stages a setting shares with the previous one are reused.
 //

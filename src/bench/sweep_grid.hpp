@@ -1,5 +1,5 @@
 #pragma once
-// The grid of a parameter sweep (issue 9): a JSON file
+// The grid of a parameter sweep (docs/scale.md): a JSON file
 //
 //   {"product":  {"point_based.labeling.k": [1, 4, 8], "library.descriptor.support_radius": [0.02, 0.03]},
 //    "settings": [{}, {"segment_based": {"min_patch_points": 200}}]}

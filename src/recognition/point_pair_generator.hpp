@@ -5,7 +5,7 @@
 // outwards as the models'), vote against each trained model (recognition/point_pair_voting.hpp),
 // and the votes' poses are clustered (recognition/pose_clustering.hpp) into hypotheses for the
 // project's ICP and verification. Verification is the final re-scoring by the visible model
-// surface (the re-scoring issue 31 asks for; Vidal et al. 2018 re-score poses by how well the
+// surface (the final re-scoring; Vidal et al. 2018 re-score poses by how well the
 // model fits the scene).
 //
 // This header is PCL-free.

@@ -8,7 +8,7 @@
 //     differs by at most max_rotation, the angle of R1^T R2; otherwise it starts a cluster;
 //   - with model symmetries S (identity first) a pose P is compared as P S for every S, and
 //     joins as the P S closest in rotation among those within both limits, so the votes of
-//     indistinguishable poses of a symmetric part add up (issue 31's symmetry-aware averaging);
+//     indistinguishable poses of a symmetric part add up (symmetry-aware averaging);
 //   - a cluster's pose is the vote-weighted mean of its members: translations averaged,
 //     quaternions sign-aligned with the first member's, summed and normalised;
 //   - a cluster's score is the sum of its members' votes; clusters are returned most votes first

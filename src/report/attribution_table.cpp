@@ -52,7 +52,7 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
   std::ostringstream md;
   md << "## Why instances were missed\n\n"
      << "Per method, the stage where each ground-truth instance was lost (instances; "
-        "evaluation/attribution.hpp, README \"Evaluation\"), decided from the method's "
+        "evaluation/attribution.hpp, docs/evaluation.md), decided from the method's "
         "diagnostics with the ground truth.\n\n";
   std::vector<std::string> cats = categories;
   cats.push_back(kAll);
