@@ -232,11 +232,11 @@ std::map<int, InstanceAttribution> attribute_instances(
     }
     a.correct_correspondences = correct_correspondences(d, inst, model, labels, mask, config);
     if (!a.stage.empty()) continue;
+    a.criterion = rejection_criterion(d, inst, model, matching_config);
     if (wrong_pose_accepted(accepted, matching, truth, inst, model, matching_config)) {
       a.stage = "wrong_pose_accepted";
       continue;
     }
-    a.criterion = rejection_criterion(d, inst, model, matching_config);
     if (!a.criterion.empty()) {
       a.stage = "rejected";
       continue;

@@ -12,7 +12,9 @@
 //   wrong_pose_accepted    an accepted hypothesis of the instance's model lies on it (its centre
 //                          within matching.confusion_distance x diameter of the instance's, the
 //                          nearest instance of that model) but was not matched: pose outside
-//                          the threshold;
+//                          the threshold; `criterion` then says, as for "rejected", where a
+//                          correct generated hypothesis was discarded ("" when none was
+//                          generated: the wrong pose stood alone);
 //   rejected               a generated hypothesis was correct and did not survive; `criterion`
 //                          says where (see rejection_criterion());
 //   then, point-based:
@@ -70,7 +72,9 @@ const std::vector<std::string>& attribution_stages();
 
 struct InstanceAttribution {
   std::string stage;
-  std::string criterion;            ///< for "rejected": which test, else ""
+  /// For "rejected" and "wrong_pose_accepted": the test a correct generated hypothesis failed
+  /// (rejection_criterion in attribution.cpp), else "".
+  std::string criterion;
   int correct_correspondences = 0;  ///< in the scene (segment-based: in the patches that reached it)
 };
 

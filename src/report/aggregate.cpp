@@ -177,6 +177,7 @@ json to_json(const Aggregates& a) {
           {"timing", tim},
           {"attribution", attribution_json(a.attribution)},
           {"attribution_criteria", attribution_criteria_json(a.attribution)},
+          {"attribution_wrong_pose_criteria", attribution_wrong_pose_criteria_json(a.attribution)},
           {"recognition_by_visibility", visibility_json(a.visibility)},
           {"scoring_share", a.scoring_share},
           {"errors", errors}};

@@ -14,6 +14,22 @@ using nlohmann::json;
 
 namespace {
 const char* kAll = kAllCategories;  // "all", for models and categories alike
+
+/// "<lead>: c1 n1, c2 n2." over all categories of `method` (`empty` names the "" criterion);
+/// nothing when the method has no such instances.
+void criteria_sentence(std::ostringstream& md,
+                       const std::map<std::string, std::map<std::string, std::map<std::string, int>>>& criteria,
+                       const std::string& method, const char* lead, const char* empty) {
+  auto crit = criteria.find(method);
+  if (crit == criteria.end()) return;
+  md << lead << ": ";
+  bool first = true;
+  for (const auto& [c, n] : crit->second.at(kAll)) {
+    md << (first ? "" : ", ") << (c.empty() ? empty : c) << " " << n;
+    first = false;
+  }
+  md << ".\n\n";
+}
 }
 
 AttributionCounts attribution_counts(const std::vector<SceneRecord>& records) {
@@ -30,6 +46,9 @@ AttributionCounts attribution_counts(const std::vector<SceneRecord>& records) {
       if (stage == "rejected")
         for (const std::string& cat : {r.category, std::string(kAll)})
           ++a.criteria[r.method][cat][it->second.criterion];
+      if (stage == "wrong_pose_accepted")
+        for (const std::string& cat : {r.category, std::string(kAll)})
+          ++a.wrong_pose_criteria[r.method][cat][it->second.criterion];
     }
   }
   return a;
@@ -44,6 +63,12 @@ json attribution_json(const AttributionCounts& a) {
 json attribution_criteria_json(const AttributionCounts& a) {
   json j = json::object();
   for (const auto& [method, byCat] : a.criteria) j[method] = byCat;
+  return j;
+}
+
+json attribution_wrong_pose_criteria_json(const AttributionCounts& a) {
+  json j = json::object();
+  for (const auto& [method, byCat] : a.wrong_pose_criteria) j[method] = byCat;
   return j;
 }
 
@@ -86,16 +111,11 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
       row.push_back(std::to_string(n));
     }
     md << md_row(row) << "\n";
-    auto crit = a.criteria.find(method);
-    if (crit != a.criteria.end()) {
-      md << "Rejected, by the criterion that failed: ";
-      bool first = true;
-      for (const auto& [c, n] : crit->second.at(kAll)) {
-        md << (first ? "" : ", ") << (c.empty() ? "?" : c) << " " << n;
-        first = false;
-      }
-      md << ".\n\n";
-    }
+    criteria_sentence(md, a.criteria, method, "Rejected, by the criterion that failed", "?");
+    criteria_sentence(md, a.wrong_pose_criteria, method,
+                      "Wrong pose accepted, by the criterion a correct hypothesis of the instance "
+                      "failed",
+                      "none generated");
   }
   return md.str();
 }

@@ -164,7 +164,33 @@ TEST(Attribution, FoundAndWrongPoseAccepted) {
   const auto a = attribute(d, accepted);
   EXPECT_EQ(a.at(1).stage, "found");
   EXPECT_EQ(a.at(2).stage, "wrong_pose_accepted");
+  EXPECT_EQ(a.at(2).criterion, "");  // no correct hypothesis was generated
   EXPECT_EQ(a.at(3).stage, "no_correspondences");
+}
+
+TEST(Attribution, WrongPoseAcceptedAlsoRecordsTheCorrectHypothesisThatWasDiscarded) {
+  RecognitionDiagnostics d = empty_diagnostics();
+  // Instance 2 (pendulum at x = 0.5): an accepted pendulum 5 cm off lies on it; a correct one
+  // (1 mm off) was generated too and lost on score; an ICP-moved one was correct before ICP.
+  d.hypotheses.push_back({0, at(0.501, 0.0, 1.0), at(0.501, 0.0, 1.0), 6, -1, -1});
+  d.hypotheses.push_back({0, at(0.5, 0.0, 1.0), at(0.53, 0.0, 1.0), 5, -1, -1});
+  d.decisions.push_back({0, -1, VerificationVerdict::score, false});
+  d.decisions.push_back({1, -1, VerificationVerdict::accepted, false});
+  const std::vector<Hypothesis> accepted{accepted_hyp("pendulum", at(0.55, 0.0, 1.0))};
+  auto a = attribute(d, accepted);
+  EXPECT_EQ(a.at(2).stage, "wrong_pose_accepted");
+  EXPECT_EQ(a.at(2).criterion, "score");  // the furthest a correct hypothesis came
+  // Without the score loser only the ICP one remains.
+  d.hypotheses.erase(d.hypotheses.begin());
+  d.decisions = {{0, -1, VerificationVerdict::accepted, false}};
+  a = attribute(d, accepted);
+  EXPECT_EQ(a.at(2).stage, "wrong_pose_accepted");
+  EXPECT_EQ(a.at(2).criterion, "icp");
+  // Found instances carry no criterion, even with a correct hypothesis discarded beside.
+  const std::vector<Hypothesis> right{accepted_hyp("pendulum", at(0.5, 0.0, 1.0))};
+  a = attribute(d, right);
+  EXPECT_EQ(a.at(2).stage, "found");
+  EXPECT_EQ(a.at(2).criterion, "");
 }
 
 TEST(Attribution, SegmentBasedPatchStages) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fixtures.hpp"
+#include "report/attribution_table.hpp"
 #include "report/paper_tables.hpp"
 #include "report/tables.hpp"
 
@@ -85,6 +86,21 @@ TEST(Tables, InstancesCsvCarriesTheStageOnEveryRowOfAnInstance) {
 }
 
 
+TEST(Tables, AttributionCountsTheWrongPosesByTheDiscardedCorrectHypothesis) {
+  auto rs = records();
+  rs[0].attribution[1] = {"wrong_pose_accepted", "icp", 12};
+  rs[0].attribution[2] = {"wrong_pose_accepted", "", 4};
+  const AttributionCounts a = attribution_counts(rs);
+  EXPECT_EQ(a.counts.at("point-based").at("all").at("simple").at("wrong_pose_accepted"), 2);
+  EXPECT_EQ(a.wrong_pose_criteria.at("point-based").at("simple").at("icp"), 1);
+  EXPECT_EQ(a.wrong_pose_criteria.at("point-based").at("all").at(""), 1);
+  EXPECT_EQ(a.criteria.count("point-based"), 0u);  // nothing was counted as rejected
+  const std::string md = attribution_markdown(a, {"point-based"}, {"simple"});
+  EXPECT_NE(md.find("Wrong pose accepted, by the criterion a correct hypothesis of the instance "
+                    "failed: none generated 1, icp 1."),
+            std::string::npos)
+      << md;
+}
 
 TEST(Tables, HypothesesRecognitionDetectionConfusionCsv) {
   const auto rs = records();
