@@ -48,7 +48,7 @@ bool wrong_pose_accepted(const std::vector<Hypothesis>& accepted, const SceneMat
 ///   max_hypotheses    its group was beyond max_hypotheses_per_model (not refined, not verified);
 ///   icp               correct before ICP only (ICP moved it outside the threshold);
 ///   duplicate         merged into a near-identical hypothesis of the same model before verification;
-///   supported, inlier_fraction, explained, conflict, score   verification's verdict
+///   supported, inlier_fraction, free_space, explained, conflict, score   verification's verdict
 ///                     (recognition/verification_verdict.hpp);
 ///   explained_points  accepted, then dropped: its model explained fewer than
 ///                     min_explained_points unexplained points (segment-based);
@@ -56,8 +56,8 @@ bool wrong_pose_accepted(const std::vector<Hypothesis>& accepted, const SceneMat
 std::string rejection_criterion(const RecognitionDiagnostics& d, const GroundTruthInstance& inst,
                                 const ScoringModel& model, const MatchingConfig& config) {
   static const std::vector<std::string> order{
-      "max_hypotheses", "icp",   "duplicate",        "supported",        "inlier_fraction",
-      "explained",      "conflict", "score", "explained_points", "matched_elsewhere"};
+      "max_hypotheses", "icp",      "duplicate", "supported",        "inlier_fraction",
+      "free_space",     "explained", "conflict", "score", "explained_points", "matched_elsewhere"};
   auto rank = [&](const std::string& c) {
     return int(std::find(order.begin(), order.end(), c) - order.begin());
   };

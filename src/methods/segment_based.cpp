@@ -51,11 +51,17 @@ double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
   return std::acos(std::clamp(((a * b.transpose()).trace() - 1.0) / 2.0, -1.0, 1.0));
 }
 
-// ICP results by (model, initial pose). The adaptive grouping re-groups the same
+// ICP results by (model, initial pose), for one set of ICP partners (`partners`, null = the
+// whole scene; cleared when they change). The adaptive grouping re-groups the same
 // correspondences at every threshold and mostly finds the same groups again; refining each
 // initial pose once saves most of the ICP time without changing any result.
 class IcpMemo {
  public:
+  void set_partners(const std::vector<std::uint8_t>* partners) {
+    if (partners == nullptr && partners_ == nullptr) return;
+    partners_ = partners;
+    memo_.clear();
+  }
   Pose refine(const SceneFeatures& features, const ModelLibrary& library, int model,
               const Pose& initial, const IcpConfig& config) {
     std::vector<double> key(17);
@@ -64,12 +70,13 @@ class IcpMemo {
       for (int c = 0; c < 4; ++c) key[1 + 4 * r + c] = initial.matrix()(r, c);
     auto it = memo_.find(key);
     if (it != memo_.end()) return it->second;
-    const Pose refined = refine_pose_icp(features, library, model, initial, config);
+    const Pose refined = refine_pose_icp(features, library, model, initial, config, partners_);
     memo_.emplace(std::move(key), refined);
     return refined;
   }
 
  private:
+  const std::vector<std::uint8_t>* partners_ = nullptr;
   std::map<std::vector<double>, Pose> memo_;
 };
 
@@ -81,8 +88,8 @@ bool same_pose(const Hypothesis& a, const Hypothesis& b, const HypothesisGenerat
 
 // Hypotheses of one grouping threshold: hypotheses_from_matches without its ICP, then ICP
 // through the memo and the same merge of near-identical poses of one model after ICP. Grouping
-// uses the patch's keypoints (`patch`), ICP the full scene (`scene`); `initial` receives the
-// kept hypotheses' poses before ICP (for the failure attribution).
+// uses the patch's keypoints (`patch`), ICP the scene (`scene`, the memo's partners only);
+// `initial` receives the kept hypotheses' poses before ICP (for the failure attribution).
 std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& patch,
                                          const SceneFeatures& scene, const ModelLibrary& library,
                                          int threshold, const HypothesisGeneratorConfig& config,
@@ -122,7 +129,8 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
                                    const SceneFeatures& scene, const CameraIntrinsics& camera,
                                    const ModelLibrary& library, const std::vector<int>& subset,
                                    const SegmentBasedConfig& config, IcpMemo& memo,
-                                   Timings& timings, PatchDiagnosticsRecorder& diagnostics) {
+                                   const std::vector<std::uint8_t>* taken, Timings& timings,
+                                   PatchDiagnosticsRecorder& diagnostics) {
   std::size_t most = 0;
   for (const auto& m : matches.per_model) most = std::max(most, m.size());
   VerificationConfig verification = config.verification;
@@ -137,7 +145,8 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   };
   auto verify = [&](const std::vector<Hypothesis>& hyps, const std::vector<Pose>& initial) {
     StageTimer timer;
-    VerificationResult v = verify_hypotheses(scene, camera, hyps, library, verification, &subset);
+    VerificationResult v =
+        verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken);
     timings.add(timer.lap("verification"));
     diagnostics.verified(hyps, initial, v);
     return v;
@@ -357,9 +366,24 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
 
     diagnostics.matched(matches, *patch_features);
 
+    // Section 4.1, pose estimation restricted to the patch: ICP's partners; the points explained
+    // for earlier patches are taken for verification.
+    std::vector<std::uint8_t> partners, taken;
+    if (config.icp_partners == "patch") {
+      partners.assign(cloud.size(), 0);
+      for (int i : subset) partners[i] = 1;
+    } else if (config.icp_partners == "unexplained") {
+      partners.assign(cloud.size(), 0);
+      for (std::size_t i = 0; i < cloud.size(); ++i) partners[i] = result.labels[i] == 0;
+    }
+    icp.set_partners(partners.empty() ? nullptr : &partners);
+    if (config.verify_against_explained) {
+      taken.assign(cloud.size(), 0);
+      for (std::size_t i = 0; i < cloud.size(); ++i) taken[i] = result.labels[i] != 0;
+    }
     const VerificationResult verified =
         recognise_patch(matches, *patch_features, *features, input.camera, library, subset, config,
-                        icp, timings, diagnostics);
+                        icp, taken.empty() ? nullptr : &taken, timings, diagnostics);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
     bool explained_any = false;

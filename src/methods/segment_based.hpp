@@ -13,8 +13,11 @@
 //      library, with adaptive correspondence grouping: the grouping threshold starts high and
 //      steps down until at least one hypothesis survives verification (optionally together with
 //      the hypotheses of the next lower thresholds, compete_thresholds); below 3 recognition
-//      fails. ICP and verification see the full scene; verification thresholds are relaxed when
-//      the patch has at least large_patch_points points;
+//      fails. ICP pairs model points with the scene points icp_partners allows (the whole
+//      scene, those not yet explained, or the patch's own); verification sees the full scene,
+//      with the points explained for earlier patches taken (verify_against_explained: they
+//      support nothing); its thresholds are relaxed when the patch has at least
+//      large_patch_points points;
 //   3. on success (section 4.2) each accepted model, at its pose, covers the points of
 //      unexplained segments within a radius (min_coverage_radius plus a fraction of the model's
 //      diameter; kd-tree over the placed model); covered points are explained by it (a segment
@@ -23,6 +26,8 @@
 //   4. on failure the seed is marked unrecognizable and the next largest segment is tried;
 // until every segment is explained or unrecognizable. The whole-scene description stays the
 // point-based baseline's (methods/point_based.hpp).
+
+#include <string>
 
 #include "methods/method.hpp"
 #include "recognition/hypothesis_generation.hpp"
@@ -99,6 +104,15 @@ struct SegmentBasedConfig {
   /// thresholds are verified together with its own (0 = stop at the first threshold).
   int compete_thresholds = 0;
 
+  // Recognition and pose estimation restricted to the surface patch (section 4.1).
+  /// The scene points ICP may pair model points with: "scene" (all), "unexplained" (those no
+  /// hypothesis accepted for an earlier patch explains) or "patch" (the patch's own points).
+  std::string icp_partners = "scene";
+  /// Verification of a patch's hypotheses treats the points explained for earlier patches as
+  /// taken (recognition/hypothesis_verification.hpp): they support no model point, so a
+  /// hypothesis lying on an accepted one conflicts with it instead of drawing support from it.
+  bool verify_against_explained = false;
+
   // Relaxed verification for large patches (section 4.1).
   int large_patch_points = 6000;
   int relaxed_min_supported = 25;
@@ -152,6 +166,12 @@ struct SegmentBasedConfig {
             "adaptive grouping: hypotheses of this many thresholds below the stopping one are "
             "verified together with its own (0 = off)",
             0, 100);
+    v.choice("icp_partners", icp_partners, {"scene", "unexplained", "patch"},
+             "scene points ICP pairs model points with: all, those not explained for an earlier "
+             "patch, or the patch's own");
+    v.field("verify_against_explained", verify_against_explained, "",
+            "verification: points explained for earlier patches support no hypothesis of a new "
+            "patch (a hypothesis on them conflicts)");
     v.field("large_patch_points", large_patch_points, "points",
             "patches with at least this many points are verified with the relaxed thresholds", 1,
             10000000);

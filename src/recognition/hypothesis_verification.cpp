@@ -6,6 +6,7 @@
 #include <iterator>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -21,6 +22,7 @@ constexpr double kClutterWeight = kClutterStride * kClutterStride;
 
 struct Evaluation {
   int visible = 0, supported = 0;
+  int free_space = 0;          // visible points in front of the observed depth (free_space_tolerance)
   std::vector<int> explained;  // sorted, unique scene point indices
   std::vector<int> clutter;    // sorted, unique, sampled (each stands for kClutterWeight points)
   double penalty = 0.0;        // unsupported_weight * unsupported * explained / supported
@@ -28,7 +30,8 @@ struct Evaluation {
 };
 
 Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, const ModelCloud& model,
-                    const Pose& pose, const VerificationConfig& config, const std::vector<char>* mask) {
+                    const Pose& pose, const VerificationConfig& config, const std::vector<char>* mask,
+                    const std::vector<std::uint8_t>* taken) {
   const SceneCloud& cloud = *scene.cloud();
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const Eigen::Matrix3f r = pose.linear().cast<float>();
@@ -37,6 +40,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
   const float inlier2 = inlier * inlier;
   const float cos_max = static_cast<float>(std::cos(config.max_normal_angle));
   const float tol = static_cast<float>(config.occlusion_tolerance);
+  const float free_tol = static_cast<float>(config.free_space_tolerance);
   Evaluation e;
   struct Support {
     Eigen::Vector3f q, n;
@@ -67,6 +71,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     }
     if (q.z() > observed + tol) continue;  // occluded
     ++e.visible;
+    if (q.z() < observed - free_tol) ++e.free_space;  // the sensor saw through it
     bool found = false;
     const Eigen::Vector3f nn = n.normalized();
     for (int dv = -rad; dv <= rad; ++dv)
@@ -76,6 +81,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
         const int idx = vv * w + uu;
         const auto& s = cloud[idx];
         if (!std::isfinite(s.z) || (s.getVector3fMap() - q).squaredNorm() > inlier2) continue;
+        if (taken && (*taken)[idx]) continue;  // explained before: supports nothing
         const Eigen::Vector3f sn = scene.normal(idx);
         if (sn.allFinite() && sn.dot(nn) < cos_max) continue;  // surfaces do not agree
         found = true;
@@ -100,7 +106,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
         for (int uu = u0; uu <= std::min(w - 1, s.u + rad); uu += kClutterStride) {
           const int idx = vv * w + uu;
           const auto& c = cloud[idx];
-          if (!std::isfinite(c.z)) continue;
+          if (!std::isfinite(c.z) || (taken && (*taken)[idx])) continue;
           const Eigen::Vector3f d = c.getVector3fMap() - s.q;
           if (d.squaredNorm() > rc2 || std::abs(d.dot(s.n)) > plane) continue;
           const Eigen::Vector3f sn = scene.normal(idx);
@@ -120,6 +126,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
   const int unsupported = e.visible - e.supported;
   e.candidate = e.supported >= config.min_supported && e.visible > 0 &&
                 double(e.supported) >= config.min_inlier_fraction * double(e.visible) &&
+                double(e.free_space) <= config.max_free_space_fraction * double(e.visible) &&
                 !e.explained.empty();
   if (e.supported > 0)
     e.penalty = config.unsupported_weight * unsupported * double(e.explained.size()) / e.supported;
@@ -259,11 +266,16 @@ class Selection {
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
-                                     const std::vector<int>* scene_point_subset) {
+                                     const std::vector<int>* scene_point_subset,
+                                     const std::vector<std::uint8_t>* taken) {
   const SceneCloud& cloud = *scene.cloud();
   const int n_points = static_cast<int>(cloud.size());
   if (cloud.height <= 1)
     throw std::invalid_argument("verification needs an organized scene (height > 1)");
+  if (taken && int(taken->size()) != n_points)
+    throw std::invalid_argument("verification: the taken mask has " +
+                                std::to_string(taken->size()) + " flags for " +
+                                std::to_string(n_points) + " scene points");
   std::vector<char> mask;
   if (scene_point_subset && config.explain_subset_only) {
     mask.assign(n_points, 0);
@@ -282,7 +294,7 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i)
     ev[i] = evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose, config,
-                     mask.empty() ? nullptr : &mask);
+                     mask.empty() ? nullptr : &mask, taken);
 
   std::vector<const Evaluation*> cand;
   std::vector<int> cand_index;
@@ -309,8 +321,11 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
     const Evaluation& e = ev[i];
     const bool low_fraction =
         double(e.supported) < config.min_inlier_fraction * double(e.visible);
+    const bool free_space =
+        double(e.free_space) > config.max_free_space_fraction * double(e.visible);
     out.verdicts.push_back(e.supported < config.min_supported ? VerificationVerdict::supported
                            : low_fraction                     ? VerificationVerdict::inlier_fraction
+                           : free_space                       ? VerificationVerdict::free_space
                            : !e.candidate                     ? VerificationVerdict::explained
                                                               : VerificationVerdict::score);
   }

@@ -10,7 +10,10 @@
 // organized scene's camera:
 //   visible     model points facing the camera, in the image, not behind the observed depth by
 //               more than occlusion_tolerance (pixels without depth hide nothing and support
-//               nothing: such points are not counted);
+//               nothing: such points are not counted): a model point hidden behind the observed
+//               surface is not missing (Aldoma et al.'s occlusion reasoning);
+//   free space  visible points in front of the observed depth by more than free_space_tolerance:
+//               the sensor saw through where the model would be (free space violated);
 //   supported   visible points with a scene point within inlier_distance whose normal agrees;
 //   unsupported visible points without one (the paper's "unsupported model points");
 //   explained   scene points within inlier_distance of a supported model point;
@@ -19,8 +22,11 @@
 //               are not explained: the hypothesis explains only part of a smooth surface, as a
 //               partial-view model laid on the table does (Aldoma et al.'s clutter term).
 //               Sampled on every other pixel and row, each sample counting four points.
-// A hypothesis is a candidate if supported >= min_supported and supported / visible >=
-// min_inlier_fraction. Among candidates, a global selection maximises
+// Scene points flagged in `taken` (explained by hypotheses accepted before, e.g. for earlier
+// surface patches; null = none) support no model point and are neither explained nor clutter: a
+// model point lying on them is an unsupported one, a conflict with the earlier hypothesis.
+// A hypothesis is a candidate if supported >= min_supported, supported / visible >=
+// min_inlier_fraction and free space / visible <= max_free_space_fraction. Among candidates, a global selection maximises
 //   |scene points explained by the set|
 //   - unsupported_weight * sum over the set of unsupported * (explained / supported)
 //   - conflict_weight * (scene points explained more than once, counted per extra hypothesis)
@@ -29,6 +35,7 @@
 // one's explained points; solved greedily (best gain first) and improved by local search
 // (remove / add / swap moves) until no move helps. Deterministic, no random numbers.
 
+#include <cstdint>
 #include <vector>
 
 #include "dataset/groundtruth.hpp"
@@ -54,6 +61,9 @@ struct VerificationConfig {
   double clutter_weight = 1.5;           ///< 0 disables the clutter term
   /// With a scene point subset: count only subset points as explained (true) or all (false).
   bool explain_subset_only = true;
+  double free_space_tolerance = 0.01;   ///< m
+  double max_free_space_fraction = 1.0; ///< of the visible points; 1 = no free-space test
+
 
   template <class V>
   void visit(V& v) {
@@ -85,6 +95,14 @@ struct VerificationConfig {
             100.0);
     v.field("explain_subset_only", explain_subset_only, "",
             "with a point subset, only its points count as explained");
+    v.field("free_space_tolerance", free_space_tolerance, "m",
+            "free space: a visible model point this far in front of the observed depth violates "
+            "it",
+            0.0, 0.5);
+    v.field("max_free_space_fraction", max_free_space_fraction, "",
+            "free space: largest share of the visible model points that may violate it (1 = no "
+            "test)",
+            0.0, 1.0);
   }
 };
 
@@ -97,10 +115,12 @@ struct VerificationResult {
 };
 
 /// Verifies `hypotheses` against the scene; see the file comment. `scene_point_subset` (scene
-/// point indices, null = whole scene) restricts what counts as explained.
+/// point indices, null = whole scene) restricts what counts as explained; `taken` (one flag per
+/// scene point, null = none) marks the points explained before, which support nothing.
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
-                                     const std::vector<int>* scene_point_subset = nullptr);
+                                     const std::vector<int>* scene_point_subset = nullptr,
+                                     const std::vector<std::uint8_t>* taken = nullptr);
 
 }  // namespace modelseg

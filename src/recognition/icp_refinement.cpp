@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include <Eigen/Dense>
 #include <pcl/point_cloud.h>
@@ -13,9 +15,14 @@
 namespace modelseg {
 
 Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model,
-                     const Pose& pose, const IcpConfig& config) {
+                     const Pose& pose, const IcpConfig& config,
+                     const std::vector<std::uint8_t>* partners) {
   if (!config.enabled) return pose;
   const SceneCloud& cloud = *scene.cloud();
+  if (partners && partners->size() != cloud.size())
+    throw std::invalid_argument("refine_pose_icp: the partner mask has " +
+                                std::to_string(partners->size()) + " flags for " +
+                                std::to_string(cloud.size()) + " scene points");
   const CameraIntrinsics& cam = scene.camera();
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   if (h <= 1) return pose;
@@ -45,7 +52,7 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
         for (int uu = std::max(0, u - rad); uu <= std::min(w - 1, u + rad); uu += step) {
           const int idx = vv * w + uu;
           const auto& s = cloud[idx];
-          if (!std::isfinite(s.z)) continue;
+          if (!std::isfinite(s.z) || (partners && !(*partners)[idx])) continue;
           const float d2 = (s.getVector3fMap() - q).squaredNorm();
           if (d2 < best_d2) best_d2 = d2, best = idx;
         }

@@ -12,6 +12,9 @@
 // 5 mm off, 5 point-to-point iterations ended 19 mm off). Directions the surface does not
 // constrain (e.g. sliding along a plane) are damped, not guessed.
 
+#include <cstdint>
+#include <vector>
+
 #include "core/pose.hpp"
 #include "recognition/model_library.hpp"
 #include "recognition/scene_features.hpp"
@@ -37,7 +40,11 @@ struct IcpConfig {
 
 /// Refines `pose` (model -> camera) of library model `model`, with the scene's fitted camera
 /// (SceneFeatures::camera). Returns the input pose when fewer than 10 model points find a partner.
+/// `partners` (one flag per scene point, null = every point) restricts the scene points a model
+/// point may pair with: the segment-based method's pose estimation restricted to a surface patch
+/// (paper section 4.1).
 Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model,
-                     const Pose& pose, const IcpConfig& config);
+                     const Pose& pose, const IcpConfig& config,
+                     const std::vector<std::uint8_t>* partners = nullptr);
 
 }  // namespace modelseg
