@@ -13,11 +13,11 @@
 //      library, with adaptive correspondence grouping: the grouping threshold starts high and
 //      steps down until at least one hypothesis survives verification (optionally together with
 //      the hypotheses of the next lower thresholds, compete_thresholds); below 3 recognition
-//      fails. ICP pairs model points with the scene points icp_partners allows (the whole
-//      scene, those not yet explained, or the patch's own); verification sees the full scene,
-//      with the points explained for earlier patches taken (verify_against_explained: they
-//      support nothing); its thresholds are relaxed when the patch has at least
-//      large_patch_points points;
+//      fails. ICP pairs model points with the scene points icp_partners allows (by default the
+//      patch's own; or the whole scene, or those not yet explained); verification sees the full
+//      scene, optionally with the points explained for earlier patches taken
+//      (verify_against_explained: they support nothing); its thresholds are relaxed when the
+//      patch has at least large_patch_points points;
 //   3. on success (section 4.2) each accepted model, at its pose, covers the points of
 //      unexplained segments within a radius (min_coverage_radius plus a fraction of the model's
 //      diameter; kd-tree over the placed model); covered points are explained by it (a segment
@@ -68,10 +68,16 @@ struct SegmentBasedConfig {
   /// stricter inlier fraction (0.75), since the adaptive grouping keeps lowering its threshold
   /// until something is accepted; large patches relax it (section 4.1). The tuning study
   /// (validation split) kept it: 0.6 / 0.75 / 0.9 gave 56.0 / 57.1 / 58.9 %, a smaller gain
-  /// than the two keys it combined (neighbours, max_grouping_threshold).
+  /// than the two keys it combined (neighbours, max_grouping_threshold). The free-space test
+  /// rejects a hypothesis with more than 10 % of its visible model points over 10 mm in front of
+  /// the observed surface (large patches too). Tuning round 6, all 24 validation scenes, with ICP
+  /// on the patch: off / 0.1 gave 76.79 / 76.19 %, precision 0.905 / 0.924, wrong accepted poses
+  /// in the assembled scenes 8 / 5; on the real milk scene it rejects the two false cartons of
+  /// large patches elsewhere in the scene (MilkSegmentBased.FindsTheCartonAlone).
   VerificationConfig verification = [] {
     VerificationConfig v;
     v.min_inlier_fraction = 0.75;
+    v.max_free_space_fraction = 0.1;
     return v;
   }();
 
@@ -106,11 +112,16 @@ struct SegmentBasedConfig {
 
   // Recognition and pose estimation restricted to the surface patch (section 4.1).
   /// The scene points ICP may pair model points with: "scene" (all), "unexplained" (those no
-  /// hypothesis accepted for an earlier patch explains) or "patch" (the patch's own points).
-  std::string icp_partners = "scene";
+  /// hypothesis accepted for an earlier patch explains) or "patch" (the patch's own points, the
+  /// paper's pose estimation restricted to the patch). Tuning round 6, all 24 validation scenes:
+  /// scene / unexplained / patch gave 73.81 / 75.60 / 76.79 % (assembled 51.19 / 57.14 / 63.10 %,
+  /// wrong accepted poses in the assembled scenes 12 / 8 / 8, precision 0.892 / 0.917 / 0.905).
+  std::string icp_partners = "patch";
   /// Verification of a patch's hypotheses treats the points explained for earlier patches as
   /// taken (recognition/hypothesis_verification.hpp): they support no model point, so a
   /// hypothesis lying on an accepted one conflicts with it instead of drawing support from it.
+  /// Off: on the 12 tuning scenes (round 6) 74.40 % against 75.00 % without, and with ICP on the
+  /// patch the same hypotheses as without (76.79 %).
   bool verify_against_explained = false;
 
   // Relaxed verification for large patches (section 4.1).

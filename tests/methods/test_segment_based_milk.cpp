@@ -122,13 +122,11 @@ TEST_F(MilkSegmentBased, ExplainsTheCartonsPoints) {
   EXPECT_GT(double(inter) / uni, 0.8);
 }
 
-// KNOWN FALSE POSITIVE, kept visible as a disabled test: besides the carton (found at its pose,
-// above), the method accepts a second carton 0.86 m away and turned by 172 degrees, on a large
-// patch elsewhere in the scene (at the round-4 defaults: 626 of 882 visible model points
-// supported, 0.71, over the relaxed inlier fraction 0.4 of large patches; 516 clutter points).
-// The partial-view model is one face of a box, which many flat surfaces resemble. Enable once it
-// is rejected.
-TEST_F(MilkSegmentBased, DISABLED_FindsTheCartonAlone) {
+// Besides the carton, no other: large patches elsewhere in the scene hold flat surfaces that one
+// face of a box (the partial-view model) resembles; the free-space test of verification rejects
+// the cartons placed there (without it, two: 1.04 m away turned by 173 degrees, 843 of 1217
+// visible model points supported, and 0.91 m away turned by 81 degrees, 618 of 1032).
+TEST_F(MilkSegmentBased, FindsTheCartonAlone) {
   EXPECT_EQ(result().hypotheses.size(), 1u);
 }
 
