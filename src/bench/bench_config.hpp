@@ -6,7 +6,7 @@
 //   {"dataset": "", "methods": ["point-based", "segment-based", "ppf"], "categories": [], "scenes": [],
 //    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 1,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
-//    "ppf": {...},
+//    "ppf": {...}, "ppf_drost": {...},
 //    "evaluation": {"matching": {...}, "segmentation": {...}}}
 
 #include <string>
@@ -17,6 +17,7 @@
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
 #include "methods/point_based.hpp"
+#include "methods/point_pairs.hpp"
 #include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/model_library.hpp"
@@ -68,6 +69,7 @@ struct BenchConfig {
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
   PpfConfig ppf;
+  PointPairConfig ppf_drost;
   EvaluationConfig evaluation;
 
   template <class V>
@@ -95,6 +97,9 @@ struct BenchConfig {
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");
     v.section("ppf", ppf, "point pair features (OpenCV) with the baseline's ICP, verification, labelling");
+    v.section("ppf_drost", ppf_drost,
+              "the project's point pair features (Drost et al. 2010, Vidal et al. 2018) with the baseline's "
+              "ICP, verification, labelling");
     v.section("evaluation", evaluation, "scoring");
   }
 };

@@ -8,6 +8,7 @@
 
 #include "bench/bench_config.hpp"
 #include "methods/point_based.hpp"
+#include "methods/point_pairs.hpp"
 #include "methods/ppf.hpp"
 #include "methods/segment_based.hpp"
 #include "recognition/scene_feature_cache.hpp"
@@ -80,10 +81,32 @@ MethodEntry ppf() {
   return e;
 }
 
+/// The project's point pair features (Drost et al. 2010 corrected, Vidal et al. 2018), then the
+/// baseline's ICP, verification and labelling. The tables are trained once per library and
+/// training keys (section "model"); the other keys are read at match time.
+MethodEntry ppf_drost() {
+  MethodEntry e;
+  e.name = "ppf-drost";
+  e.description = "the project's point pair features (Drost, Vidal) with the baseline's ICP, verification and labelling";
+  e.by_default = false;
+  e.reads = {"/library", "/models", "/ppf_drost"};
+  e.train_stage = "point pair training";
+  e.train_reads = {"/library", "/models", "/ppf_drost/model"};
+  e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
+    return train_point_pair_models(library, config.ppf_drost.model);
+  };
+  e.run = [](const MethodCall& call) {
+    if (!call.trained) throw std::invalid_argument("ppf-drost: the tables were not trained");
+    return run_point_pairs(call.input, call.library, *static_cast<const PointPairModels*>(call.trained),
+                           call.config.ppf_drost);
+  };
+  return e;
+}
+
 }  // namespace
 
 const std::vector<MethodEntry>& method_registry() {
-  static const std::vector<MethodEntry> entries{point_based(), segment_based(), ppf()};
+  static const std::vector<MethodEntry> entries{point_based(), segment_based(), ppf(), ppf_drost()};
   return entries;
 }
 

@@ -26,10 +26,13 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   MethodResult result;
   const SceneFeaturesPtr features = voting_scene_features(input, library, config.scene, result);
 
-  StageTimer timer;
+  PointPairStats stats;
   std::vector<Hypothesis> hypotheses =
-      point_pair_hypotheses(*features, library, models, config.voting, config.clustering);
-  result.timings.push_back(timer.lap("point pair voting"));
+      point_pair_hypotheses(*features, library, models, config.voting, config.clustering, &stats);
+  result.timings.push_back(stats.voting_time);
+  result.timings.push_back(stats.clustering_time);
+
+  StageTimer timer;
 
   std::vector<Pose> initial;
   initial.reserve(hypotheses.size());

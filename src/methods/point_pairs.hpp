@@ -58,8 +58,8 @@ struct PointPairConfig {
 
 /// Runs the method on one scene with `models` trained on `library` with config.model
 /// (train_point_pair_models). Timings: "scene normals", "scene plane", "scene keypoints",
-/// "scene SHOT", "point pair voting", "icp", "verification", "labeling". A scene without finite
-/// points, or in millimetres, gives an empty result with a warning.
+/// "scene SHOT", "point pair voting", "pose clustering", "icp", "verification", "labeling". A
+/// scene without finite points, or in millimetres, gives an empty result with a warning.
 MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& library,
                              const PointPairModels& models, const PointPairConfig& config);
 

@@ -5,10 +5,7 @@
 
 #include "methods/method_diagnostics.hpp"
 #include "methods/verify_and_label.hpp"
-#include "recognition/scene_feature_cache.hpp"
-
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include "methods/voting_scene_steps.hpp"
 
 namespace modelseg {
 
@@ -16,29 +13,16 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
                      const PpfConfig& config) {
   if (!input.cloud) throw std::invalid_argument("run_ppf: scene \"" + input.name + "\" has no cloud");
   MethodResult result;
-  // PPF needs the normals and the plane, not SHOT: the coarsest keypoint grid allowed keeps the
-  // keypoint and SHOT stages (computed by the shared scene-feature code) negligible.
-  SceneFeatureConfig scene = config.scene;
-  scene.keypoint_spacing = 0.2;
-  const SceneFeaturesPtr features =
-      shared_scene_features(input.features, input.cloud, scene, library.config().descriptor,
-                            largest_model_diameter(library));
-  result.timings = features->timings();
-  result.warnings = features->warnings();
-  result.labels.assign(input.cloud->size(), 0);
+  const SceneFeaturesPtr features = voting_scene_features(input, library, config.scene, result);
 
   StageTimer timer;
   std::vector<Hypothesis> hypotheses = ppf_hypotheses(*features, library, models, config.generator);
   result.timings.push_back(timer.lap("ppf voting"));
 
-  // ICP, in parallel over hypotheses (each writes its own slot).
-  const int n = static_cast<int>(hypotheses.size());
   std::vector<Pose> initial;
+  initial.reserve(hypotheses.size());
   for (const auto& h : hypotheses) initial.push_back(h.pose);
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i)
-    hypotheses[i].pose = refine_pose_icp(*features, library, library.find(hypotheses[i].model),
-                                         hypotheses[i].pose, config.icp);
+  refine_hypotheses_icp(*features, library, hypotheses, config.icp);
   result.timings.push_back(timer.lap("icp"));
 
   const VerificationResult verified = verify_and_label(

@@ -44,7 +44,9 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
   for (int m = 0; m < n_models; ++m) {
     const PointPairModel& model = models.models[m];
     VotingStats vs;
+    StageTimer timer;
     const std::vector<VotedPose> voted = vote_poses(model, points, normals, voting, &vs);
+    const StageTiming voting_time = timer.lap("point pair voting");
     std::vector<WeightedPose> wp;
     wp.reserve(voted.size());
     for (const VotedPose& v : voted) wp.push_back({v.pose, double(v.votes)});
@@ -53,6 +55,7 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
                                        : std::vector<Pose>{};
     const std::vector<PoseCluster> clusters = cluster_poses(
         wp, clustering.translation * model.diameter, clustering.rotation, syms, clustering.max_clusters);
+    const StageTiming clustering_time = timer.lap("pose clustering");
     for (const PoseCluster& c : clusters) {
       Hypothesis h;
       h.model = library.name(m);
@@ -64,6 +67,10 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
       stats->voting[m] = vs;
       stats->poses[m] = static_cast<int>(voted.size());
       stats->clusters[m] = static_cast<int>(clusters.size());
+      stats->voting_time.wall_s += voting_time.wall_s;
+      stats->voting_time.cpu_s += voting_time.cpu_s;
+      stats->clustering_time.wall_s += clustering_time.wall_s;
+      stats->clustering_time.cpu_s += clustering_time.cpu_s;
     }
   }
   return out;

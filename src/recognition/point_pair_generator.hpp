@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/timer.hpp"
 #include "recognition/hypothesis.hpp"
 #include "recognition/model_library.hpp"
 #include "recognition/point_pair_model.hpp"
@@ -27,6 +28,8 @@ struct PointPairStats {
   std::vector<VotingStats> voting;   ///< per model
   std::vector<int> poses;            ///< accumulator peaks, per model
   std::vector<int> clusters;         ///< clusters kept, per model
+  StageTiming voting_time{"point pair voting"};    ///< summed over models
+  StageTiming clustering_time{"pose clustering"}; ///< summed over models
 };
 
 /// Pose hypotheses (not refined, not verified; `correspondences` holds the cluster's summed
