@@ -45,24 +45,33 @@ std::vector<PoseCluster> cluster_poses(const std::vector<WeightedPose>& poses, d
     double votes = 0.0;
   };
   std::vector<Building> clusters;
+  // A symmetric copy P S lies within |S t| of P in translation, so a cluster farther than
+  // max_translation + max |S t| from P cannot take any copy.
+  double reach = max_translation;
+  for (const Pose& s : syms) reach = std::max(reach, max_translation + s.translation().norm());
+  // The angle of R1^T R2 is at most max_rotation when trace(R1^T R2) = 1 + 2 cos(angle) is at
+  // least 1 + 2 cos(max_rotation); the closest copy has the largest trace.
+  const double min_trace = max_rotation >= M_PI ? -1.0 - 1e-9 : 1.0 + 2.0 * std::cos(max_rotation);
+  std::vector<Pose> copies(syms.size());
   for (int idx : order) {
     const Pose& p = poses[idx].pose;
+    for (std::size_t k = 0; k < syms.size(); ++k) copies[k] = p * syms[k];
     bool joined = false;
     for (Building& c : clusters) {
-      double best = std::numeric_limits<double>::infinity();
-      Pose aligned;
-      for (const Pose& s : syms) {
-        const Pose ps = p * s;
+      if ((p.translation() - c.first.translation()).norm() > reach) continue;
+      double best = -std::numeric_limits<double>::infinity();
+      const Pose* aligned = nullptr;
+      for (const Pose& ps : copies) {
         if ((ps.translation() - c.first.translation()).norm() > max_translation) continue;
-        const double rd = rotation_distance(c.first.linear(), ps.linear());
-        if (rd <= max_rotation && rd < best) {
-          best = rd;
-          aligned = ps;
+        const double tr = c.first.linear().cwiseProduct(ps.linear()).sum();
+        if (tr >= min_trace && tr > best) {
+          best = tr;
+          aligned = &ps;
         }
       }
-      if (best <= max_rotation) {
+      if (aligned) {
         c.members.push_back(idx);
-        c.aligned.push_back(aligned);
+        c.aligned.push_back(*aligned);
         c.votes += poses[idx].votes;
         joined = true;
         break;
