@@ -13,7 +13,8 @@ namespace {
 
 bool same_training(const PointPairModelConfig& a, const PointPairModelConfig& b) {
   return a.sampling_distance == b.sampling_distance && a.distance_step == b.distance_step &&
-         a.angle_bins == b.angle_bins && a.sampling_normal_angle == b.sampling_normal_angle;
+         a.angle_bins == b.angle_bins && a.sampling_normal_angle == b.sampling_normal_angle &&
+         a.min_sampling_leaf == b.min_sampling_leaf;
 }
 
 }  // namespace

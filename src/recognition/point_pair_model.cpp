@@ -29,10 +29,15 @@ PointPairTable::PointPairTable(std::vector<std::pair<std::uint64_t, PointPairEnt
 }
 
 std::pair<const PointPairEntry*, const PointPairEntry*> PointPairTable::find(std::uint64_t key) const {
+  const int k = key_index(key);
+  if (k < 0) return {nullptr, nullptr};
+  return entries_at(k);
+}
+
+int PointPairTable::key_index(std::uint64_t key) const {
   const auto it = std::lower_bound(keys_.begin(), keys_.end(), key);
-  if (it == keys_.end() || *it != key) return {nullptr, nullptr};
-  const std::size_t k = static_cast<std::size_t>(it - keys_.begin());
-  return {entries_.data() + offsets_[k], entries_.data() + offsets_[k + 1]};
+  if (it == keys_.end() || *it != key) return -1;
+  return static_cast<int>(it - keys_.begin());
 }
 
 PointPairModel train_point_pair_model(const std::string& name, const std::vector<Eigen::Vector3f>& points,
@@ -44,7 +49,7 @@ PointPairModel train_point_pair_model(const std::string& name, const std::vector
   m.diameter = diameter;
   m.quantisation.distance_step = config.distance_step * diameter;
   m.quantisation.angle_bins = config.angle_bins;
-  m.sampling_leaf = config.sampling_distance * diameter;
+  m.sampling_leaf = std::max(config.sampling_distance * diameter, config.min_sampling_leaf);
   m.sampling_normal_angle = config.sampling_normal_angle;
   for (int i : normal_aware_sample(points, normals, m.sampling_leaf, config.sampling_normal_angle)) {
     m.points.push_back(points[i]);

@@ -36,6 +36,10 @@ struct PointPairModelConfig {
   /// Normal-aware subsampling: a second point in a voxel is kept when its normal differs from
   /// every kept one by more than this (rad; 30 degrees, Vidal et al. 2018; 0 = one point per voxel).
   double sampling_normal_angle = 0.5235987756;
+  /// Smallest voxel leaf of the subsampling (m): a small part's leaf of sampling_distance x its
+  /// diameter (3 mm for a 65 mm bolt) would give it most of the scene's pairs, as voting costs
+  /// grow with the fourth power of the sampling density. 0 = no floor.
+  double min_sampling_leaf = 0.0;
 
   template <class V>
   void visit(V& v) {
@@ -47,6 +51,9 @@ struct PointPairModelConfig {
     v.field("sampling_normal_angle", sampling_normal_angle, "rad",
             "normal-aware subsampling: keep points of a voxel whose normals differ by more (0 = one per voxel)",
             0.0, 3.2);
+    v.field("min_sampling_leaf", min_sampling_leaf, "m",
+            "smallest voxel leaf of the subsampling of model and scene (0 = sampling_distance x diameter)", 0.0,
+            0.1);
   }
 };
 
@@ -65,6 +72,12 @@ class PointPairTable {
   explicit PointPairTable(std::vector<std::pair<std::uint64_t, PointPairEntry>> items);
   /// The entries of `key` (an empty range when absent).
   std::pair<const PointPairEntry*, const PointPairEntry*> find(std::uint64_t key) const;
+  /// The position of `key` among the distinct keys (ascending), or -1 when absent.
+  int key_index(std::uint64_t key) const;
+  /// The entries of the key at `index` (from key_index).
+  std::pair<const PointPairEntry*, const PointPairEntry*> entries_at(int index) const {
+    return {entries_.data() + offsets_[index], entries_.data() + offsets_[index + 1]};
+  }
   int distinct_keys() const { return static_cast<int>(keys_.size()); }
   std::size_t entries() const { return entries_.size(); }
 
@@ -79,7 +92,7 @@ struct PointPairModel {
   std::string name;
   double diameter = 0.0;                 ///< m, pairs farther apart are not stored
   FeatureQuantisation quantisation;      ///< distance step in m
-  double sampling_leaf = 0.0;            ///< m, leaf of the normal-aware subsampling
+  double sampling_leaf = 0.0;            ///< m, leaf of the normal-aware subsampling of model and scene
   double sampling_normal_angle = 0.0;    ///< rad
   std::vector<Eigen::Vector3f> points;
   std::vector<Eigen::Vector3f> normals;  ///< unit, outward

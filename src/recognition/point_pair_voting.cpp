@@ -6,7 +6,6 @@
 #include <array>
 #include <cmath>
 #include <stdexcept>
-#include <unordered_set>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
@@ -52,6 +51,7 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
   const float radius = static_cast<float>(model.diameter);
   const float inv_step = static_cast<float>(bins / (2.0 * kPi));
   const float fmargin = static_cast<float>(margin);
+  const std::int64_t cap = config.max_key_entries;
 
   std::vector<VotedPose> peak(n_refs);
   std::vector<char> has_peak(n_refs, 0);
@@ -63,13 +63,10 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
     std::vector<int> nb;
     std::vector<float> nd;
     std::array<std::uint64_t, 16> keys;
-    // (feature key, alpha_s bin) already voted with from this reference point.
-    struct TokenHash {
-      std::size_t operator()(const std::pair<std::uint64_t, int>& t) const {
-        return std::hash<std::uint64_t>{}(t.first * 0x9E3779B97F4A7C15ULL + std::uint64_t(t.second));
-      }
-    };
-    std::unordered_set<std::pair<std::uint64_t, int>, TokenHash> voted;
+    // Per (key index, alpha_s bin): the last reference point (r + 1) that voted with it, so a
+    // reference point votes once per (feature key, alpha_s bin) without clearing between points.
+    std::vector<int> voted;
+    if (config.single_vote) voted.assign(static_cast<std::size_t>(model.table.distinct_keys()) * bins, 0);
 #pragma omp for schedule(dynamic, 8)
     for (int r = 0; r < n_refs; ++r) {
       const int i = refs[r];
@@ -79,7 +76,6 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
       tree.radiusSearch(q, radius, nb, nd);
       std::sort(nb.begin(), nb.end());  // pairs in index order: which of two alike pairs votes is fixed
       touched.clear();
-      voted.clear();
       auto vote = [&](int cell) {
         if (acc[cell]++ == 0) touched.push_back(cell);
         ++votes;
@@ -94,11 +90,20 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
         const int alpha_s_bin = alpha_bin(alpha_s, bins);
         const float us = static_cast<float>((alpha_s + kPi) * inv_step);
         for (int kk = 0; kk < k; ++kk) {
-          if (config.single_vote && !voted.insert({keys[kk], alpha_s_bin}).second) continue;
-          const auto range = model.table.find(keys[kk]);
+          const int key = model.table.key_index(keys[kk]);
+          if (key < 0) continue;
+          if (config.single_vote) {
+            int& stamp = voted[static_cast<std::size_t>(key) * bins + alpha_s_bin];
+            if (stamp == r + 1) continue;
+            stamp = r + 1;
+          }
+          const auto range = model.table.entries_at(key);
+          const std::int64_t length = range.second - range.first;
+          const std::int64_t count = cap > 0 && length > cap ? cap : length;
           // alpha_bin and alpha_neighbour_bin of alpha_s - alpha_m, inlined: u is the angle in
           // bins from -pi, wrapped once into [0, bins) (the difference lies in (-2 pi, 2 pi)).
-          for (const PointPairEntry* e = range.first; e != range.second; ++e) {
+          for (std::int64_t c = 0; c < count; ++c) {
+            const PointPairEntry* e = range.first + (count == length ? c : c * length / count);
             float u = us - e->alpha * inv_step;
             if (u < 0.0f) u += bins; else if (u >= bins) u -= bins;
             const int b = std::min(static_cast<int>(u), bins - 1);

@@ -15,6 +15,10 @@
 //      with single_vote, a reference point votes once per (key, alpha_s bin): further scene pairs
 //      alike in both (the many near-identical pairs of a plane or a cylinder) would only repeat
 //      the same votes (Vidal et al. 2018's duplicate-vote flags; pairs visited in index order);
+//      a key with more than max_key_entries entries votes with that many of them, evenly spaced
+//      in the key's (reference, alpha) order (the project's cap: the keys of flat patches hold
+//      hundreds of entries, most of them from the flat faces of every model, and their
+//      increments would dominate the voting);
 //   4. the accumulator's peak (most votes; ties: lowest model point, then lowest bin) gives one
 //      pose, T_s^-1 Rx(alpha) T_m with alpha the bin's centre, carrying its votes.
 // Poses are then clustered (recognition/pose_clustering.hpp).
@@ -43,6 +47,8 @@ struct PointPairVotingConfig {
   /// One vote per (feature key, alpha_s bin) and reference point (Vidal et al. 2018); false:
   /// every pair votes (Drost et al.).
   bool single_vote = true;
+  /// Largest number of a key's entries a scene pair votes with (evenly spaced; 0 = all).
+  int max_key_entries = 0;
 
   template <class V>
   void visit(V& v) {
@@ -53,6 +59,8 @@ struct PointPairVotingConfig {
             0.0, 0.5);
     v.field("single_vote", single_vote, "",
             "a reference point votes once per (feature key, alpha_s bin): alike pairs do not repeat votes");
+    v.field("max_key_entries", max_key_entries, "entries",
+            "a crowded key votes with this many of its entries, evenly spaced (0 = all)", 0, 100000000);
   }
 };
 

@@ -331,11 +331,13 @@ struct Found {
 
 /// Votes and clusters, then the project's ICP and verification (as the method runs them); the
 /// errors modulo the part's symmetries (evaluation/symmetries.hpp).
-Found vote_refine_verify(const std::string& part, const Eigen::Matrix3d& rotation) {
+Found vote_refine_verify(const std::string& part, const Eigen::Matrix3d& rotation,
+                         const PointPairVotingConfig& voting = {}, std::int64_t* votes = nullptr) {
   const Rendered r = render_part(part, rotation);
   PointPairStats stats;
-  std::vector<Hypothesis> hyps = point_pair_hypotheses(*r.features, *r.library, *r.models,
-                                                       PointPairVotingConfig{}, PoseClusteringConfig{}, &stats);
+  std::vector<Hypothesis> hyps = point_pair_hypotheses(*r.features, *r.library, *r.models, voting,
+                                                       PoseClusteringConfig{}, &stats);
+  if (votes) *votes = stats.voting[0].votes;
   std::cout << "  " << stats.scene_points << " scene points, " << stats.voting[0].sampled_points << " sampled, "
             << stats.voting[0].reference_points << " reference points, " << stats.poses[0] << " poses, "
             << stats.clusters[0] << " clusters\n";
@@ -367,6 +369,22 @@ TEST(PointPairVoting, FindsARenderedPartWithin5mmAnd3Degrees) {
   // Voting alone: within one distance step of its leaf (0.05 x 237 mm) and two angle steps.
   EXPECT_LT(f.te_voted, 0.012);
   EXPECT_LT(f.re_voted, 24.0);
+}
+
+// The key cap: the pendulum's crowded keys (its flat faces) vote with at most 10 entries each;
+// the accumulator increments drop to under half and the part is still found as precisely.
+TEST(PointPairVoting, CappedKeysVoteLessAndStillFindThePart) {
+  std::int64_t all = 0, capped = 0;
+  const Found a = vote_refine_verify("pendulum", rot_axis(-20, {0, 0, 1}), PointPairVotingConfig{}, &all);
+  PointPairVotingConfig cap;
+  cap.max_key_entries = 10;
+  const Found f = vote_refine_verify("pendulum", rot_axis(-20, {0, 0, 1}), cap, &capped);
+  std::cout << "  votes: " << all << " all entries, " << capped << " at most 10 entries a key\n";
+  EXPECT_EQ(a.accepted, 1);
+  EXPECT_LT(capped, all / 2);
+  ASSERT_EQ(f.accepted, 1);
+  EXPECT_LT(f.te, 0.005);
+  EXPECT_LT(f.re, 3.0);
 }
 
 // The shaft (square collar, round journals: 4-fold about its axis and a flip, 8 poses) lying on
