@@ -17,7 +17,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-COLOURS = {"point-based": "#4477aa", "segment-based": "#ee6677", "ppf": "#228833"}
+COLOURS = {"point-based": "#4477aa", "segment-based": "#ee6677", "ppf": "#228833", "ppf-opencv": "#ccbb44"}
 FALLBACK = ["#228833", "#ccbb44", "#66ccee", "#aa3377", "#bbbbbb"]
 
 

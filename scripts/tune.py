@@ -4,7 +4,7 @@
 Usage:
   [MODELSEG_BIN=path/to/modelseg] scripts/tune.py METHOD [--round 1|2] [--library-from CHOSEN_JSON]
                                                   [--work build/tuning] [--out results/tuning]
-  METHOD: point-based, segment-based or ppf
+  METHOD: point-based, segment-based or ppf-opencv
 
 Rounds: round 1 (benchmarks/tuning/*.json, results/tuning/<method>/) searched from the defaults
 before the study. Round 2 (benchmarks/tuning/round2/, results/tuning/round2/<method>/) is the
@@ -69,7 +69,7 @@ BUDGET_CPU_S = 6.0  # median CPU seconds per scene: 3 s wall on 2 cores
 STAGE1 = {
     "point-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius"),
     "segment-based": ("stage1_descriptors.json", "stage1", "library.descriptor.support_radius"),
-    "ppf": ("stage1_ppf.json", os.path.join("ppf", "stage1"), "ppf.generator.scene_distance"),
+    "ppf-opencv": ("stage1_ppf.json", os.path.join("ppf", "stage1"), "ppf_opencv.generator.scene_distance"),
 }
 # Per round: the folder of its base.json and grids, and the subfolder of --work and --out.
 # Round 2 also widens stage 1 where its choice lies on the grid's edge (edge_extension).
@@ -240,7 +240,7 @@ def main():
     s1_grid, s1_sub, fine_key = STAGE1[a.method]
     s1_dir = os.path.join(work, s1_sub)
     s1_base = os.path.join(grids, "base.json")
-    if a.method == "ppf":
+    if a.method == "ppf-opencv":
         s1_base = os.path.join(work, key, "base_stage1.json")
         write_json(s1_base, own)
     with open(os.path.join(grids, s1_grid)) as f:

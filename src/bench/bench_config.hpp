@@ -6,7 +6,7 @@
 //   {"dataset": "", "methods": ["point-based", "segment-based", "ppf"], "categories": [], "scenes": [],
 //    "models": [], "threads": 0, "paper_results": "", "figures": true, "panel_subsample": 1,
 //    "library": {...}, "segmentation": {...}, "point_based": {...}, "segment_based": {...},
-//    "ppf": {...}, "ppf_drost": {...},
+//    "ppf": {...}, "ppf_opencv": {...},
 //    "evaluation": {"matching": {...}, "segmentation": {...}}}
 
 #include <string>
@@ -68,8 +68,8 @@ struct BenchConfig {
   SegmentationConfig segmentation;
   PointBasedConfig point_based;
   SegmentBasedConfig segment_based;
-  PpfConfig ppf;
-  PointPairConfig ppf_drost;
+  PointPairConfig ppf;
+  PpfConfig ppf_opencv;
   EvaluationConfig evaluation;
 
   template <class V>
@@ -96,10 +96,11 @@ struct BenchConfig {
     v.section("segmentation", segmentation, "model-free input segmentation");
     v.section("point_based", point_based, "point-based baseline (paper section 3.3)");
     v.section("segment_based", segment_based, "segment-based bottom-up method (paper section 4)");
-    v.section("ppf", ppf, "point pair features (OpenCV) with the baseline's ICP, verification, labelling");
-    v.section("ppf_drost", ppf_drost,
+    v.section("ppf", ppf,
               "the project's point pair features (Drost et al. 2010, Vidal et al. 2018) with the baseline's "
               "ICP, verification, labelling");
+    v.section("ppf_opencv", ppf_opencv,
+              "point pair features (OpenCV) with the baseline's ICP, verification, labelling");
     v.section("evaluation", evaluation, "scoring");
   }
 };

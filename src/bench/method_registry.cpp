@@ -58,25 +58,29 @@ MethodEntry segment_based() {
   return e;
 }
 
-/// OpenCV's point pair features, then the baseline's ICP, verification and labelling. The
+/// OpenCV's point pair features (stock, on request), then the baseline's ICP, verification and labelling. The
 /// detectors are trained once per library and training keys; the other generator keys are read
 /// at match time, so settings that differ only there share one training.
-MethodEntry ppf() {
+MethodEntry ppf_opencv() {
   MethodEntry e;
-  e.name = "ppf";
+  e.name = "ppf-opencv";
   e.description = "point pair features (OpenCV) with the baseline's ICP, verification and labelling";
-  e.reads = {"/library", "/models", "/ppf"};
+  e.by_default = false;
+  e.reads = {"/library", "/models", "/ppf_opencv"};
   e.train_stage = "ppf training";
-  e.train_reads = {"/library", "/models", "/ppf/generator"};
-  e.train_drop = {"/ppf/generator/scene_sample_step", "/ppf/generator/scene_distance",
-                  "/ppf/generator/max_scene_cells", "/ppf/generator/cluster_translation",
-                  "/ppf/generator/cluster_rotation", "/ppf/generator/max_hypotheses_per_model"};
+  e.train_reads = {"/library", "/models", "/ppf_opencv/generator"};
+  e.train_drop = {"/ppf_opencv/generator/scene_sample_step", "/ppf_opencv/generator/scene_distance",
+                  "/ppf_opencv/generator/max_scene_cells",
+                  "/ppf_opencv/generator/cluster_translation",
+                  "/ppf_opencv/generator/cluster_rotation",
+                  "/ppf_opencv/generator/max_hypotheses_per_model"};
   e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
-    return train_ppf_models(library, config.ppf.generator);
+    return train_ppf_models(library, config.ppf_opencv.generator);
   };
   e.run = [](const MethodCall& call) {
-    if (!call.trained) throw std::invalid_argument("ppf: the detectors were not trained");
-    return run_ppf(call.input, call.library, *static_cast<const PpfModels*>(call.trained), call.config.ppf);
+    if (!call.trained) throw std::invalid_argument("ppf-opencv: the detectors were not trained");
+    return run_ppf(call.input, call.library, *static_cast<const PpfModels*>(call.trained),
+                   call.config.ppf_opencv);
   };
   return e;
 }
@@ -84,21 +88,21 @@ MethodEntry ppf() {
 /// The project's point pair features (Drost et al. 2010 corrected, Vidal et al. 2018), then the
 /// baseline's ICP, verification and labelling. The tables are trained once per library and
 /// training keys (section "model"); the other keys are read at match time.
-MethodEntry ppf_drost() {
+MethodEntry ppf() {
   MethodEntry e;
-  e.name = "ppf-drost";
-  e.description = "the project's point pair features (Drost, Vidal) with the baseline's ICP, verification and labelling";
-  e.by_default = false;
-  e.reads = {"/library", "/models", "/ppf_drost"};
+  e.name = "ppf";
+  e.description =
+      "the project's point pair features (Drost, Vidal) with the baseline's ICP, verification and labelling";
+  e.reads = {"/library", "/models", "/ppf"};
   e.train_stage = "point pair training";
-  e.train_reads = {"/library", "/models", "/ppf_drost/model"};
+  e.train_reads = {"/library", "/models", "/ppf/model"};
   e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
-    return train_point_pair_models(library, config.ppf_drost.model);
+    return train_point_pair_models(library, config.ppf.model);
   };
   e.run = [](const MethodCall& call) {
-    if (!call.trained) throw std::invalid_argument("ppf-drost: the tables were not trained");
+    if (!call.trained) throw std::invalid_argument("ppf: the tables were not trained");
     return run_point_pairs(call.input, call.library, *static_cast<const PointPairModels*>(call.trained),
-                           call.config.ppf_drost);
+                           call.config.ppf);
   };
   return e;
 }
@@ -106,7 +110,7 @@ MethodEntry ppf_drost() {
 }  // namespace
 
 const std::vector<MethodEntry>& method_registry() {
-  static const std::vector<MethodEntry> entries{point_based(), segment_based(), ppf(), ppf_drost()};
+  static const std::vector<MethodEntry> entries{point_based(), segment_based(), ppf(), ppf_opencv()};
   return entries;
 }
 

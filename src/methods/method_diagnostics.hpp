@@ -19,9 +19,9 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
                                                const SceneFeatures& features,
                                                const ModelLibrary& library);
 
-/// ppf's diagnostics: every clustered pose OpenCV returned (`initial`, before ICP) with its
+/// The point pair methods' diagnostics (ppf, ppf-opencv): every clustered pose (`initial`, before ICP) with its
 /// refined pose (`refined`, the same order, votes in `correspondences`) and verification's
-/// verdict on each; no correspondences (ppf votes with point pairs).
+/// verdict on each; no correspondences (both vote with point pairs).
 RecognitionDiagnostics ppf_diagnostics(const std::vector<Pose>& initial,
                                        const std::vector<Hypothesis>& refined,
                                        const VerificationResult& verified,

@@ -44,7 +44,7 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   const VerificationResult verified = verify_and_label(
       *features, input, hypotheses, library, config.verification, config.labeling, result);
   // The failure attribution's diagnostics: every clustered pose, refined, and the verdicts (the
-  // same record as ppf's).
+  // same record as ppf-opencv's).
   result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
   return result;
 }

@@ -1,4 +1,4 @@
-// The ppf method: see ppf.hpp.
+// The ppf-opencv method: see ppf.hpp.
 #include "methods/ppf.hpp"
 
 #include <stdexcept>

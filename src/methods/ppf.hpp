@@ -1,5 +1,5 @@
 #pragma once
-// The ppf method: point pair features (Drost et al., CVPR 2010) instead of SHOT matching and
+// The ppf-opencv method: point pair features (Drost et al., CVPR 2010) instead of SHOT matching and
 // correspondence grouping, on the whole scene, then the same ICP, verification and k-nearest
 // labelling as the point-based baseline (paper sections 3.1, 3.3), so that a comparison isolates
 // the hypothesis generator. OpenCV's PPF3DDetector trains and votes
@@ -28,7 +28,7 @@ struct PpfConfig {
 
   template <class V>
   void visit(V& v) {
-    v.section("scene", scene, "scene normals and plane (keypoint keys unused by ppf)");
+    v.section("scene", scene, "scene normals and plane (keypoint keys unused by ppf-opencv)");
     v.section("generator", generator, "OpenCV point pair feature detector");
     v.section("icp", icp, "ICP refinement");
     v.section("verification", verification, "hypothesis verification");

@@ -2,7 +2,7 @@
 // The steps a whole-scene method that votes for poses (no SHOT matching) runs around its voting:
 // the scene features it needs (normals and the table plane) and ICP of every voted pose. Used by
 // the project's point pair method (methods/point_pairs.cpp); the same steps as the OpenCV-based
-// ppf method runs (methods/ppf.cpp), written once here so that both can call them.
+// ppf-opencv method runs (methods/ppf.cpp), written once here so that both can call them.
 
 #include <vector>
 

@@ -38,8 +38,9 @@ struct PointPairModelConfig {
   double sampling_normal_angle = 0.5235987756;
   /// Smallest voxel leaf of the subsampling (m): a small part's leaf of sampling_distance x its
   /// diameter (3 mm for a 65 mm bolt) would give it most of the scene's pairs, as voting costs
-  /// grow with the fourth power of the sampling density. 0 = no floor.
-  double min_sampling_leaf = 0.0;
+  /// grow with the fourth power of the sampling density. 0 = no floor; 5 mm: the voting of
+  /// val_simple_01 (validation) 8.6 s -> 4.0 s CPU with the same instances found.
+  double min_sampling_leaf = 0.005;
 
   template <class V>
   void visit(V& v) {

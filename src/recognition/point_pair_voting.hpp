@@ -38,17 +38,19 @@ namespace modelseg {
 
 struct PointPairVotingConfig {
   /// Share of the subsampled scene points used as reference points (1/5, a setting of Drost et
-  /// al.'s experiments). Not tuned.
+  /// al.'s experiments; 1/10 found fewer instances on the validation tuning scenes).
   double reference_fraction = 0.2;
   /// Neighbour voting (Vidal et al. 2018): a feature dimension (and alpha) within this many bins
   /// of its bin's edge also votes across that edge. 0.5 = always the nearer neighbour (up to
-  /// 16 keys and 2 alpha bins per pair); 0 = Drost's single key and bin. bins.
-  double neighbour_margin = 0.5;
+  /// 16 keys and 2 alpha bins per pair); 0 = Drost's single key and bin (the default: 0.25 found
+  /// fewer instances on the validation tuning scenes at 1.7 times the CPU). bins.
+  double neighbour_margin = 0.0;
   /// One vote per (feature key, alpha_s bin) and reference point (Vidal et al. 2018); false:
   /// every pair votes (Drost et al.).
   bool single_vote = true;
-  /// Largest number of a key's entries a scene pair votes with (evenly spaced; 0 = all).
-  int max_key_entries = 0;
+  /// Largest number of a key's entries a scene pair votes with (evenly spaced; 0 = all). 60:
+  /// more instances than 20 on the validation tuning scenes at 13 % more CPU.
+  int max_key_entries = 60;
 
   template <class V>
   void visit(V& v) {

@@ -31,8 +31,10 @@ struct PoseClusteringConfig {
   /// Largest rotation difference within a cluster (rad; a priori, not tuned: two angle steps
   /// of 30 bins, 24 degrees).
   double rotation = 0.41887902;
-  /// Clusters kept per model, most votes first; 0 = all.
-  int max_clusters = 0;
+  /// Clusters kept per model, most votes first; 0 = all. 60 (validation tuning scenes): ICP and
+  /// verification of every cluster cost more than the voting, and verification accepts more
+  /// false hypotheses among thousands.
+  int max_clusters = 60;
   /// Compare poses modulo the model's symmetries (catalogue; continuous ones in steps of one
   /// angle bin).
   bool symmetric = true;

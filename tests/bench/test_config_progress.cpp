@@ -37,7 +37,7 @@ TEST(BenchConfig, DefaultsAreThePaperBenchmarkWithEveryStageAsASection) {
   EXPECT_TRUE(c.dataset.empty());
   EXPECT_TRUE(c.scenes.empty());
   const nlohmann::json j = to_json(c);
-  for (const char* section : {"library", "segmentation", "point_based", "segment_based", "ppf", "evaluation"})
+  for (const char* section : {"library", "segmentation", "point_based", "segment_based", "ppf", "ppf_opencv", "evaluation"})
     EXPECT_TRUE(j.contains(section) && j[section].is_object()) << section;
   EXPECT_EQ(j["evaluation"]["matching"]["metric"], "mssd");
   EXPECT_DOUBLE_EQ(j["evaluation"]["matching"]["threshold"].get<double>(), 0.1);

@@ -22,11 +22,13 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 TEST(MethodRegistry, ListsEachMethodOnceWithWhatItNeeds) {
-  EXPECT_EQ(method_names(), (std::vector<std::string>{"point-based", "segment-based", "ppf"}));
+  EXPECT_EQ(method_names(), (std::vector<std::string>{"point-based", "segment-based", "ppf", "ppf-opencv"}));
   EXPECT_EQ(default_methods(), BenchConfig{}.methods);
   EXPECT_FALSE(method_entry("point-based").needs_segments);
   EXPECT_TRUE(method_entry("segment-based").needs_segments);
   EXPECT_TRUE(method_entry("ppf").train != nullptr);
+  EXPECT_TRUE(method_entry("ppf-opencv").train != nullptr);
+  EXPECT_FALSE(method_entry("ppf-opencv").by_default);
   EXPECT_TRUE(method_entry("point-based").train == nullptr);
   for (const auto& m : method_registry()) {
     EXPECT_FALSE(m.reads.empty()) << m.name;
@@ -37,7 +39,7 @@ TEST(MethodRegistry, ListsEachMethodOnceWithWhatItNeeds) {
     method_entry("pointbased");
     ADD_FAILURE() << "an unknown method was found";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"pointbased\" (known: point-based, segment-based, ppf)"),
+    EXPECT_NE(std::string(e.what()).find("\"pointbased\" (known: point-based, segment-based, ppf, ppf-opencv)"),
               std::string::npos)
         << e.what();
   }

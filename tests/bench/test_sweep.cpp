@@ -220,18 +220,18 @@ TEST(StageCache, KeysDependOnlyOnTheKeysAStageReads) {
 
 TEST(StageCache, PpfSettingsThatDifferOnlyAtMatchTimeShareTheTraining) {
   BenchConfig a, scene, poses, model;
-  scene.ppf.generator.scene_distance = a.ppf.generator.scene_distance * 1.5;
-  scene.ppf.generator.scene_sample_step = a.ppf.generator.scene_sample_step / 2;
-  poses.ppf.generator.max_hypotheses_per_model = a.ppf.generator.max_hypotheses_per_model + 4;
-  poses.ppf.generator.cluster_rotation = a.ppf.generator.cluster_rotation * 2;
-  model.ppf.generator.sampling_step = a.ppf.generator.sampling_step * 1.3;
-  const MethodEntry& ppf = method_entry("ppf");
+  scene.ppf_opencv.generator.scene_distance = a.ppf_opencv.generator.scene_distance * 1.5;
+  scene.ppf_opencv.generator.scene_sample_step = a.ppf_opencv.generator.scene_sample_step / 2;
+  poses.ppf_opencv.generator.max_hypotheses_per_model = a.ppf_opencv.generator.max_hypotheses_per_model + 4;
+  poses.ppf_opencv.generator.cluster_rotation = a.ppf_opencv.generator.cluster_rotation * 2;
+  model.ppf_opencv.generator.sampling_step = a.ppf_opencv.generator.sampling_step * 1.3;
+  const MethodEntry& ppf = method_entry("ppf-opencv");
   const std::string key = training_key(to_json(a), ppf);
   EXPECT_EQ(training_key(to_json(scene), ppf), key);
   EXPECT_EQ(training_key(to_json(poses), ppf), key);
   EXPECT_NE(training_key(to_json(model), ppf), key);
   BenchConfig angles = a;
-  angles.ppf.generator.angles = a.ppf.generator.angles + 6;
+  angles.ppf_opencv.generator.angles = a.ppf_opencv.generator.angles + 6;
   EXPECT_NE(training_key(to_json(angles), ppf), key);
 }
 

@@ -371,17 +371,19 @@ TEST(PointPairVoting, FindsARenderedPartWithin5mmAnd3Degrees) {
   EXPECT_LT(f.re_voted, 24.0);
 }
 
-// The key cap: the pendulum's crowded keys (its flat faces) vote with at most 10 entries each;
-// the accumulator increments drop to under half and the part is still found as precisely.
+// The key cap: the pendulum's crowded keys (its flat faces) vote with at most 20 entries each;
+// the accumulator increments drop to under a quarter and the part is still found as precisely.
 TEST(PointPairVoting, CappedKeysVoteLessAndStillFindThePart) {
   std::int64_t all = 0, capped = 0;
-  const Found a = vote_refine_verify("pendulum", rot_axis(-20, {0, 0, 1}), PointPairVotingConfig{}, &all);
+  PointPairVotingConfig uncapped;
+  uncapped.max_key_entries = 0;
+  const Found a = vote_refine_verify("pendulum", rot_axis(-20, {0, 0, 1}), uncapped, &all);
   PointPairVotingConfig cap;
-  cap.max_key_entries = 10;
+  cap.max_key_entries = 20;
   const Found f = vote_refine_verify("pendulum", rot_axis(-20, {0, 0, 1}), cap, &capped);
-  std::cout << "  votes: " << all << " all entries, " << capped << " at most 10 entries a key\n";
+  std::cout << "  votes: " << all << " all entries, " << capped << " at most 20 entries a key\n";
   EXPECT_EQ(a.accepted, 1);
-  EXPECT_LT(capped, all / 2);
+  EXPECT_LT(capped, all / 4);
   ASSERT_EQ(f.accepted, 1);
   EXPECT_LT(f.te, 0.005);
   EXPECT_LT(f.re, 3.0);
