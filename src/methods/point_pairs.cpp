@@ -13,7 +13,8 @@ namespace {
 
 bool same_training(const PointPairModelConfig& a, const PointPairModelConfig& b) {
   return a.sampling_distance == b.sampling_distance && a.distance_step == b.distance_step &&
-         a.angle_bins == b.angle_bins && a.sampling_normal_angle == b.sampling_normal_angle;
+         a.angle_bins == b.angle_bins && a.sampling_normal_angle == b.sampling_normal_angle &&
+         a.min_sampling_leaf == b.min_sampling_leaf;
 }
 
 }  // namespace
@@ -26,10 +27,13 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   MethodResult result;
   const SceneFeaturesPtr features = voting_scene_features(input, library, config.scene, result);
 
-  StageTimer timer;
+  PointPairStats stats;
   std::vector<Hypothesis> hypotheses =
-      point_pair_hypotheses(*features, library, models, config.voting, config.clustering);
-  result.timings.push_back(timer.lap("point pair voting"));
+      point_pair_hypotheses(*features, library, models, config.voting, config.clustering, &stats);
+  result.timings.push_back(stats.voting_time);
+  result.timings.push_back(stats.clustering_time);
+
+  StageTimer timer;
 
   std::vector<Pose> initial;
   initial.reserve(hypotheses.size());
@@ -40,7 +44,7 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   const VerificationResult verified = verify_and_label(
       *features, input, hypotheses, library, config.verification, config.labeling, result);
   // The failure attribution's diagnostics: every clustered pose, refined, and the verdicts (the
-  // same record as ppf's).
+  // same record as ppf-opencv's).
   result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
   return result;
 }

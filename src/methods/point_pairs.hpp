@@ -2,7 +2,7 @@
 // The project's own point pair feature method: Drost et al. ("Model Globally, Match Locally",
 // CVPR 2010) with corrections of OpenCV's implementation (below) and the improvements of Vidal et al. (ICCAR 2018),
 // on the whole scene, then the same ICP, verification and k-nearest labelling as the point-based
-// baseline and the OpenCV-based ppf method (paper sections 3.1, 3.3), so that a comparison
+// baseline and the OpenCV-based ppf-opencv method (paper sections 3.1, 3.3), so that a comparison
 // isolates the hypothesis generator.
 //
 // Written in the project rather than taken from a library:
@@ -58,8 +58,8 @@ struct PointPairConfig {
 
 /// Runs the method on one scene with `models` trained on `library` with config.model
 /// (train_point_pair_models). Timings: "scene normals", "scene plane", "scene keypoints",
-/// "scene SHOT", "point pair voting", "icp", "verification", "labeling". A scene without finite
-/// points, or in millimetres, gives an empty result with a warning.
+/// "scene SHOT", "point pair voting", "pose clustering", "icp", "verification", "labeling". A
+/// scene without finite points, or in millimetres, gives an empty result with a warning.
 MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& library,
                              const PointPairModels& models, const PointPairConfig& config);
 
