@@ -1,4 +1,5 @@
 #include "bench/bench_config.hpp"
+#include "bench/method_registry.hpp"
 
 #include <algorithm>
 #include <set>

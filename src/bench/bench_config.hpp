@@ -12,7 +12,6 @@
 #include <string>
 #include <vector>
 
-#include "bench/method_registry.hpp"
 #include "evaluation/attribution.hpp"
 #include "evaluation/matching.hpp"
 #include "evaluation/segmentation_metrics.hpp"
@@ -52,9 +51,11 @@ struct EvaluationConfig {
 struct BenchConfig {
   /// Dataset folder with scenes/, groundtruth/ and models/models.json; "" = the repository's.
   std::string dataset;
-  /// The methods to run, in order (bench/method_registry.hpp; default: its default ones, the
-  /// paper's two and the alternative a user would pick).
-  std::vector<std::string> methods = default_methods();
+  /// The methods to run, in order: the registry's default ones (bench/method_registry.hpp), the
+  /// paper's two and the alternative a user would pick. Named here rather than asked of the
+  /// registry so that the configuration alone (its readers, fuzz/fuzz_config.cpp) needs none of
+  /// the methods' code; a test checks that both lists agree.
+  std::vector<std::string> methods{"point-based", "segment-based", "ppf"};
   std::vector<std::string> categories;  ///< only these categories; empty = all
   std::vector<std::string> scenes;      ///< only these scenes (names); empty = all
   std::vector<std::string> models;      ///< recognise only these models; empty = the catalogue's
@@ -76,8 +77,9 @@ struct BenchConfig {
   void visit(V& v) {
     v.field("dataset", dataset, "",
             "dataset folder (scenes/, groundtruth/, models/models.json); empty = the bundled one");
-    static const std::string methods_doc = "methods to run, in order: " + method_list();
-    v.field("methods", methods, "", methods_doc.c_str());
+    v.field("methods", methods, "",
+            "methods to run, in order: point-based, segment-based, ppf, ppf-opencv (the registry's, "
+            "bench/method_registry.hpp)");
     v.field("categories", categories, "", "only scenes of these categories; empty = all");
     v.field("scenes", scenes, "", "only these scenes (e.g. simple_01); empty = all");
     v.field("models", models, "",

@@ -115,7 +115,6 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
       [&] { return std::make_shared<const ScoringModels>(make_scoring_models(*library, config.evaluation)); });
   p.scoring_models = *scoring;
   p.scoring_setup_wall_s = wall_seconds() - t1;
-  p.setup_wall_s = wall_seconds() - t0;
 
   const std::string load_key = stage_key(keyed, {"/virtual_camera", "/models"});
   const VirtualCameraConfig virtual_camera = config.virtual_camera;
@@ -142,6 +141,7 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
     trained[name] = through(c.trained, name + "/" + training_key(keyed, m), m.train_stage.c_str(), stats,
                             [&] { return m.train(*library, config); });
   }
+  p.setup_wall_s = wall_seconds() - t0;  // the library, the scoring models and the trainings
   const auto settings = std::make_shared<const BenchConfig>(config);
   p.run = [&c, &stats, library, settings, keyed, trained](const std::string& method,
                                                            const SceneInput& given) -> MethodResult {

@@ -24,6 +24,11 @@ using nlohmann::json;
 TEST(MethodRegistry, ListsEachMethodOnceWithWhatItNeeds) {
   EXPECT_EQ(method_names(), (std::vector<std::string>{"point-based", "segment-based", "ppf", "ppf-opencv"}));
   EXPECT_EQ(default_methods(), BenchConfig{}.methods);
+  // The configuration documents the registry's names (it names them itself, see bench_config.hpp).
+  std::string doc;
+  for (const auto& row : describe_config(BenchConfig{}))
+    if (row.key == "methods") doc = row.doc;
+  EXPECT_NE(doc.find(method_list()), std::string::npos) << doc;
   EXPECT_FALSE(method_entry("point-based").needs_segments);
   EXPECT_TRUE(method_entry("segment-based").needs_segments);
   EXPECT_TRUE(method_entry("ppf").train != nullptr);
