@@ -2,9 +2,8 @@
 #include "methods/point_pairs.hpp"
 
 #include <stdexcept>
+#include <utility>
 
-#include "methods/method_diagnostics.hpp"
-#include "methods/verify_and_label.hpp"
 #include "methods/voting_scene_steps.hpp"
 
 namespace modelseg {
@@ -33,19 +32,8 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   result.timings.push_back(stats.voting_time);
   result.timings.push_back(stats.clustering_time);
 
-  StageTimer timer;
-
-  std::vector<Pose> initial;
-  initial.reserve(hypotheses.size());
-  for (const Hypothesis& h : hypotheses) initial.push_back(h.pose);
-  refine_hypotheses_icp(*features, library, hypotheses, config.icp);
-  result.timings.push_back(timer.lap("icp"));
-
-  const VerificationResult verified = verify_and_label(
-      *features, input, hypotheses, library, config.verification, config.labeling, result);
-  // The failure attribution's diagnostics: every clustered pose, refined, and the verdicts (the
-  // same record as ppf-opencv's).
-  result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
+  refine_verify_and_label(*features, input, std::move(hypotheses), library, config.icp, config.verification,
+                          config.labeling, result);
   return result;
 }
 

@@ -2,9 +2,8 @@
 #include "methods/ppf.hpp"
 
 #include <stdexcept>
+#include <utility>
 
-#include "methods/method_diagnostics.hpp"
-#include "methods/verify_and_label.hpp"
 #include "methods/voting_scene_steps.hpp"
 
 namespace modelseg {
@@ -19,16 +18,8 @@ MethodResult run_ppf(const SceneInput& input, const ModelLibrary& library, const
   std::vector<Hypothesis> hypotheses = ppf_hypotheses(*features, library, models, config.generator);
   result.timings.push_back(timer.lap("ppf voting"));
 
-  std::vector<Pose> initial;
-  initial.reserve(hypotheses.size());
-  for (const auto& h : hypotheses) initial.push_back(h.pose);
-  refine_hypotheses_icp(*features, library, hypotheses, config.icp);
-  result.timings.push_back(timer.lap("icp"));
-
-  const VerificationResult verified = verify_and_label(
-      *features, input, hypotheses, library, config.verification, config.labeling, result);
-  // Diagnostics for the failure attribution: OpenCV's poses, refined, and the verdicts.
-  result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
+  refine_verify_and_label(*features, input, std::move(hypotheses), library, config.icp, config.verification,
+                          config.labeling, result);
   return result;
 }
 

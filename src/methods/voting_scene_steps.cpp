@@ -1,9 +1,11 @@
-// Scene features and ICP around a method's pose voting: see voting_scene_steps.hpp.
+// The steps around a method's pose voting: see voting_scene_steps.hpp.
 #include "methods/voting_scene_steps.hpp"
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "methods/method_diagnostics.hpp"
+#include "methods/verify_and_label.hpp"
 #include "recognition/scene_feature_cache.hpp"
 
 namespace modelseg {
@@ -20,13 +22,23 @@ SceneFeaturesPtr voting_scene_features(const SceneInput& input, const ModelLibra
   return features;
 }
 
-void refine_hypotheses_icp(const SceneFeatures& features, const ModelLibrary& library,
-                           std::vector<Hypothesis>& hypotheses, const IcpConfig& config) {
+void refine_verify_and_label(const SceneFeatures& features, const SceneInput& input,
+                             std::vector<Hypothesis> hypotheses, const ModelLibrary& library,
+                             const IcpConfig& icp, const VerificationConfig& verification,
+                             const LabelingConfig& labeling, MethodResult& result) {
+  StageTimer timer;
+  std::vector<Pose> initial;
+  initial.reserve(hypotheses.size());
+  for (const Hypothesis& h : hypotheses) initial.push_back(h.pose);
   const int n = static_cast<int>(hypotheses.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < n; ++k)
     hypotheses[k].pose = refine_pose_icp(features, library, library.find(hypotheses[k].model),
-                                         hypotheses[k].pose, config);
+                                         hypotheses[k].pose, icp);
+  result.timings.push_back(timer.lap("icp"));
+  const VerificationResult verified =
+      verify_and_label(features, input, hypotheses, library, verification, labeling, result);
+  result.diagnostics = ppf_diagnostics(initial, hypotheses, verified, library);
 }
 
 }  // namespace modelseg
