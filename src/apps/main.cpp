@@ -1,11 +1,13 @@
 // modelseg: benchmark harness for model-based segmentation of 3D point clouds.
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <vector>
 
 #include <pcl/console/print.h>
+#include <unistd.h>
 
 #include "apps/command.hpp"
 #include "core/config.hpp"
@@ -32,11 +34,25 @@ std::string cut_lines(const std::string& message) {
   while (std::getline(in, line)) out += (out.empty() ? "" : "\n") + quote_cut(line, 1000);
   return out;
 }
+
+/// OpenMP threads that wait passively. GNU OpenMP's default lets a waiting thread spin for a
+/// while after every parallel region; the harness runs thousands of short regions per scene,
+/// so on two cores the spinning took a third of the process's CPU time and, beside other work
+/// (another shard, a build), slowed it down: a bench run of two scenes took 1.4-2x the wall
+/// time of passive waiting (docs/performance.md). libgomp reads OMP_WAIT_POLICY once, when it
+/// is loaded, before main, and has no call to change it; so unless the user chose a policy,
+/// the program sets it and runs itself again (once: the variable is then set).
+void wait_passively(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  ::setenv("OMP_WAIT_POLICY", "passive", 1);
+  ::execv("/proc/self/exe", argv);  // returns only when it fails: then run as we are
+}
 }  // namespace
 }  // namespace modelseg
 
 int main(int argc, char** argv) {
   using namespace modelseg;
+  wait_passively(argv);
   // PCL prints warnings of its own (SHOT's NaN normals, PCD readers) between the progress lines;
   // the project reports what matters in its own words, so PCL's console stays at errors.
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);

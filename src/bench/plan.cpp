@@ -1,5 +1,6 @@
 // plan_bench: every check of a benchmark run's inputs, before any work starts.
 #include <algorithm>
+#include <cstdlib>
 #include <set>
 
 #include "report/run_info.hpp"
@@ -151,7 +152,11 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   plan.run = {{"version", MODELSEG_VERSION},
               {"git_commit", git_commit(source_dir())},
               {"date", utc_now()},
-              {"machine", {{"hostname", hostname()}, {"cores", cpu_cores()}}},
+              {"machine",
+               {{"hostname", hostname()},
+                {"cores", cpu_cores()},
+                // The program sets "passive" unless the user chose (apps/main.cpp).
+                {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default"}}},
               {"threads", config.threads > 0 ? config.threads : cpu_cores()},
               {"dataset",
                {{"path", fs::absolute(plan.dataset_root).lexically_normal().string()},

@@ -62,20 +62,38 @@ class IcpMemo {
     partners_ = partners;
     memo_.clear();
   }
-  Pose refine(const SceneFeatures& features, const ModelLibrary& library, int model,
-              const Pose& initial, const IcpConfig& config) {
-    std::vector<double> key(17);
-    key[0] = model;
-    for (int r = 0; r < 4; ++r)
-      for (int c = 0; c < 4; ++c) key[1 + 4 * r + c] = initial.matrix()(r, c);
-    auto it = memo_.find(key);
-    if (it != memo_.end()) return it->second;
-    const Pose refined = refine_pose_icp(features, library, model, initial, config, partners_);
-    memo_.emplace(std::move(key), refined);
-    return refined;
+  /// The refined poses of (models[i], initial[i]); those not yet in the memo are refined in
+  /// parallel (each writes its own slot, so the thread count changes nothing).
+  std::vector<Pose> refine(const SceneFeatures& features, const ModelLibrary& library,
+                           const std::vector<int>& models, const std::vector<Pose>& initial,
+                           const IcpConfig& config) {
+    const int n = static_cast<int>(models.size());
+    std::vector<int> missing;  // the first of each pose not in the memo
+    for (int i = 0; i < n; ++i)
+      if (memo_.count(key(models[i], initial[i])) == 0 &&
+          std::none_of(missing.begin(), missing.end(),
+                       [&](int j) { return key(models[j], initial[j]) == key(models[i], initial[i]); }))
+        missing.push_back(i);
+    std::vector<Pose> refined(missing.size());
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < static_cast<int>(missing.size()); ++k)
+      refined[k] = refine_pose_icp(features, library, models[missing[k]], initial[missing[k]], config, partners_);
+    for (std::size_t k = 0; k < missing.size(); ++k)
+      memo_.emplace(key(models[missing[k]], initial[missing[k]]), refined[k]);
+    std::vector<Pose> out;
+    for (int i = 0; i < n; ++i) out.push_back(memo_.at(key(models[i], initial[i])));
+    return out;
   }
 
  private:
+  static std::vector<double> key(int model, const Pose& initial) {
+    std::vector<double> k(17);
+    k[0] = model;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) k[1 + 4 * r + c] = initial.matrix()(r, c);
+    return k;
+  }
+
   const std::vector<std::uint8_t>* partners_ = nullptr;
   std::map<std::vector<double>, Pose> memo_;
 };
@@ -93,26 +111,32 @@ bool same_pose(const Hypothesis& a, const Hypothesis& b, const HypothesisGenerat
 std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& patch,
                                          const SceneFeatures& scene, const ModelLibrary& library,
                                          int threshold, const HypothesisGeneratorConfig& config,
-                                         IcpMemo& memo, Timings& timings,
+                                         IcpMemo& memo, GroupingMemo& grouping, Timings& timings,
                                          std::vector<Pose>& initial) {
   HypothesisGeneratorConfig raw = config;
   raw.icp.enabled = false;
   GenerationStats stats;
   std::vector<Hypothesis> hyps =
-      hypotheses_from_matches(matches, patch, library, threshold, raw, &stats);
+      hypotheses_from_matches(matches, patch, library, threshold, raw, &stats, &grouping);
   for (const auto& s : stats.timings)
     if (s.stage != "icp") timings.add(s);
   StageTimer timer;
+  std::vector<int> models;
+  std::vector<Pose> before_icp;
+  for (const Hypothesis& h : hyps) {
+    models.push_back(library.find(h.model));
+    before_icp.push_back(h.pose);
+  }
+  const std::vector<Pose> refined = memo.refine(scene, library, models, before_icp, config.icp);
   std::vector<Hypothesis> out;
-  for (Hypothesis& h : hyps) {
-    const int m = library.find(h.model);
-    const Pose before_icp = h.pose;
-    h.pose = memo.refine(scene, library, m, h.pose, config.icp);
+  for (std::size_t i = 0; i < hyps.size(); ++i) {
+    Hypothesis& h = hyps[i];
+    h.pose = refined[i];
     bool duplicate = false;
     for (const auto& o : out) duplicate = duplicate || same_pose(o, h, config);
     if (!duplicate) {
       out.push_back(h);
-      initial.push_back(before_icp);
+      initial.push_back(before_icp[i]);
     }
   }
   timings.add(timer.lap("icp"));
@@ -139,9 +163,10 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
     verification.min_inlier_fraction = config.relaxed_min_inlier_fraction;
   }
   // `initial`: the poses before ICP, kept for the failure attribution's diagnostics.
+  GroupingMemo grouping;
   auto hypotheses_at = [&](int t, std::vector<Pose>& initial) {
-    return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, timings,
-                            initial);
+    return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, grouping,
+                            timings, initial);
   };
   auto verify = [&](const std::vector<Hypothesis>& hyps, const std::vector<Pose>& initial) {
     StageTimer timer;

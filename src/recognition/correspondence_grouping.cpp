@@ -125,16 +125,20 @@ bool consistent(const Correspondence& a, const Correspondence& b, const std::vec
 /// candidates within inlier_threshold wins (ties: the earlier pair). It is then refined by least
 /// squares on its inliers among all correspondences not taken (pose_refine_all; else among the
 /// candidates), until they no longer change: the group is those inliers, one per scene and per
-/// model keypoint (the better match kept). Empty if fewer than min_size.
+/// model keypoint (the better match kept). `size`: the largest threshold at which the group is
+/// kept, the least of the candidates', the best pose's and the group's sizes; the work stops
+/// where one is below min_size, and `size` is then only an upper bound (`exact` false).
 std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vector<char>& taken, int seed,
                             const std::vector<Eigen::Vector3f>& model_points,
                             const std::vector<Eigen::Vector3f>& scene_points, int min_size,
-                            const GroupingConfig& config, Pose& pose) {
+                            const GroupingConfig& config, Pose& pose, int& size, bool& exact) {
+  exact = false;
   const float eps = static_cast<float>(config.consensus_size);
   std::vector<int> cand{seed};
   for (int j = 0; j < static_cast<int>(c.size()); ++j)
     if (j != seed && !taken[j] && consistent(c[seed], c[j], model_points, scene_points, eps)) cand.push_back(j);
-  if (static_cast<int>(cand.size()) < min_size) return {};
+  size = static_cast<int>(cand.size());
+  if (size < min_size) return {};
   if (config.pose_order == "near") {
     // Nearest to the seed in the scene first: a wrong candidate agrees with the seed by chance
     // (a spherical shell of radius |p_seed^m - p_j^m| around the seed), which is rarer the
@@ -206,7 +210,8 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
         pose = p;
       }
     }
-  if (static_cast<int>(best.size()) < min_size) return {};
+  size = std::min(size, static_cast<int>(best.size()));
+  if (size < min_size) return {};
   std::vector<int> pool;  // every correspondence not taken, in descriptor order
   if (config.pose_refine_all) {
     for (int j = 0; j < static_cast<int>(c.size()); ++j)
@@ -226,7 +231,8 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
     pose = p;
     if (same) break;
   }
-  if (static_cast<int>(best.size()) < min_size) return {};
+  size = std::min(size, static_cast<int>(best.size()));
+  exact = true;
   return best;
 }
 
@@ -252,8 +258,16 @@ bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::v
 std::vector<CorrespondenceGroup> group_correspondences(
     const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
     const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config) {
+  return CorrespondenceGrouper(model_points, scene_points, correspondences, config).groups(threshold);
+}
+
+CorrespondenceGrouper::CorrespondenceGrouper(const std::vector<Eigen::Vector3f>& model_points,
+                                             const std::vector<Eigen::Vector3f>& scene_points,
+                                             const std::vector<Correspondence>& correspondences,
+                                             const GroupingConfig& config)
+    : model_points_(model_points), scene_points_(scene_points), config_(config) {
   // Best match first; exact duplicates (same model and scene keypoint) removed.
-  std::vector<Correspondence> c;
+  auto& c = c_;
   c.reserve(correspondences.size());
   for (const auto& x : correspondences)
     if (x.model_keypoint >= 0 && x.model_keypoint < static_cast<int>(model_points.size()) &&
@@ -270,59 +284,96 @@ std::vector<CorrespondenceGroup> group_correspondences(
           c.end());
   // std::unique only removes adjacent duplicates; equal pairs with equal distances are adjacent
   // after sorting by (distance, scene, model), and unequal distances cannot be exact copies.
+  memo_.resize(c.size());
+}
 
-  const int min_size = std::max(3, threshold);
+const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(int i, int min_size,
+                                                                          const std::vector<char>& taken,
+                                                                          const std::vector<int>& taken_list) {
+  SeedGroup* slot = nullptr;
+  for (SeedGroup& s : memo_[i])
+    if (s.taken == taken_list) {
+      if (s.exact || s.size < min_size) return s;
+      slot = &s;  // formed at a higher threshold and stopped short: form it again at this one
+      break;
+    }
+  if (slot == nullptr) {
+    memo_[i].emplace_back();
+    slot = &memo_[i].back();
+    slot->taken = taken_list;
+  }
+  const auto& c = c_;
+  const auto& model_points = model_points_;
+  const auto& scene_points = scene_points_;
   const int n = static_cast<int>(c.size());
-  std::vector<CorrespondenceGroup> groups;
-  if (n < min_size) return groups;
-  std::vector<char> taken(n, 0);
-  const float eps = static_cast<float>(config.consensus_size);
-  std::vector<int> members;
-  for (int i = 0; i < n && static_cast<int>(groups.size()) < config.max_groups; ++i) {
-    if (taken[i]) continue;
-    if (config.method == "pose") {
-      CorrespondenceGroup g;
-      members = pose_group(c, taken, i, model_points, scene_points, min_size, config, g.pose);
-      if (members.empty()) continue;
+  SeedGroup& s = *slot;
+  s.members.clear();
+  s.group = CorrespondenceGroup{};
+  CorrespondenceGroup& g = s.group;
+  if (config_.method == "pose") {
+    s.members = pose_group(c, taken, i, model_points, scene_points, min_size, config_, g.pose, s.size, s.exact);
+    if (s.exact) {
       std::vector<Eigen::Vector3f> from, to;
-      for (int k : members) {
+      for (int k : s.members) {
         g.members.push_back(c[k]);
-        taken[k] = 1;
         from.push_back(model_points[c[k].model_keypoint]);
         to.push_back(scene_points[c[k].scene_keypoint]);
       }
       g.inliers = g.members;
-      inliers_of(g.pose, from, to, config.inlier_threshold, &g.rms);
-      groups.push_back(std::move(g));
-      continue;
+      inliers_of(g.pose, from, to, config_.inlier_threshold, &g.rms);
     }
-    members.assign(1, i);
-    for (int j = 0; j < n; ++j) {
-      if (j == i || taken[j]) continue;
-      // Equation 1 with every member so far (greedy admission, as PCL).
-      const bool ok = std::all_of(members.begin(), members.end(), [&](int k) {
-        return consistent(c[k], c[j], model_points, scene_points, eps);
-      });
-      if (ok) members.push_back(j);
-    }
-    if (static_cast<int>(members.size()) < min_size) continue;
-    std::vector<Eigen::Vector3f> from, to;
-    for (int k : members) {
-      from.push_back(model_points[c[k].model_keypoint]);
-      to.push_back(scene_points[c[k].scene_keypoint]);
-    }
-    Fit fit;
-    // No pose (degenerate, or too few inliers): no hypothesis, rather than PCL's identity.
-    if (!robust_pose(from, to, config, fit) || static_cast<int>(fit.inliers.size()) < min_size) continue;
-    CorrespondenceGroup g;
-    for (int k : members) {
-      g.members.push_back(c[k]);
+    return s;
+  }
+  const float eps = static_cast<float>(config_.consensus_size);
+  std::vector<int>& members = s.members;
+  members.assign(1, i);
+  for (int j = 0; j < n; ++j) {
+    if (j == i || taken[j]) continue;
+    // Equation 1 with every member so far (greedy admission, as PCL).
+    const bool ok = std::all_of(members.begin(), members.end(), [&](int k) {
+      return consistent(c[k], c[j], model_points, scene_points, eps);
+    });
+    if (ok) members.push_back(j);
+  }
+  s.size = static_cast<int>(members.size());
+  s.exact = s.size < 3;  // no threshold keeps it
+  if (s.size < min_size) return s;
+  std::vector<Eigen::Vector3f> from, to;
+  for (int k : members) {
+    from.push_back(model_points[c[k].model_keypoint]);
+    to.push_back(scene_points[c[k].scene_keypoint]);
+  }
+  Fit fit;
+  s.exact = true;
+  // No pose (degenerate, or too few inliers): no hypothesis, rather than PCL's identity.
+  if (!robust_pose(from, to, config_, fit)) {
+    s.size = 0;
+    return s;
+  }
+  s.size = std::min(s.size, static_cast<int>(fit.inliers.size()));
+  for (int k : members) g.members.push_back(c[k]);
+  for (int k : fit.inliers) g.inliers.push_back(g.members[k]);
+  g.pose = fit.pose;
+  g.rms = fit.rms;
+  return s;
+}
+
+std::vector<CorrespondenceGroup> CorrespondenceGrouper::groups(int threshold) {
+  const int min_size = std::max(3, threshold);
+  const int n = static_cast<int>(c_.size());
+  std::vector<CorrespondenceGroup> groups;
+  if (n < min_size) return groups;
+  std::vector<char> taken(n, 0);
+  std::vector<int> taken_list;  // ascending
+  for (int i = 0; i < n && static_cast<int>(groups.size()) < config_.max_groups; ++i) {
+    if (taken[i]) continue;
+    const SeedGroup& s = seed_group(i, min_size, taken, taken_list);
+    if (s.size < min_size) continue;
+    for (int k : s.members) {
       taken[k] = 1;
+      taken_list.insert(std::lower_bound(taken_list.begin(), taken_list.end(), k), k);
     }
-    for (int k : fit.inliers) g.inliers.push_back(g.members[k]);
-    g.pose = fit.pose;
-    g.rms = fit.rms;
-    groups.push_back(std::move(g));
+    groups.push_back(s.group);
   }
   std::stable_sort(groups.begin(), groups.end(), [](const CorrespondenceGroup& a, const CorrespondenceGroup& b) {
     return a.inliers.size() > b.inliers.size();

@@ -85,6 +85,41 @@ std::vector<CorrespondenceGroup> group_correspondences(
     const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
     const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config);
 
+/// One model's correspondences, grouped at as many thresholds as asked (the adaptive grouping
+/// of section 4.1 asks for 12, 11, ..., 3). groups(t) equals group_correspondences(..., t, ...)
+/// at every t, computed with less work: a seed's group depends on the threshold only through
+/// whether it is kept, and otherwise on the correspondences earlier kept groups took, so each
+/// seed's group is remembered with the taken set it was formed under, and a lower threshold
+/// forms anew only the groups of seeds that come after a group kept at it and not before.
+/// The points and correspondences are referenced, not copied: they must outlive the grouper.
+class CorrespondenceGrouper {
+ public:
+  CorrespondenceGrouper(const std::vector<Eigen::Vector3f>& model_points,
+                        const std::vector<Eigen::Vector3f>& scene_points,
+                        const std::vector<Correspondence>& correspondences, const GroupingConfig& config);
+  std::vector<CorrespondenceGroup> groups(int threshold);
+
+ private:
+  /// A seed's group under one taken set: kept at thresholds up to `size` (< 3: never). Formed
+  /// only as far as the threshold asked for needs: not `exact`, `size` is an upper bound (the
+  /// first count found below the threshold), and a lower threshold forms the group again.
+  struct SeedGroup {
+    std::vector<int> taken;  ///< the taken correspondences it was formed under, ascending
+    int size = 0;
+    bool exact = false;
+    std::vector<int> members;  ///< positions in c_
+    CorrespondenceGroup group;
+  };
+  const SeedGroup& seed_group(int seed, int min_size, const std::vector<char>& taken,
+                              const std::vector<int>& taken_list);
+
+  const std::vector<Eigen::Vector3f>& model_points_;
+  const std::vector<Eigen::Vector3f>& scene_points_;
+  GroupingConfig config_;
+  std::vector<Correspondence> c_;  ///< valid, best match first, no duplicates
+  std::vector<std::vector<SeedGroup>> memo_;  ///< per seed
+};
+
 /// Least-squares rigid motion taking `from` onto `to` (Umeyama, no scale). False when fewer than
 /// three pairs or degenerate (all points within min_spread of a line).
 bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,

@@ -23,7 +23,7 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
                                                 const SceneFeatures& scene,
                                                 const ModelLibrary& library, int grouping_threshold,
                                                 const HypothesisGeneratorConfig& config,
-                                                GenerationStats* stats) {
+                                                GenerationStats* stats, GroupingMemo* memo) {
   if (!library.config().descriptor.compatible(scene.descriptor_config()))
     throw std::invalid_argument("scene features were described with another SHOT radius than the "
                                 "model library");
@@ -37,9 +37,21 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
   };
   std::vector<Candidate> cands;
   int n_groups = 0;
+  GroupingMemo local;
+  if (memo == nullptr) memo = &local;
+  if (memo->matches != &matches) *memo = GroupingMemo{&matches, {}};
+  memo->per_model.resize(library.size());
+  std::vector<std::vector<CorrespondenceGroup>> per_model(library.size());
+#pragma omp parallel for schedule(dynamic, 1)
   for (int m = 0; m < library.size(); ++m) {
-    auto groups = group_correspondences(library.model(m).keypoints, sd.keypoint_positions,
-                                        matches.per_model[m], grouping_threshold, config.grouping);
+    auto& grouper = memo->per_model[m];
+    if (!grouper)
+      grouper = std::make_unique<CorrespondenceGrouper>(library.model(m).keypoints, sd.keypoint_positions,
+                                                        matches.per_model[m], config.grouping);
+    per_model[m] = grouper->groups(grouping_threshold);
+  }
+  for (int m = 0; m < library.size(); ++m) {
+    const auto& groups = per_model[m];
     n_groups += static_cast<int>(groups.size());
     const int keep = std::min<int>(config.max_hypotheses_per_model, static_cast<int>(groups.size()));
     if (stats && stats->record)  // diagnostics: the groups not refined

@@ -4,6 +4,7 @@
 // calls it per surface patch with a decreasing grouping threshold; it can match once
 // (match_scene) and group many times (hypotheses_from_matches).
 
+#include <memory>
 #include <vector>
 
 #include "core/timer.hpp"
@@ -57,12 +58,23 @@ struct GenerationStats {
   std::vector<int> returned;
 };
 
+/// The grouping of one set of matches, kept between calls at several thresholds (one
+/// CorrespondenceGrouper per model): pass the same memo with the same matches, features and
+/// grouping config, and each call costs only the groups the previous ones did not form. A memo
+/// given other matches starts afresh.
+struct GroupingMemo {
+  const SceneMatches* matches = nullptr;
+  std::vector<std::unique_ptr<CorrespondenceGrouper>> per_model;
+};
+
 /// Hypotheses (model, pose, correspondences; not yet verified) from already matched features.
+/// The models are grouped in parallel; results do not depend on the thread count or the memo.
 std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
                                                 const SceneFeatures& scene,
                                                 const ModelLibrary& library, int grouping_threshold,
                                                 const HypothesisGeneratorConfig& config,
-                                                GenerationStats* stats = nullptr);
+                                                GenerationStats* stats = nullptr,
+                                                GroupingMemo* memo = nullptr);
 
 /// match_scene + hypotheses_from_matches. `scene_point_subset`: only keypoints whose scene
 /// point index is listed (null = the whole scene). `grouping_threshold` >= 3.

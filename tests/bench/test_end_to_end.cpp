@@ -62,6 +62,9 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     const json results = modelseg::read_json(dir / "results.json");
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
     EXPECT_EQ(results["run"]["dataset"]["scenes"].get<std::size_t>(), ci["scenes"].size());
+    // OpenMP threads wait passively unless the user chose otherwise (apps/main.cpp).
+    const char* policy = std::getenv("OMP_WAIT_POLICY");
+    EXPECT_EQ(results["run"]["machine"]["omp_wait_policy"], policy ? policy : "passive");
     const std::size_t methods = ci["methods"].size();
     EXPECT_EQ(methods, 3u) << "the CI subset runs the default methods";
     EXPECT_EQ(results["scenes"].size(), (methods + 1) * ci["scenes"].size());  // + model-free

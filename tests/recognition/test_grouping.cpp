@@ -292,3 +292,57 @@ TEST(Grouping, PoseAdmissionPairsDistinctSceneKeypoints) {
 
 }  // namespace
 }  // namespace modelseg
+
+namespace modelseg {
+namespace {
+
+void expect_same_groups(const std::vector<CorrespondenceGroup>& a, const std::vector<CorrespondenceGroup>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t g = 0; g < a.size(); ++g) {
+    ASSERT_EQ(a[g].members.size(), b[g].members.size());
+    ASSERT_EQ(a[g].inliers.size(), b[g].inliers.size());
+    for (std::size_t k = 0; k < a[g].members.size(); ++k) {
+      EXPECT_EQ(a[g].members[k].scene_keypoint, b[g].members[k].scene_keypoint);
+      EXPECT_EQ(a[g].members[k].model_keypoint, b[g].members[k].model_keypoint);
+    }
+    EXPECT_TRUE(a[g].pose.matrix() == b[g].pose.matrix());
+    EXPECT_EQ(a[g].rms, b[g].rms);
+  }
+}
+
+// The adaptive grouping (section 4.1) groups one patch's matches at 12, 11, ..., 3; one grouper
+// remembers each seed's group with the correspondences taken before it, and must give at every
+// threshold, in any order of thresholds, what grouping afresh gives.
+TEST(Grouping, GrouperAtManyThresholdsEqualsGroupingAfresh) {
+  GroupingConfig greedy;
+  GroupingConfig pose;
+  pose.method = "pose";
+  pose.pose_order = "near";
+  pose.pose_candidates = 16;
+  pose.max_groups = 1000;
+  for (const GroupingConfig& config : {greedy, pose})
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(config.method + " seed " + std::to_string(seed));
+      // Two objects' correspondences (12 and 7 keypoints) among 300 wrong ones.
+      Synthetic s = cluttered(12, 300, seed);
+      const Synthetic second = consistent(7, seed + 50);
+      const int offset = static_cast<int>(s.scene.size());
+      for (std::size_t i = 0; i < second.scene.size(); ++i)
+        s.scene.push_back(second.scene[i] + Eigen::Vector3f(0.2f, 0.f, 0.f));
+      for (const auto& c : second.corr) s.corr.push_back({c.model_keypoint, offset + c.scene_keypoint, c.distance});
+      std::size_t groups_at_3 = 0;
+      CorrespondenceGrouper down(s.model, s.scene, s.corr, config);
+      for (int t = 12; t >= 3; --t) {
+        SCOPED_TRACE("threshold " + std::to_string(t));
+        const auto fresh = group_correspondences(s.model, s.scene, s.corr, t, config);
+        expect_same_groups(down.groups(t), fresh);
+        if (t == 3) groups_at_3 = fresh.size();
+      }
+      CorrespondenceGrouper up(s.model, s.scene, s.corr, config);
+      for (int t : {3, 7, 12, 5, 3}) expect_same_groups(up.groups(t), group_correspondences(s.model, s.scene, s.corr, t, config));
+      EXPECT_GE(groups_at_3, 2u);  // both objects, and groups of wrong matches: a real test
+    }
+}
+
+}  // namespace
+}  // namespace modelseg
