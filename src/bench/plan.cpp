@@ -151,7 +151,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   plan.run = {{"version", MODELSEG_VERSION},
               {"git_commit", git_commit(source_dir())},
               {"date", utc_now()},
-              {"machine", {{"hostname", hostname()}, {"cores", cpu_cores()}}},
+              {"machine", {{"hostname", hostname()}, {"cpu", cpu_model()}, {"cores", cpu_cores()}}},
               {"threads", config.threads > 0 ? config.threads : cpu_cores()},
               {"dataset",
                {{"path", fs::absolute(plan.dataset_root).lexically_normal().string()},

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <fstream>
 #include <thread>
 #include <vector>
 
@@ -42,6 +43,20 @@ std::string hostname() {
 }
 
 int cpu_cores() { return int(std::max(1u, std::thread::hardware_concurrency())); }
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) != 0) continue;
+    const std::size_t colon = line.find(':');
+    if (colon == std::string::npos) continue;
+    std::string name = line.substr(colon + 1);
+    const std::size_t first = name.find_first_not_of(" \t");
+    return first == std::string::npos ? "" : name.substr(first);
+  }
+  return "";
+}
 
 std::string utc_now() {
   const std::time_t t = std::time(nullptr);

@@ -14,6 +14,9 @@ std::string git_commit(const std::filesystem::path& source_dir);
 
 std::string hostname();
 int cpu_cores();
+/// The CPU's model name (/proc/cpuinfo "model name", e.g. "Intel(R) Xeon(R) CPU @ 2.20GHz"),
+/// "" where the system does not say.
+std::string cpu_model();
 
 /// The current UTC time as ISO 8601, e.g. "2026-12-12T11:05:02Z".
 std::string utc_now();
