@@ -39,11 +39,12 @@ nlohmann::json run_check(const CheckOptions& opt, nlohmann::json& baseline) {
     throw modelseg::InputError(std::string("the baseline (--baseline): ") + e.what());
   }
   std::error_code ec;
-  if (fs::exists(opt.out) && fs::equivalent(opt.out, fs::is_directory(opt.baseline)
-                                                         ? fs::path(opt.baseline)
-                                                         : fs::path(opt.baseline).parent_path(),
-                                            ec))
-    throw modelseg::InputError(opt.out, "is the baseline's folder; the run would overwrite it (use another --out)");
+  if (fs::exists(opt.out) &&
+      fs::equivalent(
+          opt.out,
+          fs::is_directory(opt.baseline) ? fs::path(opt.baseline) : fs::path(opt.baseline).parent_path(), ec))
+    throw modelseg::InputError(opt.out,
+                               "is the baseline's folder; the run would overwrite it (use another --out)");
   const modelseg::BenchConfig config = modelseg::load_bench_config(opt.config);
   std::ostringstream bench_summary;  // in OUT/report.md too; the check prints its own summary
   const int code = modelseg::bench_command(config, opt.out, false, bench_summary, std::cerr,
@@ -60,8 +61,7 @@ const bool registered = modelseg::register_command(
      "exit 0 pass, 1 regression, 2 could not check (see docs/ci.md)",
      [](CLI::App& sub) {
        auto opt = std::make_shared<CheckOptions>();
-       sub.add_option("--config", opt->config,
-                      "benchmark configuration of the run (as bench --config)")
+       sub.add_option("--config", opt->config, "benchmark configuration of the run (as bench --config)")
            ->capture_default_str();
        sub.add_option("--baseline", opt->baseline,
                       "baseline results folder (or results.json) to compare with, e.g. the "

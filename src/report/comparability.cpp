@@ -11,9 +11,14 @@ using nlohmann::json;
 
 const std::vector<std::string>& result_neutral_config_keys() {
   static const std::vector<std::string> keys = {
-      "dataset",          // the path; the dataset's checksum is compared instead
-      "figures",          "library.cache_dir", "library.descriptor.threads", "library.use_cache",
-      "panel_subsample",  "paper_results",     "threads"};
+      "dataset",  // the path; the dataset's checksum is compared instead
+      "figures",
+      "library.cache_dir",
+      "library.descriptor.threads",
+      "library.use_cache",
+      "panel_subsample",
+      "paper_results",
+      "threads"};
   return keys;
 }
 
@@ -58,7 +63,8 @@ std::set<std::string> scene_names(const json& results) {
   std::set<std::string> out;
   if (!results.contains("scenes") || !results["scenes"].is_array()) return out;
   for (const auto& r : results["scenes"])
-    if (r.is_object() && r.contains("scene") && r["scene"].is_string()) out.insert(r["scene"].get<std::string>());
+    if (r.is_object() && r.contains("scene") && r["scene"].is_string())
+      out.insert(r["scene"].get<std::string>());
   return out;
 }
 
@@ -104,12 +110,14 @@ std::vector<std::string> incomparability(const json& baseline, const json& curre
     out.push_back("other dataset: the dataset checksums differ (" + da.substr(0, 12) + "... -> " +
                   db.substr(0, 12) + "...)");
   const auto sa = scene_names(baseline), sb = scene_names(current);
-  if (!sa.empty() && !sb.empty() && sa != sb) out.push_back("other scene set: " + set_difference_text(sa, sb));
+  if (!sa.empty() && !sb.empty() && sa != sb)
+    out.push_back("other scene set: " + set_difference_text(sa, sb));
   const auto ma = method_names(baseline), mb = method_names(current);
   if (ma != mb) out.push_back("other methods: " + set_difference_text(ma, mb));
   const json ca = result_config(baseline), cb = result_config(current);
   if (!ca.is_null() && !cb.is_null())
-    for (const auto& d : config_differences(ca, cb)) out.push_back("configuration key that changes results: " + d);
+    for (const auto& d : config_differences(ca, cb))
+      out.push_back("configuration key that changes results: " + d);
   return out;
 }
 

@@ -50,7 +50,8 @@ Tolerances load_tolerances(const fs::path& file) {
     } else if (key == "max_slowdown") {
       t.max_slowdown = number(v, key);
     } else {
-      throw InputError(file, key + " is not a known key (known: recognition_rate, segmentation, max_slowdown)");
+      throw InputError(file,
+                       key + " is not a known key (known: recognition_rate, segmentation, max_slowdown)");
     }
   }
   return t;
@@ -129,8 +130,7 @@ std::map<std::vector<std::string>, double> leaves3(const json& j) {
     if (!a.is_object()) continue;
     for (const auto& [k2, b] : a.items()) {
       if (!b.is_object()) continue;
-      for (const auto& [k3, c] : b.items())
-        out[{k1, k2, k3}] = c.is_number() ? c.get<double>() : kNaN;
+      for (const auto& [k3, c] : b.items()) out[{k1, k2, k3}] = c.is_number() ? c.get<double>() : kNaN;
     }
   }
   return out;
@@ -159,13 +159,15 @@ void judge(ComparedFigure& f, const std::string& unit) {
   else
     f.outcome = Outcome::within_tolerance;
   if (f.outcome == Outcome::worse)
-    f.message = f.kind_name() + " " + f.name() + (f.kind == Kind::recognition_rate ? " dropped" : " got worse") +
-                ": baseline " + fmt(b) + unit + ", new " + fmt(a) + unit + ", tolerance " + fmt(f.tolerance) +
+    f.message = f.kind_name() + " " + f.name() +
+                (f.kind == Kind::recognition_rate ? " dropped" : " got worse") + ": baseline " + fmt(b) +
+                unit + ", new " + fmt(a) + unit + ", tolerance " + fmt(f.tolerance) +
                 (f.direction < 0 ? " (lower is better)" : "");
 }
 
 /// Compares one gated 3-level block (recognition_rate or segmentation).
-void compare_block(Comparison& c, Kind kind, const json& baseline, const json& current, const Tolerances& tol) {
+void compare_block(Comparison& c, Kind kind, const json& baseline, const json& current,
+                   const Tolerances& tol) {
   const bool rates = kind == Kind::recognition_rate;
   const char* block = rates ? "recognition_rate" : "segmentation";
   const auto before = leaves3(baseline.at(block));
@@ -228,11 +230,13 @@ std::map<std::string, std::pair<double, std::string>> wall_per_scene(const json&
   std::map<std::string, std::vector<double>> per_method;
   if (results.contains("scenes") && results["scenes"].is_array())
     for (const auto& r : results["scenes"]) {
-      if (!r.is_object() || !r.value("ok", true) || !r.contains("method") || !r["method"].is_string()) continue;
+      if (!r.is_object() || !r.value("ok", true) || !r.contains("method") || !r["method"].is_string())
+        continue;
       double wall = 0.0;
       if (r.contains("timings") && r["timings"].is_array())
         for (const auto& t : r["timings"])
-          if (t.is_object() && t.contains("wall_s") && t["wall_s"].is_number()) wall += t["wall_s"].get<double>();
+          if (t.is_object() && t.contains("wall_s") && t["wall_s"].is_number())
+            wall += t["wall_s"].get<double>();
       per_method[r["method"].get<std::string>()].push_back(wall);
     }
   std::map<std::string, std::pair<double, std::string>> out;
@@ -266,7 +270,9 @@ void compare_timings(Comparison& c, const json& baseline, const json& current, d
                   " s per scene, x" + format_fixed(r, 2) + " slower than the baseline (max-slowdown x" +
                   format_fixed(max_slowdown, 2) + ")";
     } else {
-      f.outcome = !std::isfinite(r) || r == 1.0 ? Outcome::same : r < 1.0 ? Outcome::better : Outcome::within_tolerance;
+      f.outcome = !std::isfinite(r) || r == 1.0 ? Outcome::same
+                  : r < 1.0                     ? Outcome::better
+                                                : Outcome::within_tolerance;
     }
     c.figures.push_back(f);
   }
@@ -283,32 +289,46 @@ std::string format_figure_value(double v) { return std::isfinite(v) ? format_fix
 
 std::string outcome_name(ComparedFigure::Outcome o) {
   switch (o) {
-    case Outcome::same: return "same";
-    case Outcome::better: return "better";
-    case Outcome::within_tolerance: return "within_tolerance";
-    case Outcome::worse: return "worse";
-    case Outcome::missing: return "missing";
-    case Outcome::added: return "added";
+    case Outcome::same:
+      return "same";
+    case Outcome::better:
+      return "better";
+    case Outcome::within_tolerance:
+      return "within_tolerance";
+    case Outcome::worse:
+      return "worse";
+    case Outcome::missing:
+      return "missing";
+    case Outcome::added:
+      return "added";
   }
   return "?";
 }
 
 std::string ComparedFigure::name() const {
   switch (kind) {
-    case Kind::recognition_rate: return method + " / " + model + " / " + category;
-    case Kind::segmentation: return method + " / " + category + " / " + metric;
-    case Kind::scene: return scene + " / " + method;
-    case Kind::timing: return method;
+    case Kind::recognition_rate:
+      return method + " / " + model + " / " + category;
+    case Kind::segmentation:
+      return method + " / " + category + " / " + metric;
+    case Kind::scene:
+      return scene + " / " + method;
+    case Kind::timing:
+      return method;
   }
   return method;
 }
 
 std::string ComparedFigure::kind_name() const {
   switch (kind) {
-    case Kind::recognition_rate: return "recognition_rate";
-    case Kind::segmentation: return "segmentation";
-    case Kind::scene: return "scene";
-    case Kind::timing: return "timing";
+    case Kind::recognition_rate:
+      return "recognition_rate";
+    case Kind::segmentation:
+      return "segmentation";
+    case Kind::scene:
+      return "scene";
+    case Kind::timing:
+      return "timing";
   }
   return "?";
 }
@@ -358,7 +378,8 @@ std::vector<std::string> Comparison::failures() const {
 std::vector<const ComparedFigure*> Comparison::changes() const {
   std::vector<const ComparedFigure*> out;
   for (const auto& f : figures)
-    if (f.kind != Kind::timing && f.outcome != Outcome::same && f.outcome != Outcome::added) out.push_back(&f);
+    if (f.kind != Kind::timing && f.outcome != Outcome::same && f.outcome != Outcome::added)
+      out.push_back(&f);
   return out;
 }
 
@@ -378,7 +399,8 @@ Comparison compare_results(const json& baseline, const json& current, const Tole
   c.max_slowdown = tol.max_slowdown;
   const json* config_a = run_field(baseline, "config");
   const json* config_b = run_field(current, "config");
-  c.config_differences = config_differences(config_a ? *config_a : json(nullptr), config_b ? *config_b : json(nullptr));
+  c.config_differences =
+      config_differences(config_a ? *config_a : json(nullptr), config_b ? *config_b : json(nullptr));
   c.not_comparable = incomparability(baseline, current);
   if (!c.comparable()) return c;
 
@@ -437,8 +459,11 @@ std::string format_comparison(const Comparison& c, const std::string& baseline_n
       break;
     }
     ++shown;
-    s << (f->failed() ? "  WORSE  " : "  change ") << f->kind_name() << " " << f->name() << ": "
-      << fmt(f->before) << " -> " << fmt(f->after) << "\n";
+    s << (f->failed() ? "  WORSE  " : "  change ") << f->kind_name() << " " << f->name() << ": ";
+    if (f->kind == Kind::scene)
+      s << (f->failed() ? "failed in the new run" : "failed in the baseline, ran now") << "\n";
+    else
+      s << fmt(f->before) << " -> " << fmt(f->after) << "\n";
   }
   for (const ComparedFigure* t : c.timings()) {
     s << "  timing " << t->method << ": " << format_fixed(t->before, 3) << " -> " << format_fixed(t->after, 3)
@@ -450,9 +475,10 @@ std::string format_comparison(const Comparison& c, const std::string& baseline_n
   for (const auto& n : c.notes) s << "  note   " << n << "\n";
   const auto failures = c.failures();
   for (const auto& f : failures) s << "  FAIL   " << f << "\n";
-  s << (c.failed() ? "REGRESSION: " + std::to_string(failures.size()) + " check(s) failed\n"
-                   : std::string("OK: no recognition rate or segmentation score dropped beyond its tolerance") +
-                         (c.max_slowdown > 0 ? ", no method slowed down beyond the max-slowdown" : "") + "\n");
+  s << (c.failed()
+            ? "REGRESSION: " + std::to_string(failures.size()) + " check(s) failed\n"
+            : std::string("OK: no recognition rate or segmentation score dropped beyond its tolerance") +
+                  (c.max_slowdown > 0 ? ", no method slowed down beyond the max-slowdown" : "") + "\n");
   return s.str();
 }
 

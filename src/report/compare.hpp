@@ -72,8 +72,8 @@ struct ComparedFigure {
   /// recognition_rate: percentage points; segmentation: the metric's units; timing: the
   /// max_slowdown ratio (0: not gated); scene: 0.
   double tolerance = 0.0;
-  int direction = 1;   ///< +1 higher is better, -1 lower is better, 0 gated both ways
-  bool gated = true;   ///< timing: only with max_slowdown
+  int direction = 1;  ///< +1 higher is better, -1 lower is better, 0 gated both ways
+  bool gated = true;  ///< timing: only with max_slowdown
   Outcome outcome = Outcome::same;
   std::string message;  ///< the failure line (outcome worse or missing), else empty
 

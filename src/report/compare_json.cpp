@@ -12,7 +12,7 @@ namespace {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
 json run_json(const std::string& name, const RunFacts& r) {
-  return {{"name", name},         {"hostname", r.hostname},     {"cpu", r.cpu}, {"cores", r.cores},
+  return {{"name", name},         {"hostname", r.hostname},     {"cpu", r.cpu},  {"cores", r.cores},
           {"threads", r.threads}, {"git_commit", r.git_commit}, {"date", r.date}};
 }
 
@@ -41,7 +41,9 @@ json comparison_json(const Comparison& c, const std::string& baseline_name, cons
   const int code = c.exit_code();
   json figures = json::array();
   for (const auto& f : c.figures) figures.push_back(figure_json(f));
-  return {{"verdict", code == 0 ? "pass" : code == 1 ? "regression" : "not_comparable"},
+  return {{"verdict", code == 0   ? "pass"
+                      : code == 1 ? "regression"
+                                  : "not_comparable"},
           {"exit_code", code},
           {"baseline", run_json(baseline_name, c.baseline_run)},
           {"new", run_json(current_name, c.current_run)},

@@ -12,11 +12,21 @@ std::string xml_escape(const std::string& text) {
   out.reserve(text.size());
   for (const char ch : text) {
     switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // Control characters other than tab and newline are not allowed in XML 1.0.
         if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n' && ch != '\r')
@@ -65,8 +75,8 @@ std::string comparison_junit(const Comparison& c, const std::string& baseline_na
     std::vector<const ComparedFigure*> cases;
     int failures = 0;
   };
-  std::vector<Suite> suites = {{Kind::recognition_rate, {}}, {Kind::segmentation, {}}, {Kind::scene, {}},
-                               {Kind::timing, {}}};
+  std::vector<Suite> suites = {
+      {Kind::recognition_rate, {}}, {Kind::segmentation, {}}, {Kind::scene, {}}, {Kind::timing, {}}};
   int tests = 0, failures = 0;
   for (const auto& f : c.figures) {
     if (f.outcome == ComparedFigure::Outcome::added) continue;

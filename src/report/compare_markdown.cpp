@@ -15,10 +15,14 @@ using Outcome = ComparedFigure::Outcome;
 std::string mark(const ComparedFigure& f) {
   switch (f.outcome) {
     case Outcome::worse:
-    case Outcome::missing: return "🔴";
-    case Outcome::better: return "🟢";
-    case Outcome::added: return "🆕";
-    default: return "⚪";
+    case Outcome::missing:
+      return "🔴";
+    case Outcome::better:
+      return "🟢";
+    case Outcome::added:
+      return "🆕";
+    default:
+      return "⚪";
   }
 }
 
@@ -38,10 +42,14 @@ std::string delta(const ComparedFigure& f) {
 
 std::string label(const ComparedFigure& f) {
   switch (f.kind) {
-    case Kind::recognition_rate: return "recognition rate " + f.name();
-    case Kind::segmentation: return "segmentation " + f.name();
-    case Kind::scene: return "scene " + f.name();
-    case Kind::timing: return "timing " + f.name();
+    case Kind::recognition_rate:
+      return "recognition rate " + f.name();
+    case Kind::segmentation:
+      return "segmentation " + f.name();
+    case Kind::scene:
+      return "scene " + f.name();
+    case Kind::timing:
+      return "timing " + f.name();
   }
   return f.name();
 }
@@ -49,17 +57,22 @@ std::string label(const ComparedFigure& f) {
 int rank(const ComparedFigure& f) {
   switch (f.outcome) {
     case Outcome::worse:
-    case Outcome::missing: return 0;
-    case Outcome::better: return 1;
-    case Outcome::within_tolerance: return 2;
-    default: return 3;
+    case Outcome::missing:
+      return 0;
+    case Outcome::better:
+      return 1;
+    case Outcome::within_tolerance:
+      return 2;
+    default:
+      return 3;
   }
 }
 
 std::string run_line(const char* role, const std::string& name, const RunFacts& r) {
   std::string s = "- " + std::string(role) + " `" + name + "`: " + r.describe();
   if (!r.git_commit.empty()) {
-    const bool dirty = r.git_commit.size() > 6 && r.git_commit.compare(r.git_commit.size() - 6, 6, "-dirty") == 0;
+    const bool dirty =
+        r.git_commit.size() > 6 && r.git_commit.compare(r.git_commit.size() - 6, 6, "-dirty") == 0;
     s += ", commit `" + r.git_commit.substr(0, 12) + (dirty ? "-dirty" : "") + "`";
   }
   if (!r.date.empty()) s += ", " + r.date;
@@ -77,7 +90,8 @@ std::string comparison_markdown(const Comparison& c, const std::string& baseline
         : c.failed()    ? "🔴 regression (" + std::to_string(failures.size()) + " failed)"
                         : "✅ no regression")
     << "\n\n";
-  s << run_line("baseline", baseline_name, c.baseline_run) << run_line("new", current_name, c.current_run) << "\n";
+  s << run_line("baseline", baseline_name, c.baseline_run) << run_line("new", current_name, c.current_run)
+    << "\n";
   if (!c.comparable()) {
     s << "The runs cannot be compared (nothing was compared):\n\n";
     for (const auto& n : c.not_comparable) s << "- " << n << "\n";
@@ -94,16 +108,18 @@ std::string comparison_markdown(const Comparison& c, const std::string& baseline
   } else {
     s << "| | figure | baseline | new | change | tolerance |\n| --- | --- | ---: | ---: | ---: | ---: |\n";
     for (const ComparedFigure* f : rows)
-      s << md_row({mark(*f), label(*f), value(*f, f->before, f->outcome != Outcome::added),
-                   value(*f, f->after, f->outcome != Outcome::missing), delta(*f),
-                   f->kind == Kind::scene || f->outcome == Outcome::added ? "" : format_figure_value(f->tolerance)});
+      s << md_row(
+          {mark(*f), label(*f), value(*f, f->before, f->outcome != Outcome::added),
+           value(*f, f->after, f->outcome != Outcome::missing), delta(*f),
+           f->kind == Kind::scene || f->outcome == Outcome::added ? "" : format_figure_value(f->tolerance)});
     s << "\n";
   }
 
   const auto timings = c.timings();
   if (!timings.empty()) {
     s << "Timing, wall time per scene (" << (timings.front()->metric == "median_wall_s" ? "median" : "mean")
-      << "), new / baseline" << (c.max_slowdown > 0 ? ", gated at x" + format_fixed(c.max_slowdown, 2) : ", not gated")
+      << "), new / baseline"
+      << (c.max_slowdown > 0 ? ", gated at x" + format_fixed(c.max_slowdown, 2) : ", not gated")
       << ":\n\n| | method | baseline s | new s | ratio |\n| --- | --- | ---: | ---: | ---: |\n";
     for (const ComparedFigure* t : timings)
       s << md_row({t->failed() ? "🔴" : "", t->method, format_fixed(t->before, 3), format_fixed(t->after, 3),

@@ -57,7 +57,8 @@ class CompareCli : public ::testing::Test {
     return copy;
   }
   std::string reports() const {
-    return " --junit " + q(dir_ / "r.xml") + " --markdown " + q(dir_ / "r.md") + " --json " + q(dir_ / "r.json");
+    return " --junit " + q(dir_ / "r.xml") + " --markdown " + q(dir_ / "r.md") + " --json " +
+           q(dir_ / "r.json");
   }
   fs::path dir_;
 };
@@ -86,7 +87,8 @@ TEST_F(CompareCli, ZeroedRateIsExactlyOneFailedJunitCaseAndARedMarkdownLine) {
   EXPECT_NE(xml.substr(its_case, failure - its_case).find("name=\"point-based / shaft / dense\""),
             std::string::npos)
       << xml.substr(its_case, 400);
-  EXPECT_NE(xml.find("baseline 100.000000 %, new 0.000000 %, tolerance 0.000001", failure), std::string::npos);
+  EXPECT_NE(xml.find("baseline 100.000000 %, new 0.000000 %, tolerance 0.000001", failure),
+            std::string::npos);
 
   const std::string md = modelseg::read_text_file(dir_ / "r.md");
   EXPECT_NE(md.find("| 🔴 | recognition rate point-based / shaft / dense | 100.00 % | 0.00 % | -100.00 |"),
@@ -131,14 +133,16 @@ TEST_F(CompareCli, OtherSceneSetOrResultChangingKeyExits2NamingIt) {
     });
     const auto r = run_cli("compare " + q(kReference) + " " + q(copy) + reports());
     EXPECT_EQ(r.code, 2) << r.output;
-    EXPECT_NE(r.output.find("other scene set: only in the baseline: dense_01"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("other scene set: only in the baseline: dense_01"), std::string::npos)
+        << r.output;
     EXPECT_NE(r.output.find("NOT COMPARABLE"), std::string::npos) << r.output;
     EXPECT_EQ(modelseg::read_json(dir_ / "r.json")["verdict"], "not_comparable");
     fs::remove_all(copy);
   }
   {
     SCOPED_TRACE("a key that changes results");
-    const fs::path copy = doctored_copy([](json& r) { r["run"]["config"]["point_based"]["grouping_threshold"] = 9; });
+    const fs::path copy =
+        doctored_copy([](json& r) { r["run"]["config"]["point_based"]["grouping_threshold"] = 9; });
     const auto r = run_cli("compare " + q(kReference) + " " + q(copy));
     EXPECT_EQ(r.code, 2) << r.output;
     EXPECT_NE(r.output.find("point_based.grouping_threshold: 7 -> 9"), std::string::npos) << r.output;
@@ -179,16 +183,17 @@ TEST_F(CompareCli, MaxSlowdownGatesADoctoredTiming) {
 }
 
 TEST_F(CheckCli, Exits2WithoutABaselineOrWithABadConfigBeforeAnyWork) {
-  const auto missing = run_cli("check --baseline " + q(dir_ / "no-baseline") + " --config " +
-                               q(kSource / "benchmarks" / "ci.json") + " --out " + q(dir_ / "out") + reports());
+  const auto missing =
+      run_cli("check --baseline " + q(dir_ / "no-baseline") + " --config " +
+              q(kSource / "benchmarks" / "ci.json") + " --out " + q(dir_ / "out") + reports());
   EXPECT_EQ(missing.code, 2) << missing.output;
   EXPECT_NE(missing.output.find("baseline"), std::string::npos) << missing.output;
   EXPECT_NE(missing.output.find("no-baseline"), std::string::npos) << missing.output;
   EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
 
   modelseg::write_text_atomic(dir_ / "bad.json", R"({"methods": ["no-such-method"]})");
-  const auto bad = run_cli("check --baseline " + q(kReference) + " --config " + q(dir_ / "bad.json") + " --out " +
-                           q(dir_ / "out"));
+  const auto bad = run_cli("check --baseline " + q(kReference) + " --config " + q(dir_ / "bad.json") +
+                           " --out " + q(dir_ / "out"));
   EXPECT_EQ(bad.code, 2) << bad.output;
   EXPECT_NE(bad.output.find("no-such-method"), std::string::npos) << bad.output;
 

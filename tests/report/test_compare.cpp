@@ -111,7 +111,8 @@ TEST(Compare, OtherDatasetScenesMethodsOrResultKeysAreNotComparable) {
                              {{"scene", "dense_02"}, {"method", "point-based"}}});
   c = compare_results(a, b);
   ASSERT_EQ(c.not_comparable.size(), 1u);
-  EXPECT_EQ(c.not_comparable[0], "other scene set: only in the baseline: dense_01; only in the new run: dense_02");
+  EXPECT_EQ(c.not_comparable[0],
+            "other scene set: only in the baseline: dense_01; only in the new run: dense_02");
 
   j = results();
   j["recognition_rate"]["ppf"]["shaft"]["all"] = 50.0;  // a method the baseline did not run
@@ -151,10 +152,11 @@ json with_scene_times(const std::string& method, const std::vector<double>& wall
   j["scenes"] = json::array();
   int i = 0;
   for (double w : walls)
-    j["scenes"].push_back({{"scene", "s" + std::to_string(i++)},
-                           {"method", method},
-                           {"ok", true},
-                           {"timings", {{{"stage", "a"}, {"wall_s", w / 2}}, {{"stage", "b"}, {"wall_s", w / 2}}}}});
+    j["scenes"].push_back(
+        {{"scene", "s" + std::to_string(i++)},
+         {"method", method},
+         {"ok", true},
+         {"timings", {{{"stage", "a"}, {"wall_s", w / 2}}, {{"stage", "b"}, {"wall_s", w / 2}}}}});
   return j;
 }
 }  // namespace
@@ -192,8 +194,10 @@ TEST(CompareReports, JunitMarkdownAndJsonComeFromTheSameFigures) {
 
   const std::string xml = comparison_junit(c, "base<1>", "new");
   std::size_t failures = 0, cases = 0;
-  for (std::size_t p = xml.find("<failure "); p != std::string::npos; p = xml.find("<failure ", p + 1)) ++failures;
-  for (std::size_t p = xml.find("<testcase "); p != std::string::npos; p = xml.find("<testcase ", p + 1)) ++cases;
+  for (std::size_t p = xml.find("<failure "); p != std::string::npos; p = xml.find("<failure ", p + 1))
+    ++failures;
+  for (std::size_t p = xml.find("<testcase "); p != std::string::npos; p = xml.find("<testcase ", p + 1))
+    ++cases;
   EXPECT_EQ(failures, 1u) << xml;
   EXPECT_EQ(cases, 2u + 3u + 1u) << "2 rates, 3 scores, 1 timing:\n" << xml;
   EXPECT_NE(xml.find("base&lt;1&gt;"), std::string::npos) << "names are escaped";
@@ -229,9 +233,7 @@ TEST(CompareReports, JunitMarkdownAndJsonComeFromTheSameFigures) {
   EXPECT_EQ(comparison_json(n, "a", "b")["verdict"], "not_comparable");
 }
 
-TEST(CompareReports, XmlEscape) {
-  EXPECT_EQ(xml_escape("a<b>&\"c'\x01"), "a&lt;b&gt;&amp;&quot;c&apos; ");
-}
+TEST(CompareReports, XmlEscape) { EXPECT_EQ(xml_escape("a<b>&\"c'\x01"), "a&lt;b&gt;&amp;&quot;c&apos; "); }
 
 TEST(Compare, ToleranceFile) {
   const fs::path dir = fs::temp_directory_path() / "modelseg_test_compare";
