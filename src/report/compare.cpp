@@ -225,10 +225,10 @@ double median(std::vector<double> v) {
 
 /// Per method: the median over its scene records that ran (ok) of the record's wall time (the
 /// sum of its stages), "median_wall_s"; results without scene records: the mean per scene that
-/// timing[method].total.wall_s holds, "mean_wall_s".
-std::map<std::string, std::pair<double, std::string>> wall_per_scene(const json& results) {
+/// timing[method].total.wall_s holds, "mean_wall_s" (and with `mean`, to match such a run).
+std::map<std::string, std::pair<double, std::string>> wall_per_scene(const json& results, bool mean = false) {
   std::map<std::string, std::vector<double>> per_method;
-  if (results.contains("scenes") && results["scenes"].is_array())
+  if (!mean && results.contains("scenes") && results["scenes"].is_array())
     for (const auto& r : results["scenes"]) {
       if (!r.is_object() || !r.value("ok", true) || !r.contains("method") || !r["method"].is_string())
         continue;
@@ -250,14 +250,19 @@ std::map<std::string, std::pair<double, std::string>> wall_per_scene(const json&
 }
 
 void compare_timings(Comparison& c, const json& baseline, const json& current, double max_slowdown) {
-  const auto before = wall_per_scene(baseline), after = wall_per_scene(current);
+  auto before = wall_per_scene(baseline), after = wall_per_scene(current);
+  auto kind = [](const auto& m) { return m.empty() ? std::string() : m.begin()->second.second; };
+  if (kind(before) != kind(after)) {  // one run without scene records: compare the means
+    before = wall_per_scene(baseline, true);
+    after = wall_per_scene(current, true);
+  }
   for (const auto& [method, b] : before) {
     auto it = after.find(method);
     if (it == after.end()) continue;
     ComparedFigure f;
     f.kind = Kind::timing;
     f.method = method;
-    f.metric = b.second == it->second.second ? b.second : "mean_wall_s";
+    f.metric = b.second;
     f.before = b.first;
     f.after = it->second.first;
     f.direction = -1;

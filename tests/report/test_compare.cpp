@@ -183,6 +183,11 @@ TEST(Compare, MedianWallTimePerSceneIsGatedOnlyWithMaxSlowdown) {
   // Identical runs: ratio 1.
   c = compare_results(before, before, t);
   EXPECT_DOUBLE_EQ(c.timings()[0]->ratio(), 1.0);
+  // A run without scene records: both runs' means per scene (timing.total.wall_s, 1 s in both).
+  c = compare_results(before, results(), t);
+  ASSERT_EQ(c.timings().size(), 1u);
+  EXPECT_EQ(c.timings()[0]->metric, "mean_wall_s");
+  EXPECT_DOUBLE_EQ(c.timings()[0]->ratio(), 1.0);
 }
 
 TEST(CompareReports, JunitMarkdownAndJsonComeFromTheSameFigures) {
