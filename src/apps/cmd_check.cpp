@@ -83,11 +83,13 @@ const bool registered = modelseg::register_command(
          }
          const auto c = modelseg::compare_results(baseline, current, tol);
          modelseg::write_comparison_reports(c, opt->reports, opt->baseline, opt->out);
-         const nlohmann::json& run = current["run"];
-         std::cout << "check: " << run["dataset"].value("scenes", 0) << " scenes, "
-                   << current.value("methods", nlohmann::json::array()).size() << " methods, "
-                   << modelseg::format_fixed(run.value("wall_s", 0.0), 1) << " s wall; results in "
-                   << opt->out << "\n"
+         using Pointer = nlohmann::json::json_pointer;
+         std::string methods;
+         for (const auto& m : current.value("methods", nlohmann::json::array()))
+           if (m.is_string()) methods += (methods.empty() ? "" : ", ") + m.get<std::string>();
+         std::cout << "check: " << current.value(Pointer("/run/dataset/scenes"), 0) << " scenes, methods "
+                   << methods << ", " << modelseg::format_fixed(current.value(Pointer("/run/wall_s"), 0.0), 1)
+                   << " s wall; results in " << opt->out << "\n"
                    << modelseg::format_comparison(c, opt->baseline, opt->out, kSummaryChanges);
          for (const std::string* f : {&opt->reports.junit, &opt->reports.markdown, &opt->reports.json})
            if (!f->empty()) std::cout << "check: wrote " << *f << "\n";
