@@ -214,14 +214,32 @@ TEST_F(BadInputCli, CompareRefusesANullRate) {
 }
 
 TEST_F(BadInputCli, CompareSaysFirstWhichConfigurationKeysDiffer) {
+  // A key that changes results: not comparable (exit 2), the key named after the two runs' lines.
   json j = read_json(repo / "results" / "reference-ci" / "results.json");
   j["run"]["config"]["point_based"]["labeling"]["k"] = 3;
   fs::create_directories(dir_ / "new");
   write_json_atomic(dir_ / "new" / "results.json", j);
-  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "new").string());
+  Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "new").string());
+  EXPECT_EQ(c.code, 2) << c.err;
+  auto after_runs = [](const std::string& out) {
+    std::size_t p = 0;
+    for (int line = 0; line < 3 && p != std::string::npos; ++line) p = out.find('\n', p) + 1;
+    return out.substr(p);
+  };
+  EXPECT_EQ(after_runs(c.out).rfind(
+                "  NOT COMPARABLE  configuration key that changes results: point_based.labeling.k: 8 -> 3\n", 0),
+            0u)
+      << c.out;
+  // A key that does not: compared (exit 0), the key listed first.
+  j = read_json(repo / "results" / "reference-ci" / "results.json");
+  j["run"]["config"]["threads"] = 1;
+  write_json_atomic(dir_ / "new" / "results.json", j);
+  c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "new").string());
   EXPECT_EQ(c.code, 0) << c.err;
-  const auto second_line = c.out.substr(c.out.find('\n') + 1);
-  EXPECT_EQ(second_line.rfind("  the configurations differ in 1 key(s):\n    point_based.labeling.k: 8 -> 3\n", 0), 0u)
+  EXPECT_EQ(after_runs(c.out).rfind("  the configurations differ in 1 key(s) that do not change results:\n"
+                                    "    threads: 0 -> 1\n",
+                                    0),
+            0u)
       << c.out;
 }
 
