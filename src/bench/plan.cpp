@@ -154,6 +154,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
               {"date", utc_now()},
               {"machine",
                {{"hostname", hostname()},
+                {"cpu", cpu_model()},
                 {"cores", cpu_cores()},
                 // The program sets "passive" unless the user chose (apps/main.cpp).
                 {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default"}}},
