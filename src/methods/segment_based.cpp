@@ -305,7 +305,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   // Support surfaces (the table), split off once; their status never changes (support_split.hpp).
   const SupportSurfaces support_surfaces =
       split_support_surfaces(pieces, cloud, depth, config.adjacency, largest_diameter,
-                             config.plane_tolerance, config.plane_inlier_fraction);
+                             config.plane_tolerance, config.plane_inlier_fraction,
+                             config.plane_max_hidden_fraction);
   auto support = [&](std::uint32_t id) { return support_surfaces.pieces.count(id) > 0; };
   // Points near a support plane stay out of the patches' descriptors, as the scene stage leaves
   // the table plane out of the baseline's (scene.remove_plane, scene.plane_distance).

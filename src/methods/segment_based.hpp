@@ -89,11 +89,16 @@ struct SegmentBasedConfig {
   /// Support surfaces (methods/support_split.hpp), split off once at the start: a segment
   /// larger than any model (a point farther than the largest model diameter from its centroid)
   /// that is planar (plane_inlier_fraction of its points within plane_tolerance of its
-  /// least-squares plane) is the table (or a wall); one that is not loses its dominant plane's
-  /// points to a support piece if they are that wide; pieces lying on a support plane are
-  /// support too. Support pieces seed no patch, join none and no model covers them.
+  /// least-squares plane) is the table (or a wall), its points off the plane objects; one that
+  /// is not loses its dominant plane's points to a support piece if they are that wide; a plane
+  /// with scene surface behind it is no support; pieces lying on a support plane are support
+  /// too. Support pieces seed no patch, join none and no model covers them.
   double plane_tolerance = 0.01;       ///< m
   double plane_inlier_fraction = 0.95; ///< 1 = never skip a segment
+  /// A candidate plane with more scene points behind it (farther than plane_tolerance, within
+  /// its image rows) than this share of its own points is no support surface: the top faces of
+  /// flat parts lying side by side, the table seen through their holes and gaps.
+  double plane_max_hidden_fraction = 0.01;
 
   // Adaptive correspondence grouping (section 4.1).
   /// First threshold tried (capped by the correspondences); 12, chosen on the validation split
@@ -158,6 +163,10 @@ struct SegmentBasedConfig {
     v.field("plane_inlier_fraction", plane_inlier_fraction, "",
             "support-surface test: share of a segment on its plane (and larger than every model) "
             "that makes it a table, not an object (1 = test off)",
+            0.0, 1.0);
+    v.field("plane_max_hidden_fraction", plane_max_hidden_fraction, "",
+            "support-surface test: a plane with more scene points behind it (within its image rows) "
+            "than this share of its own points is parts' faces, not a table",
             0.0, 1.0);
     v.field("max_grouping_threshold", max_grouping_threshold, "",
             "adaptive grouping: first (largest) correspondence grouping threshold", 3, 100000);

@@ -85,6 +85,30 @@ bool dominant_plane(const SceneCloud& cloud, const std::vector<int>& points, dou
   return true;
 }
 
+/// Points the plane would hide if it were a surface: valid points, in the image rows of
+/// `inliers` between their leftmost and rightmost pixel, farther than `tolerance` behind the
+/// plane as the camera (at the origin) sees it.
+std::int64_t hidden_behind(const SceneCloud& cloud, int width, const std::vector<int>& inliers,
+                           Eigen::Vector4d plane, double tolerance) {
+  if (plane[3] < 0.0) plane = -plane;  // the camera on the positive side
+  std::map<int, std::pair<int, int>> rows;  // row -> (leftmost, rightmost) inlier pixel
+  for (int i : inliers) {
+    auto [it, fresh] = rows.try_emplace(i / width, i % width, i % width);
+    if (!fresh) {
+      it->second.first = std::min(it->second.first, i % width);
+      it->second.second = std::max(it->second.second, i % width);
+    }
+  }
+  std::int64_t hidden = 0;
+  for (const auto& [row, span] : rows)
+    for (int x = span.first; x <= span.second; ++x) {
+      const auto& p = cloud[std::size_t(row) * std::size_t(width) + std::size_t(x)];
+      if (std::isfinite(p.z) && plane.head<3>().dot(Eigen::Vector3d(p.x, p.y, p.z)) + plane[3] < -tolerance)
+        ++hidden;
+    }
+  return hidden;
+}
+
 }  // namespace
 
 double distance_to_planes(const std::vector<Eigen::Vector4d>& planes, const Eigen::Vector3d& p) {
@@ -96,35 +120,47 @@ double distance_to_planes(const std::vector<Eigen::Vector4d>& planes, const Eige
 SupportSurfaces split_support_surfaces(PieceMap& map, const SceneCloud& cloud,
                                        const std::vector<float>& depth,
                                        const DepthContinuity& continuity, double min_width,
-                                       double tolerance, double inlier_fraction) {
+                                       double tolerance, double inlier_fraction,
+                                       double max_hidden_fraction) {
   SupportSurfaces out;
   if (inlier_fraction >= 1.0) return out;
   std::map<std::uint32_t, std::vector<int>> members;  // ascending ids: deterministic order
   for (std::size_t i = 0; i < map.piece.size(); ++i)
     if (map.piece[i]) members[map.piece[i]].push_back(int(i));
 
-  std::vector<std::uint8_t> table(map.piece.size(), 0);
   for (const auto& [id, points] : members) {
     if (points.size() < 3 || spread(cloud, points) <= min_width) continue;
-    const Eigen::Vector4d plane = fit_plane(cloud, points);
-    if (double(on_plane(cloud, points, plane, tolerance).size()) >=
-        inlier_fraction * double(points.size())) {
-      out.pieces.insert(id);  // planar as a whole
+    // A support surface hides what lies behind it: a plane with scene surface behind it, within
+    // its own extent, is the faces of parts lying side by side on the table (seen through their
+    // holes and gaps), not the table.
+    auto hides = [&](const std::vector<int>& inliers, const Eigen::Vector4d& plane) {
+      return double(hidden_behind(cloud, map.width, inliers, plane, tolerance)) >
+             max_hidden_fraction * double(inliers.size());
+    };
+    // Planar as a whole (its least-squares plane), else its dominant plane if that is wide.
+    Eigen::Vector4d plane = fit_plane(cloud, points);
+    std::vector<int> flat = on_plane(cloud, points, plane, tolerance);
+    if (double(flat.size()) < inlier_fraction * double(points.size())) {
+      if (!dominant_plane(cloud, points, tolerance, plane)) continue;
+      flat = on_plane(cloud, points, plane, tolerance);
+      if (flat.size() < 3 || spread(cloud, flat) <= min_width) continue;  // e.g. a plate's face
+    }
+    if (hides(flat, plane)) continue;
+    if (flat.size() == points.size()) {
+      out.pieces.insert(id);
       out.planes.push_back(plane);
       continue;
     }
-    Eigen::Vector4d dominant;
-    if (!dominant_plane(cloud, points, tolerance, dominant)) continue;
-    const std::vector<int> flat = on_plane(cloud, points, dominant, tolerance);
-    if (flat.size() < 3 || spread(cloud, flat) <= min_width) continue;  // e.g. a plate's face
-    // The plane part becomes a support piece; the rest is split into connected parts.
+    // The plane part becomes a support piece; the rest (parts the colour segmentation merged
+    // with the table, even when they are only a few per cent of it) is split into its connected
+    // parts, objects.
     std::vector<std::uint8_t> off(map.piece.size(), 0);
     for (int i : flat) off[i] = 1;
     remove_and_split(map, off, {id}, depth, continuity);
     const std::uint32_t support = map.next_id++;
     for (int i : flat) map.piece[i] = support;
     out.pieces.insert(support);
-    out.planes.push_back(dominant);
+    out.planes.push_back(plane);
   }
   if (out.planes.empty()) return out;
 
