@@ -324,6 +324,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   timings.add(timer.lap("support split"));
 
   std::set<std::uint32_t> unrecognizable;
+  std::set<std::uint32_t> remnants;  // parts split off recognised patches (section 4.2)
   std::set<std::vector<int>> failed;  // patches whose recognition failed (same points, same verdict)
   IcpMemo icp;
   int iterations = 0;
@@ -355,7 +356,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     }
     const Adjacency adjacency = piece_adjacency(pieces, depth, config.adjacency);
     const Eigen::Vector3d seed_centre = centroid.at(seed);
-    const auto patch = grow_patch(seed, adjacency, sizes, config.min_patch_points,
+    const auto patch = grow_patch(seed, adjacency, sizes,
+                                  remnants.count(seed) ? config.remnant_patch_points : config.min_patch_points,
                                   config.min_border_pixels, [&](std::uint32_t id) {
                                     return (centroid.at(id) - seed_centre).norm() <=
                                                patch_radius &&
@@ -450,7 +452,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       // of them is split into connected parts, new segments fed back into recognition.
       std::vector<std::uint32_t> touched(patch.begin(), patch.end());
       for (const auto& [id, n] : covered_per_piece) touched.push_back(id);
-      remove_and_split(pieces, take, touched, depth, config.adjacency);
+      for (std::uint32_t id : remove_and_split(pieces, take, touched, depth, config.adjacency))
+        remnants.insert(id);
       explained_any = true;
     }
     if (!explained_any) unrecognizable.insert(seed);

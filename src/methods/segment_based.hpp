@@ -81,6 +81,9 @@ struct SegmentBasedConfig {
   /// A patch grows until it has this many points (chosen on the validation split together with
   /// take_whole_fraction, docs/tuning-study.md).
   int min_patch_points = 4000;
+  /// A patch seeded by a part split off a recognised patch (section 4.2: "fed back into the
+  /// recognition process") grows until it has this many points; = min_patch_points: like any.
+  int remnant_patch_points = 4000;
   int min_border_pixels = 5;     ///< depth-continuous border for two segments to be adjacent
   DepthContinuity adjacency;     ///< the depth-gap test of adjacency
   /// Segments are added to a patch only if their centroid lies within this multiple of the
@@ -151,6 +154,9 @@ struct SegmentBasedConfig {
     v.field("min_patch_points", min_patch_points, "points",
             "a surface patch grows with adjacent segments until it has this many points", 1,
             10000000);
+    v.field("remnant_patch_points", remnant_patch_points, "points",
+            "a patch seeded by a part split off a recognised patch grows to this many points", 1,
+            100000000);
     v.field("min_border_pixels", min_border_pixels, "px",
             "depth-continuous border pixels two segments need to be adjacent", 1, 100000);
     v.section("adjacency", adjacency, "depth-gap test of segment adjacency");
