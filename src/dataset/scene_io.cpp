@@ -257,14 +257,20 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
                                (kept.size() == 1 ? "" : "s") + ", " + types + "): the file holds no positions" +
                                (invalid_points > 0 ? " (and " + std::to_string(invalid_points) + " invalid points)" : ""));
   if (!(depth >= min_plausible_depth && depth <= max_plausible_depth)) {
+    // How to say the unit: the running command's option, else (a dataset scene) the file itself.
+    const auto say = [&](const std::string& unit) {
+      return options.units_flag.empty()
+                 ? "convert the file to metres" + std::string(unit == "mm" ? " (or give a PLY comment \"units mm\")" : "")
+                 : "give " + options.units_flag + " " + unit + (unit == "mm" ? " (or a PLY comment \"units mm\")" : "");
+    };
     std::string hint;
     const double in_m = depth;  // in the unit read
     if (in_m > max_plausible_depth && in_m * 0.001 >= min_plausible_depth && in_m * 0.001 <= max_plausible_depth)
-      hint = "the file looks like millimetres: give --units mm (or a PLY comment \"units mm\")";
+      hint = "the file looks like millimetres: " + say("mm");
     else if (in_m > max_plausible_depth && in_m * 0.01 >= min_plausible_depth && in_m * 0.01 <= max_plausible_depth)
-      hint = "the file looks like centimetres: give --units cm";
+      hint = "the file looks like centimetres: " + say("cm");
     else
-      hint = "expected metres (or give --units)";
+      hint = options.units_flag.empty() ? "expected metres" : "expected metres (or give " + options.units_flag + ")";
     throw InputError(file, "implausible units: median distance from the sensor is " + format_number(depth) +
                                " m read as " + out.units + " (plausible: " + format_number(min_plausible_depth) +
                                " to " + format_number(max_plausible_depth) + " m); " + hint + "; measured over " +

@@ -42,6 +42,10 @@ struct SceneReadOptions {
   /// Sensor position in the scene's frame, in the file's units; overrides the file's (PCD
   /// VIEWPOINT).
   std::optional<Eigen::Vector3f> viewpoint;
+  /// The command's option that sets `units` (`--units` in `segment`, `--scene-units` in
+  /// `recognize`), for the hint of an implausible-units error; empty: no such option (a dataset
+  /// scene: the hint says to convert the file).
+  std::string units_flag;
 };
 
 struct SceneFile {

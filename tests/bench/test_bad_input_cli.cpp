@@ -278,3 +278,41 @@ TEST_F(BadInputCli, PclWarningsStayQuiet) {
 }
 
 }  // namespace
+
+// Issue 32: bad input gets a clear error naming the file and the problem, through every command.
+namespace issue32 {
+
+/// A 40 x 30 organized scene (a plane at depth `z`, in the file's units) at `file`.
+void write_plane_scene(const fs::path& file, float z) {
+  SceneCloud c;
+  c.width = 40;
+  c.height = 30;
+  c.is_dense = true;
+  c.points.resize(40 * 30);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      auto& p = c.points[y * 40 + x];
+      p.x = (x - 19.5f) / 40.0f * std::abs(z);
+      p.y = (y - 14.5f) / 40.0f * std::abs(z);
+      p.z = z;
+      p.r = p.g = p.b = 128;
+      p.a = 255;
+    }
+  save_scene_cloud(file, c);
+}
+
+}  // namespace issue32
+
+// Item 8: the units hint names the option of the command that runs.
+TEST_F(BadInputCli, UnitsHintNamesTheRunningCommandsOption) {
+  issue32::write_plane_scene(dir_ / "mm.pcd", 800.0f);
+  Cli c = run("recognize --scene " + (dir_ / "mm.pcd").string() + " --models " + (repo / "models").string() +
+              " --out " + (dir_ / "r.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "mm.pcd").string() + ": implausible units")) << c.err;
+  EXPECT_TRUE(has(c.err, "give --scene-units mm")) << c.err;
+  EXPECT_FALSE(has(c.err, "give --units")) << c.err;
+  c = run("segment --scene " + (dir_ / "mm.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, "give --units mm")) << c.err;
+}
