@@ -4,6 +4,7 @@
 #include <set>
 
 #include "core/config.hpp"
+#include "core/error.hpp"
 #include "core/io.hpp"
 
 namespace modelseg {
@@ -91,12 +92,18 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
       const json::json_pointer ptr = pointer_of(it.key(), source);
       if (!it.value().is_array()) fail(what, "must be a list of values");
       if (it.value().empty()) fail(what, "has no values: the grid would be empty");
+      const std::size_t n = it.value().size();
+      for (std::size_t v = 0; v < n; ++v) {  // each value once, named by its position and itself
+        json single = json::object();
+        single[ptr] = it.value()[v];
+        checked(single,
+                what + " position " + std::to_string(v + 1) + " of " + std::to_string(n) + " (value " +
+                    quote_cut(it.value()[v].dump(), 80) + ")",
+                base);
+      }
       std::vector<json> next;
       for (const json& point : points)
         for (std::size_t v = 0; v < it.value().size(); ++v) {
-          json single = json::object();
-          single[ptr] = it.value()[v];
-          checked(single, what + " value " + std::to_string(v + 1), base);
           json q = point;
           q[ptr] = it.value()[v];
           next.push_back(q);

@@ -168,6 +168,17 @@ TEST(SweepGrid, WrongTypeIsAnError) {
   EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
 }
 
+// Issue 32 item 13: a bad value is named by its position and itself, not only by a number
+// that may be another value of the list.
+TEST(SweepGrid, ABadValueIsNamedByItsPositionAndItself) {
+  const std::string e = error_of([] {
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [2, "two", 3]}})"), "g.json", {});
+  });
+  EXPECT_NE(e.find("g.json product \"point_based.labeling.k\" position 2 of 3 (value \"two\")"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
+}
+
 TEST(SweepGrid, OutOfRangeValueIsAnError) {
   const std::string e = error_of([] {
     sweep_grid_from_json(json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"),
