@@ -74,6 +74,25 @@ struct DuplicateKey {
 };
 }  // namespace
 
+namespace {
+/// nlohmann's message in the user's words: without its "[json.exception.parse_error.101] "
+/// prefix, and out_of_range.406 ("number overflow parsing '1e999'") as "number 1e999 is out of
+/// range".
+std::string json_problem(std::string what) {
+  if (what.rfind("[json.exception.", 0) == 0) {
+    const std::size_t end = what.find("] ");
+    if (end != std::string::npos) what.erase(0, end + 2);
+  }
+  const std::string overflow = "number overflow parsing '";
+  if (what.rfind(overflow, 0) == 0) {
+    std::string number = what.substr(overflow.size());
+    if (!number.empty() && number.back() == '\'') number.pop_back();
+    return "number " + quote_cut(number, 80) + " is out of range (beyond what a double holds)";
+  }
+  return what;
+}
+}  // namespace
+
 nlohmann::json parse_json_strict(const std::string& text) {
   using json = nlohmann::json;
   // The parser callback sees every key as it is read; nlohmann keeps the last of duplicate keys
@@ -118,8 +137,7 @@ nlohmann::json parse_json_strict(const std::string& text) {
                                 "\" (JSON objects must not repeat a key; which one would count is "
                                 "ambiguous)");
   } catch (const json::exception& e) {
-    // parse_error, and out_of_range.406 for numbers such as 1e999 that overflow a double.
-    throw std::invalid_argument(e.what());
+    throw std::invalid_argument(json_problem(e.what()));
   }
 }
 

@@ -316,3 +316,17 @@ TEST_F(BadInputCli, UnitsHintNamesTheRunningCommandsOption) {
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, "give --units mm")) << c.err;
 }
+
+// Item 15: a JSON number that overflows, or a syntax error, in the user's words with the file.
+TEST_F(BadInputCli, JsonErrorsNameTheFileWithoutTheLibrarysExceptionNames) {
+  write_text_atomic(dir_ / "c.json", "{\"threads\": 1e999}");
+  Cli c = run("config --print --config " + (dir_ / "c.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": invalid JSON: number 1e999 is out of range")) << c.err;
+  EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
+  write_text_atomic(dir_ / "s.json", "{\"threads\": }");
+  c = run("config --print --config " + (dir_ / "s.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "s.json").string() + ": invalid JSON: parse error")) << c.err;
+  EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
+}

@@ -55,7 +55,8 @@ TEST(ReliableJson, NumberOverflowIsAnInputErrorNamingTheFile) {
   write_text_atomic(d / "big.json", "{\"spacing\": 1e999}");
   const std::string e = error_of<InputError>([&] { read_json(d / "big.json"); });
   EXPECT_NE(e.find((d / "big.json").string() + ": invalid JSON"), std::string::npos) << e;
-  EXPECT_NE(e.find("406"), std::string::npos) << e;  // nlohmann's number overflow
+  EXPECT_NE(e.find("invalid JSON: number 1e999 is out of range"), std::string::npos) << e;
+  EXPECT_EQ(e.find("json.exception"), std::string::npos) << e;  // no library exception names
   fs::remove_all(d);
 }
 
