@@ -20,10 +20,15 @@ void check_methods(const BenchConfig& config, const std::string& source) {
   }
 }
 
+std::string config_source(const BenchConfig& config) {
+  return config.source.empty() ? "default configuration" : config.source;
+}
+
 BenchConfig load_bench_config(const std::string& file) {
   BenchConfig config;
   if (!file.empty()) load_config_file(file, config);
-  const std::string source = file.empty() ? "default configuration" : file;
+  config.source = file;
+  const std::string source = config_source(config);
   check_methods(config, source);
   if (const std::string problem = segmentation_config_problem(config.segmentation); !problem.empty())
     throw ConfigError(source + ": " + problem);

@@ -63,6 +63,9 @@ struct BenchConfig {
   std::string paper_results;            ///< paper_results.json; "" = the default place
   bool figures = true;                  ///< draw figure6.png and the per-scene panels
   int panel_subsample = 1;              ///< panels keep every n-th pixel of the crop (1: full resolution)
+  /// Where the configuration was read (the --config file; empty: the defaults), for messages;
+  /// not a key (`visit` leaves it out).
+  std::string source;
 
   ModelLibraryConfig library;
   VirtualCameraConfig virtual_camera;
@@ -110,6 +113,9 @@ struct BenchConfig {
 /// The effective configuration: defaults, overridden by `file` if given (ConfigError /
 /// InputError on a bad file). Checks what `visit` cannot: known, distinct method names.
 BenchConfig load_bench_config(const std::string& file);
+
+/// What messages about `config` name: its file, or "default configuration".
+std::string config_source(const BenchConfig& config);
 
 /// Checks the method list (non-empty, known names, no duplicates); ConfigError naming `source`.
 void check_methods(const BenchConfig& config, const std::string& source);

@@ -67,9 +67,10 @@ void check_resumable(const BenchPlan& plan) {
 /// The segmenter's own inputs: a usable LCCP configuration; with segmentation.method "file",
 /// every planned scene's label file, readable and of the scene's size (an unorganized scene's
 /// grid size is known only once it is projected: there only that the file exists).
-void check_segmentation_inputs(const SegmentationConfig& config, const std::vector<DatasetScene>& scenes) {
+void check_segmentation_inputs(const SegmentationConfig& config, const std::vector<DatasetScene>& scenes,
+                               const std::string& source) {
   if (const std::string problem = segmentation_config_problem(config); !problem.empty())
-    throw ConfigError("configuration: " + problem);
+    throw ConfigError(source + ": " + problem);
   if (config.method != "file") return;
   for (const auto& s : scenes) {
     const fs::path file = label_file_path(s.cloud_file, config.file);
@@ -86,7 +87,8 @@ void check_segmentation_inputs(const SegmentationConfig& config, const std::vect
 }  // namespace
 
 BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume) {
-  check_methods(config, "configuration");
+  const std::string source = config_source(config);  // what config errors name
+  check_methods(config, source);
   BenchPlan plan;
   plan.out = out;
   plan.resume = resume;
@@ -104,7 +106,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
 
   for (const auto& m : config.models)
     if (!catalog.contains(m))
-      throw ConfigError("configuration: models names \"" + m + "\", which " + catalog_file.string() +
+      throw ConfigError(source + ": models names \"" + m + "\", which " + catalog_file.string() +
                         " does not have (it has: " + join(model_names(catalog)) + ")");
   for (const auto& info : catalog.models)
     if (config.models.empty() || contains(config.models, info.name)) plan.models.push_back(info.name);
@@ -112,14 +114,14 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   const auto categories = dataset.categories();
   for (const auto& c : config.categories)
     if (!contains(categories, c))
-      throw ConfigError("configuration: categories names \"" + c + "\", the dataset " +
+      throw ConfigError(source + ": categories names \"" + c + "\", the dataset " +
                         plan.dataset_root.string() + " has: " + join(categories));
   std::set<std::string> wanted(config.scenes.begin(), config.scenes.end());
   for (const auto& name : config.scenes) {
     bool found = false;
     for (const auto& s : dataset.scenes) found = found || s.name == name;
     if (!found)
-      throw ConfigError("configuration: scenes names \"" + name + "\", which the dataset " +
+      throw ConfigError(source + ": scenes names \"" + name + "\", which the dataset " +
                         plan.dataset_root.string() + " does not have");
   }
   for (const auto& s : dataset.scenes) {
@@ -129,8 +131,8 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
     if (!contains(plan.categories, s.category)) plan.categories.push_back(s.category);
   }
   if (plan.scenes.empty())
-    throw ConfigError("configuration: the scenes and categories filters select no scene");
-  check_segmentation_inputs(config.segmentation, plan.scenes);
+    throw ConfigError(source + ": the scenes and categories filters select no scene");
+  check_segmentation_inputs(config.segmentation, plan.scenes, source);
 
   plan.paper = find_paper_results(config.paper_results);
   std::string not_the_papers;

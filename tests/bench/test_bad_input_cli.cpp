@@ -330,3 +330,19 @@ TEST_F(BadInputCli, JsonErrorsNameTheFileWithoutTheLibrarysExceptionNames) {
   EXPECT_TRUE(has(c.err, (dir_ / "s.json").string() + ": invalid JSON: parse error")) << c.err;
   EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
 }
+
+// Item 16: a bench configuration's unknown scene, category or model names the config file.
+TEST_F(BadInputCli, BenchConfigErrorsNameTheConfigFile) {
+  const fs::path root = test::make_mini_dataset("badcli_cfgname");
+  const std::pair<const char*, json> cases[] = {{"scenes", json::array({"nowhere_01"})},
+                                                {"categories", json::array({"nowhere"})},
+                                                {"models", json::array({"nothing"})}};
+  for (const auto& [key, value] : cases) {
+    write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {key, value}});
+    const Cli c = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(c.code, 2) << key;
+    EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": " + key + " names")) << c.err;
+    EXPECT_FALSE(has(c.err, "configuration: ")) << c.err;
+  }
+  fs::remove_all(root);
+}
