@@ -1,4 +1,5 @@
 #include "report/bop_results.hpp"
+#include "report/compare.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -39,7 +40,7 @@ std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::
 
 std::vector<fs::path> export_bop_results(const fs::path& results_dir, const fs::path& out, const fs::path& dataset) {
   const fs::path file = results_dir / "results.json";
-  const json results = read_json(file);
+  const json results = read_results(results_dir);  // as compare reads it: complete and well-formed
   if (!results.contains("scenes") || !results["scenes"].is_array())
     throw InputError(file, "has no \"scenes\" list (is it a modelseg results folder?)");
   std::vector<SceneRecord> records;

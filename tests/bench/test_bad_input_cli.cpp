@@ -346,3 +346,18 @@ TEST_F(BadInputCli, BenchConfigErrorsNameTheConfigFile) {
   }
   fs::remove_all(root);
 }
+
+// Item 1: every reader of a results folder refuses an interrupted run, with compare's message.
+TEST_F(BadInputCli, ExportBopRefusesAnIncompleteRunAsCompareDoes) {
+  fs::create_directories(dir_ / "killed");
+  fs::copy_file(repo / "results" / "reference-ci" / "results.json", dir_ / "killed" / "results.json");
+  begin_output_set(dir_ / "killed");
+  const std::string message = (dir_ / "killed").string() + ": holds an incomplete run";
+  const Cli e = run("export-bop " + (dir_ / "killed").string() + " --out " + (dir_ / "bop").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_TRUE(has(e.err, message)) << e.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bop"));
+  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, message)) << c.err;
+}
