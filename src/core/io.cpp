@@ -58,9 +58,18 @@ void write_json_atomic(const fs::path& target, const nlohmann::json& j) {
   write_text_atomic(target, j.dump(2) + "\n");
 }
 
+void require_regular_file(const fs::path& path, const std::string& not_found, const std::string& expected) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) throw InputError(path, not_found);
+  if (ec) throw InputError(path, "cannot be read: " + ec.message());
+  if (st.type() == fs::file_type::directory) throw InputError(path, "is a directory, expected " + expected);
+  if (st.type() != fs::file_type::regular)
+    throw InputError(path, "is not a regular file (a FIFO, socket or device), expected " + expected);
+}
+
 std::string read_text_file(const fs::path& path) {
-  if (!fs::exists(path)) throw InputError(path, "file not found");
-  if (fs::is_directory(path)) throw InputError(path, "is a directory, expected a file");
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot be read");
   std::ostringstream s;

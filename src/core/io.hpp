@@ -22,6 +22,14 @@ void write_text_atomic(const std::filesystem::path& target, const std::string& t
 /// Writes `j` (indented by 2) to `target` atomically.
 void write_json_atomic(const std::filesystem::path& target, const nlohmann::json& j);
 
+/// The check before an input file is opened: InputError naming `path` with `not_found` when it
+/// does not exist, "is a directory, expected <expected>" for a folder, "is not a regular file
+/// (a FIFO, socket or device), expected <expected>" for anything else that is no file (opening a
+/// FIFO would block forever), and the system's reason when its status cannot be read (a symlink
+/// loop: "Too many levels of symbolic links"). Symlinks to files are followed.
+void require_regular_file(const std::filesystem::path& path, const std::string& not_found = "file not found",
+                          const std::string& expected = "a file");
+
 /// Reads a whole file; InputError naming the file if it is missing or unreadable.
 std::string read_text_file(const std::filesystem::path& path);
 

@@ -142,7 +142,7 @@ bool read_png_rows(std::FILE* f, bool to_rgb, std::uintmax_t file_size, ReadPng&
 }
 
 ReadPng read_png(const fs::path& path, bool to_rgb) {
-  if (!fs::exists(path)) throw InputError(path, "file not found");
+  require_regular_file(path, "file not found", "a PNG file");
   FilePtr f(std::fopen(path.c_str(), "rb"));
   if (!f) throw InputError(path, "cannot be read");
   unsigned char sig[8] = {0};

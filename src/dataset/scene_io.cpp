@@ -16,6 +16,7 @@
 #include <pcl/point_types.h>
 
 #include "core/error.hpp"
+#include "core/io.hpp"
 #include "core/pcd_header_check.hpp"
 #include "core/ply_header_check.hpp"
 #include "dataset/cloud_fields.hpp"
@@ -110,8 +111,7 @@ std::string ply_units_comment(const fs::path& file) {
 }
 
 SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
-  if (!fs::exists(file)) throw InputError(file, "file not found");
-  if (fs::is_directory(file)) throw InputError(file, "is a directory, expected a PCD or PLY scene file");
+  require_regular_file(file, "file not found", "a PCD or PLY scene file");
   SceneFile out;
   out.path = file;
 

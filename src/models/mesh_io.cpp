@@ -52,6 +52,7 @@ void put_f32(std::string& out, float f) {
 }  // namespace
 
 std::string read_file_head(const fs::path& file, std::size_t bytes) {
+  require_regular_file(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError(file, "cannot be read");
   std::string head(bytes, '\0');
@@ -61,8 +62,7 @@ std::string read_file_head(const fs::path& file, std::size_t bytes) {
 }
 
 ModelFileKind model_file_kind(const fs::path& file) {
-  if (!fs::exists(file)) throw InputError(file, "model file not found");
-  if (fs::is_directory(file)) throw InputError(file, "is a directory, expected a model file");
+  require_regular_file(file, "model file not found", "a model file");
   if (fs::file_size(file) == 0) throw InputError(file, "model file is empty");
   const std::string head = read_file_head(file, 8192);
   std::istringstream lines(head);
@@ -149,8 +149,7 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
   } catch (const std::invalid_argument&) {
     throw InputError(file, "unknown units \"" + units + "\" (use \"m\", \"cm\" or \"mm\")");
   }
-  if (!fs::exists(file)) throw InputError(file, "mesh file not found");
-  if (fs::is_directory(file)) throw InputError(file, "is a directory, expected a mesh file");
+  require_regular_file(file, "mesh file not found", "a mesh file");
   if (fs::file_size(file) == 0) throw InputError(file, "mesh file is empty");
   if (model_file_kind(file) == ModelFileKind::points)
     throw InputError(file, "contains no triangles: it holds points (PCD, or PLY without faces); load it as a "

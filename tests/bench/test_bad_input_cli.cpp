@@ -1,6 +1,7 @@
 // Issue 15 through the command line: every bad input named, exit code 2, nothing silently
 // wrong. Runs the built program ($MODELSEG_BINARY, set by ctest).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -360,4 +361,26 @@ TEST_F(BadInputCli, ExportBopRefusesAnIncompleteRunAsCompareDoes) {
   const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, message)) << c.err;
+}
+
+// Item 7: a FIFO (or other non-regular file) as a scene, model or config is refused at once
+// instead of blocking forever on open. `timeout` ends the old behaviour's wait.
+TEST_F(BadInputCli, NonRegularInputFilesAreRefusedWithoutBlocking) {
+  const fs::path fifo = dir_ / "scene.pcd";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string bin = std::string("timeout 30 ") + std::getenv("MODELSEG_BINARY");
+  const auto run_timed = [&](const std::string& args) {
+    const int rc = std::system((bin + " " + args + " > " + (dir_ / "o").string() + " 2> " + (dir_ / "e").string()).c_str());
+    return std::make_pair(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text_file(dir_ / "e"));
+  };
+  const std::string expected = fifo.string() + ": is not a regular file (a FIFO, socket or device)";
+  auto [code, err] = run_timed("segment --scene " + fifo.string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
+  std::tie(code, err) = run_timed("config --print --config " + fifo.string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
+  std::tie(code, err) = run_timed("models list --models " + fifo.string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
 }
