@@ -121,7 +121,15 @@ TEST_F(SceneIo, ShortRangeSceneAcceptedMillimetresRefusedWithTheHint) {
     const std::string m = e.what();
     EXPECT_NE(m.find((dir_ / "mm.ply").string()), std::string::npos) << m;
     EXPECT_NE(m.find("millimetres"), std::string::npos) << m;
-    EXPECT_NE(m.find("--units mm"), std::string::npos) << m;
+    EXPECT_NE(m.find("convert the file to metres"), std::string::npos) << m;  // no option to name
+  }
+  SceneReadOptions with_flag;
+  with_flag.units_flag = "--units";
+  try {
+    read_scene(dir_ / "mm.ply", with_flag);
+    FAIL() << "a scene in millimetres read as metres was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("give --units mm"), std::string::npos) << e.what();
   }
   SceneReadOptions o;
   o.units = "mm";
