@@ -199,6 +199,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   std::vector<double> range(cloud->size(), std::numeric_limits<double>::infinity());
   std::vector<double> finite_range;
   finite_range.reserve(cloud->size());
+  std::size_t in_front = 0;  // finite points with z > 0 in the sensor's frame
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     auto& p = (*cloud)[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
@@ -207,6 +208,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     }
     const Eigen::Vector3d q = p.getVector3fMap().cast<double>() * scale;
     const Eigen::Vector3d s = (to_sensor.cast<double>() * (q - out.viewpoint.cast<double>()));
+    in_front += s.z() > 0.0;
     range[i] = out.organized ? std::abs(s.z()) : s.norm();
     if (!std::isfinite(range[i])) range[i] = std::numeric_limits<double>::infinity();
     finite_range.push_back(range[i]);
@@ -214,6 +216,13 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   const std::size_t invalid_points = cloud->size() - finite_range.size();
   if (finite_range.empty())
     throw InputError(file, "has no finite point (all " + std::to_string(cloud->size()) + " are NaN or infinite)");
+  // An organized scene is a depth image: its sensor looks along +z, so a point at z <= 0 is
+  // behind it, and a scene with no point in front would run to nothing.
+  if (out.organized && in_front == 0)
+    throw InputError(file, "organized scene with no point in front of the sensor: all " +
+                               std::to_string(finite_range.size()) +
+                               " finite points have z <= 0 in the sensor's frame (a depth image's "
+                               "sensor looks along +z; flip the z axis, or give the file's VIEWPOINT)");
   auto mid = finite_range.begin() + static_cast<std::ptrdiff_t>(finite_range.size() / 2);
   std::nth_element(finite_range.begin(), mid, finite_range.end());
   const double median = *mid;

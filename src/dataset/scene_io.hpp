@@ -17,6 +17,8 @@
 //   - points outside a plausible range (e.g. 1e30: farther than max_point_range from the
 //     sensor, or than 1000 times the median distance) are made invalid (NaN) and counted in a
 //     warning: one such point would otherwise stretch every bounding box and camera fit;
+//   - an organized scene (a depth image, its sensor looking along +z) without a finite point at
+//     z > 0 in the sensor's frame is refused: every point is behind the sensor;
 //   - invalid points stay in the cloud as NaN, so point i of the cloud is point i of the file
 //     (per-point labels refer to it).
 

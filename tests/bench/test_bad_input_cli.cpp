@@ -384,3 +384,14 @@ TEST_F(BadInputCli, NonRegularInputFilesAreRefusedWithoutBlocking) {
   EXPECT_EQ(code, 2);
   EXPECT_TRUE(has(err, expected)) << err;
 }
+
+// Item 5: an organized scene whose every point is behind the sensor (z < 0) is an error naming
+// the file, not a run to zero hypotheses.
+TEST_F(BadInputCli, OrganizedSceneBehindTheSensorIsAnError) {
+  issue32::write_plane_scene(dir_ / "behind.pcd", -0.8f);
+  const Cli c = run("segment --scene " + (dir_ / "behind.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "behind.pcd").string() + ": organized scene with no point in front of the sensor"))
+      << c.err;
+  EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
+}
