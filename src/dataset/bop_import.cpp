@@ -5,7 +5,9 @@
 #include <limits>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
@@ -53,6 +55,15 @@ std::vector<std::pair<int, json>> by_image(const json& j, const fs::path& file) 
   }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return out;
+}
+
+/// A depth_scale (mm per depth unit) that is a positive finite number.
+double depth_scale_at(const json& j, const fs::path& file, const std::string& where) {
+  const double scale = number_at(j, "depth_scale", file, where);
+  if (!(scale > 0) || !std::isfinite(scale))
+    throw InputError(file, where + ": depth_scale is " + (std::ostringstream() << scale).str() +
+                               ", expected a positive number (mm per depth unit)");
+  return scale;
 }
 
 void check_size(const fs::path& file, int w, int h, int width, int height) {
@@ -146,12 +157,12 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
 
   ImageSize size;
   const fs::path camera_file = o.bop / "camera.json";
-  double default_depth_scale = 1.0;
+  std::optional<double> default_depth_scale;  // camera.json's; none: every image must give one
   if (fs::exists(camera_file)) {
     const json c = read_json(camera_file);
     size.width = int(number_at(c, "width", camera_file, "camera"));
     size.height = int(number_at(c, "height", camera_file, "camera"));
-    if (c.contains("depth_scale")) default_depth_scale = number_at(c, "depth_scale", camera_file, "camera");
+    if (c.contains("depth_scale")) default_depth_scale = depth_scale_at(c, camera_file, "camera");
   }
 
   write_bop_folder(out, [&](const fs::path& tmp) {
@@ -181,11 +192,20 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
         const json& cam = cams[key];
         if (!cam.contains("cam_K") || !cam["cam_K"].is_array() || cam["cam_K"].size() != 9)
           throw InputError(camera_json, where + ": cam_K must be 9 numbers");
-        const double depth_scale = cam.contains("depth_scale") ? number_at(cam, "depth_scale", camera_json, where)
-                                                               : default_depth_scale;
+        // No stated scale is refused: guessing 1 mm per unit puts a 0.1 mm depth 10 times too far.
+        if (!cam.contains("depth_scale") && !default_depth_scale)
+          throw InputError(camera_json, where + ": no depth_scale, and " + camera_file.string() +
+                                            (fs::exists(camera_file) ? " has none" : " is missing") +
+                                            " (BOP: depth in mm = depth value x depth_scale)");
+        const double depth_scale =
+            cam.contains("depth_scale") ? depth_scale_at(cam, camera_json, where) : *default_depth_scale;
         const std::string stem = bop_id(im_id);
         const fs::path depth_png = required(dir / "depth" / (stem + ".png"), "depth image of " + where);
         const Gray16Image depth = read_png_gray16(depth_png);
+        if (depth.bit_depth != 16)
+          throw InputError(depth_png, "holds " + std::to_string(depth.bit_depth) +
+                                          "-bit samples; a BOP depth image is 16-bit (depth in units of "
+                                          "depth_scale mm)");
         if (size.width == 0) size = {depth.width, depth.height};
         check_size(depth_png, depth.width, depth.height, size.width, size.height);
 
@@ -242,6 +262,12 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
         // Ground truth and labels.
         if (!gt_list.is_array()) throw InputError(gt_json, where + " must be a list of instances");
         const json info_list = infos.is_object() && infos.contains(key) ? infos[key] : json();
+        // A scene_gt_info.json that is there must describe every instance of scene_gt.json.
+        if (!infos.is_null() && (!info_list.is_array() || info_list.size() != gt_list.size()))
+          throw InputError(info_json, where + ": has " +
+                                          (info_list.is_array() ? std::to_string(info_list.size()) : std::string("no")) +
+                                          " instance entries, " + gt_json.string() + " has " +
+                                          std::to_string(gt_list.size()) + " (the files must list the same instances)");
         LabelImage labels(cloud.points.size(), 0);
         for (std::size_t k = 0; k < gt_list.size(); ++k) {
           const json& g = gt_list[k];

@@ -189,6 +189,7 @@ Gray16Image read_png_gray16(const fs::path& path) {
   Gray16Image img;
   img.width = p.width;
   img.height = p.height;
+  img.bit_depth = p.bit_depth;
   const std::size_t n = static_cast<std::size_t>(p.width) * p.height;
   img.pixels.resize(n);
   if (p.bit_depth == 16) {

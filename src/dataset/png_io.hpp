@@ -25,6 +25,7 @@ void write_png_gray8(const std::filesystem::path& path, int width, int height,
 struct Gray16Image {
   int width = 0;
   int height = 0;
+  int bit_depth = 16;  ///< the file's: 16, or 8 (and less) widened
   std::vector<std::uint16_t> pixels;
 };
 

@@ -203,6 +203,46 @@ TEST(BopBadInput, DepthOfTheWrongSize) {
   expect_bad(d, "000001/depth/000001.png", "image is 320 x 240, expected 640 x 480");
 }
 
+// Issue 32 item 3: what the import once took silently.
+TEST(BopBadInput, EightBitDepthIsRefused) {
+  const fs::path d = copy_of_export("depth8");
+  write_png_gray8(d / "test" / "000001" / "depth" / "000001.png", 640, 480, std::vector<std::uint8_t>(640 * 480, 90));
+  expect_bad(d, "000001/depth/000001.png", "holds 8-bit samples; a BOP depth image is 16-bit");
+}
+
+TEST(BopBadInput, ZeroDepthScaleIsRefused) {
+  const fs::path d = copy_of_export("scale0");
+  const fs::path f = d / "test" / "000001" / "scene_camera.json";
+  json cam = read_json(f);
+  cam["1"]["depth_scale"] = 0;
+  write_json_atomic(f, cam);
+  expect_bad(d, "000001/scene_camera.json", "image 1: depth_scale is 0, expected a positive number");
+  json c = read_json(d / "camera.json");
+  c["depth_scale"] = 0;
+  write_json_atomic(d / "camera.json", c);
+  expect_bad(d, "camera.json", "camera: depth_scale is 0");
+}
+
+TEST(BopBadInput, NoDepthScaleAnywhereIsRefused) {
+  const fs::path d = copy_of_export("noscale");
+  const fs::path f = d / "test" / "000001" / "scene_camera.json";
+  json cam = read_json(f);
+  cam["1"].erase("depth_scale");
+  write_json_atomic(f, cam);
+  fs::remove(d / "camera.json");
+  expect_bad(d, "000001/scene_camera.json", "image 1: no depth_scale, and " + (d / "camera.json").string() + " is missing");
+}
+
+TEST(BopBadInput, GtInfoShorterThanGtIsRefused) {
+  const fs::path d = copy_of_export("shortinfo");
+  const fs::path f = d / "test" / "000001" / "scene_gt_info.json";
+  json info = read_json(f);
+  ASSERT_GT(info["1"].size(), 1u);
+  info["1"].erase(info["1"].size() - 1);
+  write_json_atomic(f, info);
+  expect_bad(d, "000001/scene_gt_info.json", "image 1: has " + std::to_string(info["1"].size()) + " instance entries");
+}
+
 TEST(BopBadInput, OutputFolderInUse) {
   const fs::path out = temp("busy");
   fs::create_directories(out);
