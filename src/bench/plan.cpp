@@ -48,7 +48,8 @@ void check_output_dir(const fs::path& out) {
   fs::remove(probe, ec);
 }
 
-/// With --resume: every stored record of the planned scenes must come from the same config.
+/// With --resume: every stored record of the planned scenes must come from the same config
+/// (a damaged one is left to run_bench, which computes it again).
 void check_resumable(const BenchPlan& plan) {
   std::vector<std::string> methods = plan.methods;
   methods.push_back(kModelFreeMethod);
@@ -56,7 +57,12 @@ void check_resumable(const BenchPlan& plan) {
     for (const auto& m : methods) {
       const fs::path file = plan.out / "scenes" / scene_record_filename(s.name, m);
       if (!fs::exists(file)) continue;
-      const SceneRecord r = scene_record_from_json(read_json(file), file.string());
+      SceneRecord r;
+      try {
+        r = scene_record_from_json(read_json(file), file.string());
+      } catch (const InputError&) {
+        continue;  // a damaged record is computed again (run_bench says so)
+      }
       if (r.config_hash != plan.config_hash)
         throw ConfigError(file.string() +
                           ": was made with a different configuration or dataset; --resume "

@@ -14,6 +14,7 @@
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/timer.hpp"
+#include "dataset/png_io.hpp"
 #include "report/bop_results.hpp"
 #include "report/csv.hpp"
 #include "report/console_summary.hpp"
@@ -37,13 +38,18 @@ fs::path labels_path(const BenchPlan& plan, const std::string& scene, const std:
   return plan.out / "scenes" / (scene + "." + method + ".labels.png");
 }
 
-/// A stored record that --resume may reuse: readable, same config, no error, and all its files
-/// (the labels PNG too: the panels and a later resume need it).
-std::optional<SceneRecord> reusable(const BenchPlan& plan, const std::string& scene,
-                                    const std::string& method) {
+/// A stored record that --resume may reuse: sound with its labels PNG (stored_record_problem:
+/// the panels and a later resume need the labels), same config, no error. A damaged one is
+/// said in `warnings` and computed again.
+std::optional<SceneRecord> reusable(const BenchPlan& plan, const std::string& scene, const std::string& method,
+                                    std::vector<std::string>& warnings) {
   const fs::path file = record_path(plan, scene, method);
-  if (!plan.resume || !fs::exists(file) || !fs::exists(labels_path(plan, scene, method))) return std::nullopt;
-  SceneRecord r = scene_record_from_json(read_json(file), file.string());
+  if (!plan.resume || !fs::exists(file)) return std::nullopt;
+  SceneRecord r;
+  if (const std::string problem = stored_record_problem(file, &r); !problem.empty()) {
+    warnings.push_back("--resume: " + problem + "; computed again");
+    return std::nullopt;
+  }
   if (!r.ok || r.config_hash != plan.config_hash) return std::nullopt;
   return r;
 }
@@ -72,6 +78,34 @@ void fail(SceneRecord& r, const std::string& what, const LoadedScene* scene) {
 
 }  // namespace
 
+fs::path stored_labels_file(const fs::path& record_file) {
+  std::string name = record_file.filename().string();
+  if (name.size() > 5 && name.compare(name.size() - 5, 5, ".json") == 0) name.resize(name.size() - 5);
+  return record_file.parent_path() / (name + ".labels.png");
+}
+
+std::string stored_record_problem(const fs::path& record_file, SceneRecord* record) {
+  SceneRecord r;
+  try {
+    r = scene_record_from_json(read_json(record_file), record_file.string());
+  } catch (const InputError& e) {
+    return e.what();  // names the record
+  }
+  if (r.ok) {
+    const fs::path labels = stored_labels_file(record_file);
+    if (!fs::exists(labels))
+      return labels.string() + ": missing: the record " + record_file.filename().string() +
+             " succeeded, so its labels PNG belongs with it";
+    try {
+      read_png_gray16(labels);
+    } catch (const InputError& e) {
+      return std::string(e.what()) + " (a damaged labels PNG)";
+    }
+  }
+  if (record) *record = std::move(r);
+  return "";
+}
+
 BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipeline& pipeline,
                    Progress& progress) {
   BenchRun run;
@@ -86,7 +120,7 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
     std::map<std::string, SceneRecord> records;
     std::vector<std::string> todo;
     for (const auto& m : steps) {
-      if (auto r = reusable(plan, s.name, m)) {
+      if (auto r = reusable(plan, s.name, m, run.warnings)) {
         records[m] = std::move(*r);
         ++run.resumed;
       } else {

@@ -55,6 +55,15 @@ struct BenchRun {
 BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipeline& pipeline,
                    Progress& progress);
 
+/// DIR/scenes/<scene>.<method>.labels.png, beside the record.
+std::filesystem::path stored_labels_file(const std::filesystem::path& record_file);
+
+/// What is wrong with a stored record and its labels PNG, "" when both are sound: the record
+/// must be there and parse, and a record that succeeded must have its labels PNG, which must
+/// decode (a truncated PNG is damaged). The message names the damaged file. Sets `*record`
+/// when the record parses. The one check of what `--resume` keeps and what `merge` takes.
+std::string stored_record_problem(const std::filesystem::path& record_file, SceneRecord* record = nullptr);
+
 /// Writes results.json, the CSVs, table1.csv, figure6.csv (and .png), report.md. Returns the
 /// files written (relative to plan.out).
 std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchConfig& config,

@@ -43,6 +43,28 @@ TEST(Reliability, ResumeReusesARecordOnlyWithItsLabels) {
   fs::remove_all(root);
 }
 
+// Issue 32 item 4: what --resume keeps is verified; a damaged record or labels PNG is redone.
+TEST(Reliability, ResumeRedoesARecordWhoseLabelsPngOrRecordIsDamaged) {
+  const fs::path root = test::make_mini_dataset("rel_damaged");
+  const BenchConfig c = config_for(root);
+  run_once(c, root / "out", false, std::make_shared<test::FakeState>());
+  const fs::path png = root / "out" / "scenes" / "dense_a.point-based.labels.png";
+  const fs::path rec = root / "out" / "scenes" / "simple_a.segment-based.json";
+  const std::string bytes = read_text_file(png), text = read_text_file(rec);
+  write_text_atomic(png, bytes.substr(0, bytes.size() / 2));
+  write_text_atomic(rec, text.substr(0, text.size() / 2));
+  auto state = std::make_shared<test::FakeState>();
+  const BenchRun r = run_once(c, root / "out", true, state);
+  EXPECT_EQ(state->runs.load(), 2);  // dense_a point-based and simple_a segment-based
+  EXPECT_EQ(r.resumed, 7);
+  EXPECT_EQ(read_text_file(png), bytes);
+  EXPECT_NO_THROW(read_json(rec));
+  bool said = false;
+  for (const auto& w : r.warnings) said = said || w.find(png.string()) != std::string::npos;
+  EXPECT_TRUE(said) << "the damaged labels PNG is not reported";
+  fs::remove_all(root);
+}
+
 TEST(Reliability, FiguresTurnedOnInAResumedRunDrawThePanels) {
   const fs::path root = test::make_mini_dataset("rel_panels");
   BenchConfig c = config_for(root);
