@@ -65,8 +65,9 @@ void copy_atomic(const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
-int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& summary_out,
-                  std::ostream& progress_out) {
+namespace {
+int merge_into(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& summary_out,
+               std::ostream& progress_out) {
   const double t0 = wall_seconds();
   if (dirs.empty()) throw ConfigError("merge: name at least one shard folder");
   std::vector<ShardManifest> manifests;
@@ -78,12 +79,52 @@ int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::o
   check_compatible(dirs, manifests);
   const ShardManifest& first = manifests.front();
 
+  // Every shard's files checked before anything is written: each record parses, a record that
+  // succeeded has a labels PNG that decodes (stored_record_problem, as --resume checks), and a
+  // panel is there for every item when any shard drew panels. Errors name the shard's file.
+  std::vector<BenchConfig> configs(first.units.size());
+  for (std::size_t j = 0; j < first.units.size(); ++j) {
+    apply_config(first.units[j].config, manifest_file(dirs.front()).string(), configs[j]);
+    check_methods(configs[j], manifest_file(dirs.front()).string());
+  }
+  const std::size_t scenes = first.scenes.size();
+  std::vector<std::pair<fs::path, fs::path>> copies;
+  std::vector<fs::path> panels_missing;
+  bool any_panel = false;
+  for (std::size_t i = 0; i < dirs.size(); ++i)
+    for (const std::size_t item : manifests[i].items) {
+      const ShardUnit& info = first.units[item / scenes];
+      const std::string& scene = first.scenes[item % scenes];
+      const fs::path from = dirs[i] / info.folder, to = out / info.folder;
+      std::vector<std::string> methods = configs[item / scenes].methods;
+      methods.push_back(kModelFreeMethod);
+      for (const auto& m : methods) {
+        const fs::path rec = from / "scenes" / scene_record_filename(scene, m);
+        if (!fs::exists(rec)) throw InputError(rec, "missing: the shard did not finish this item");
+        if (const std::string problem = stored_record_problem(rec); !problem.empty())
+          throw InputError(problem + "; rerun the shard with --resume");
+        copies.emplace_back(rec, to / "scenes" / rec.filename());
+        const fs::path labels = stored_labels_file(rec);
+        if (fs::exists(labels)) copies.emplace_back(labels, to / "scenes" / labels.filename());
+      }
+      const fs::path panel = from / "panels" / (scene + ".png");
+      if (fs::exists(panel)) {
+        any_panel = true;
+        copies.emplace_back(panel, to / "panels" / panel.filename());
+      } else {
+        panels_missing.push_back(panel);
+      }
+    }
+  if (any_panel && !panels_missing.empty())
+    throw InputError(panels_missing.front(), "missing, while other shards drew their scenes' panels; rerun the "
+                                             "shard with --resume");
+
   // Plan every setting (checks the dataset is still the one the shards ran on).
   std::vector<RunUnit> units;
-  for (const auto& info : first.units) {
+  for (std::size_t j = 0; j < first.units.size(); ++j) {
+    const ShardUnit& info = first.units[j];
     RunUnit u;
-    apply_config(info.config, manifest_file(dirs.front()).string(), u.config);
-    check_methods(u.config, manifest_file(dirs.front()).string());
+    u.config = configs[j];
     u.plan = plan_bench(u.config, info.folder.empty() ? out : out / info.folder, false);
     if (u.plan.config_hash != info.config_hash)
       fail(manifest_file(dirs.front()),
@@ -91,27 +132,6 @@ int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::o
     u.info = info;
     units.push_back(std::move(u));
   }
-
-  // Bring the shards' records, labels and panels together (every record checked first).
-  const std::size_t scenes = first.scenes.size();
-  std::vector<std::pair<fs::path, fs::path>> copies;
-  for (std::size_t i = 0; i < dirs.size(); ++i)
-    for (const std::size_t item : manifests[i].items) {
-      const RunUnit& u = units[item / scenes];
-      const std::string& scene = first.scenes[item % scenes];
-      const fs::path from = dirs[i] / u.info.folder, to = out / u.info.folder;
-      std::vector<std::string> methods = u.plan.methods;
-      methods.push_back(kModelFreeMethod);
-      for (const auto& m : methods) {
-        const fs::path rec = from / "scenes" / scene_record_filename(scene, m);
-        if (!fs::exists(rec)) throw InputError(rec, "missing: the shard did not finish this item");
-        copies.emplace_back(rec, to / "scenes" / rec.filename());
-        const fs::path labels = from / "scenes" / (scene + "." + m + ".labels.png");
-        if (fs::exists(labels)) copies.emplace_back(labels, to / "scenes" / labels.filename());
-      }
-      const fs::path panel = from / "panels" / (scene + ".png");
-      if (fs::exists(panel)) copies.emplace_back(panel, to / "panels" / panel.filename());
-    }
   for (const auto& [from, to] : copies) copy_atomic(from, to);
 
   // Each setting's records in scene order, then the outputs one process would have written.
@@ -162,6 +182,21 @@ int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::o
   progress_out << "merge: " << dirs.size() << " shards of " << first.shard.n << " into " << out.string() << "\n";
   summary_out << std::flush;
   return failed > 0 ? 1 : 0;
+}
+}  // namespace
+
+int merge_command(const std::vector<fs::path>& dirs, const fs::path& out, std::ostream& summary_out,
+                  std::ostream& progress_out) {
+  // A merge into a new folder that fails leaves no folder behind (the shards are checked first,
+  // so what fails later is writing: a full disk, a dataset changed since the shards ran).
+  std::error_code ec;
+  const bool fresh = !fs::exists(out, ec);
+  try {
+    return merge_into(dirs, out, summary_out, progress_out);
+  } catch (...) {
+    if (fresh) fs::remove_all(out, ec);
+    throw;
+  }
 }
 
 }  // namespace modelseg

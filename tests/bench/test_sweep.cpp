@@ -366,6 +366,48 @@ TEST(Merge, AMissingShardOrUnfinishedFolderIsRefused) {
   EXPECT_FALSE(fs::exists(t.root / "merged"));
 }
 
+/// The first file of `dir`/scenes whose name ends in `suffix`.
+fs::path first_file(const fs::path& dir, const std::string& suffix) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "scenes")) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files.empty() ? fs::path() : files.front();
+}
+
+// Issue 32 item 9: a truncated record is named in the shard, and nothing is written.
+TEST(Merge, ATruncatedRecordIsNamedInTheShardAndNothingIsWritten) {
+  TwoShards t("merge_trunc");
+  const fs::path rec = first_file(t.dirs[1], ".point-based.json");
+  ASSERT_FALSE(rec.empty());
+  const std::string text = read_text_file(rec);
+  write_text_atomic(rec, text.substr(0, text.size() / 2));
+  const std::string e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(rec.string() + ": invalid JSON"), std::string::npos) << e;
+  EXPECT_EQ(e.find((t.root / "merged").string()), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+// Issue 32 item 4: a shard missing a labels PNG (or holding a truncated one) is refused.
+TEST(Merge, AShardMissingOrDamagingALabelsPngIsRefused) {
+  TwoShards t("merge_nolabels");
+  const fs::path png = first_file(t.dirs[1], ".point-based.labels.png");
+  ASSERT_FALSE(png.empty());
+  const std::string bytes = read_text_file(png);
+  fs::remove(png);
+  std::string e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(png.string() + ": missing"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+  write_text_atomic(png, bytes.substr(0, bytes.size() / 2));
+  e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(png.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("damaged labels PNG"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
 namespace {
 const char* binary() {
   const char* b = std::getenv("MODELSEG_BINARY");
