@@ -9,6 +9,7 @@ namespace {
 struct SweepOptions {
   std::string config, grid, out, shard;
   bool resume = false;
+  std::size_t max_settings = modelseg::kDefaultMaxSettings;
 };
 
 const bool registered = modelseg::register_command(
@@ -27,12 +28,18 @@ const bool registered = modelseg::register_command(
                       "K/N: run only items K, K+N, ... of the (setting, scene) items; combine with "
                       "`modelseg merge`");
        sub.add_flag("--resume", opt->resume, "reuse the records already in the output folders");
+       sub.add_option("--max-settings", opt->max_settings,
+                      "refuse a grid of more settings than this (default " +
+                          std::to_string(modelseg::kDefaultMaxSettings) +
+                          "; every setting is a whole benchmark run, planned and held in memory)")
+           ->check(CLI::PositiveNumber);
        sub.callback([opt] {
          const modelseg::BenchConfig base = modelseg::load_bench_config(opt->config);
          std::optional<modelseg::Shard> shard;
          if (!opt->shard.empty()) shard = modelseg::parse_shard(opt->shard);
          const int code = modelseg::sweep_command(base, opt->grid, opt->out, opt->resume, shard, std::cout,
-                                                  std::cerr, modelseg::Progress::stderr_is_terminal());
+                                                  std::cerr, modelseg::Progress::stderr_is_terminal(), nullptr,
+                                                  opt->max_settings);
          if (code != 0) throw modelseg::ExitCode(code, "some records failed; see the settings' results.json");
        });
      }});

@@ -34,7 +34,9 @@ bool contains(const std::vector<std::string>& v, const std::string& x) {
 const char* const kRunOnlyKeys[] = {"methods", "scenes",  "categories",     "threads",
                                     "paper_results", "figures", "panel_subsample"};
 
-void check_output_dir(const fs::path& out) {
+}  // namespace
+
+void check_bench_output_dir(const fs::path& out) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out, "output folder cannot be created: " + ec.message());
@@ -47,6 +49,8 @@ void check_output_dir(const fs::path& out) {
   }
   fs::remove(probe, ec);
 }
+
+namespace {
 
 /// With --resume: every stored record of the planned scenes must come from the same config
 /// (a damaged one is left to run_bench, which computes it again).
@@ -92,7 +96,7 @@ void check_segmentation_inputs(const SegmentationConfig& config, const std::vect
 
 }  // namespace
 
-BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume) {
+BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume, bool create_out) {
   const std::string source = config_source(config);  // what config errors name
   check_methods(config, source);
   BenchPlan plan;
@@ -146,7 +150,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
     not_the_papers = paper_mismatch(*plan.paper, plan.categories, plan.models);
     if (!not_the_papers.empty()) plan.paper.reset();
   }
-  check_output_dir(out);
+  if (create_out) check_bench_output_dir(out);
 
   // What decides a record: the config without the run-only keys, and the dataset's bytes.
   const std::string checksum = dataset_checksum(plan.dataset_root);

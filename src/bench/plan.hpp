@@ -38,6 +38,12 @@ struct BenchPlan {
 
 /// Checks the inputs and prepares a run (see the file comment). InputError / ConfigError with
 /// a clear message for any problem; nothing is written except a probe file in `out`, removed.
-BenchPlan plan_bench(const BenchConfig& config, const std::filesystem::path& out, bool resume);
+/// With `create_out` false, `out` is neither created nor probed (a sweep's setting folder, made
+/// when the setting starts; its parent is checked once with check_bench_output_dir).
+BenchPlan plan_bench(const BenchConfig& config, const std::filesystem::path& out, bool resume,
+                     bool create_out = true);
+
+/// Creates `out` and checks it can be written; InputError naming it otherwise.
+void check_bench_output_dir(const std::filesystem::path& out);
 
 }  // namespace modelseg

@@ -24,7 +24,8 @@ RunUnit make_unit(const BenchConfig& config, const fs::path& out, const std::str
                   const std::string& hash, const json& overrides, bool resume) {
   RunUnit u;
   u.config = config;
-  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume);
+  // A setting's folder is made when the setting starts (run_units); a bench's is its --out.
+  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume, folder.empty());
   u.info = {folder, hash, overrides, u.plan.config, u.plan.config_hash};
   return u;
 }
@@ -60,10 +61,16 @@ json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(); }
 
 }  // namespace
 
-std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const fs::path& out, bool resume) {
+std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const fs::path& out, bool resume,
+                                      std::ostream* progress) {
+  check_bench_output_dir(out);
   std::vector<RunUnit> units;
-  for (const auto& s : grid.settings)
+  const std::size_t n = grid.settings.size(), step = std::max<std::size_t>(1, n / 10);
+  for (const auto& s : grid.settings) {
     units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume));
+    if (progress && n > 1 && (units.size() % step == 0 || units.size() == n))
+      *progress << "sweep: planned " << units.size() << "/" << n << " settings\n" << std::flush;
+  }
   return units;
 }
 
@@ -95,6 +102,9 @@ std::vector<BenchRun> run_units(std::vector<RunUnit>& units, const std::optional
       RunUnit& u = units[j];
       BenchRun& run = runs[j];
       if (!pipelines[j]) {
+        std::error_code ec;  // the setting starts: its folder now
+        fs::create_directories(u.plan.out, ec);
+        if (ec) throw InputError(u.plan.out, "output folder cannot be created: " + ec.message());
         pipelines[j] = factory ? factory(u, cache) : cache.pipeline(u.config, u.plan);
         run.info["setup_wall_s"] = pipelines[j]->setup_wall_s;
         run.info["scoring_setup_wall_s"] = pipelines[j]->scoring_setup_wall_s;
@@ -257,10 +267,19 @@ std::string sweep_summary(const json& sweep) {
 
 int sweep_command(const BenchConfig& base, const fs::path& grid_file, const fs::path& out, bool resume,
                   const std::optional<Shard>& shard, std::ostream& summary_out,
-                  std::ostream& progress_out, bool terminal, const PipelineFactory& factory) {
+                  std::ostream& progress_out, bool terminal, const PipelineFactory& factory,
+                  std::size_t max_settings) {
   const double t0 = wall_seconds();
-  const SweepGrid grid = load_sweep_grid(grid_file, base);
-  std::vector<RunUnit> units = plan_sweep_units(grid, out, resume);  // all checks before any work
+  {
+    // The grid's size up front, before anything is expanded or planned.
+    std::string shape;
+    const std::size_t size = sweep_grid_size(read_json(grid_file), grid_file.string(), &shape);
+    progress_out << "sweep: " << grid_file.string() << ": " << size << " setting" << (size == 1 ? "" : "s")
+                 << (shape.empty() ? std::string() : " (" + shape + ")") << "\n"
+                 << std::flush;
+  }
+  const SweepGrid grid = load_sweep_grid(grid_file, base, max_settings);
+  std::vector<RunUnit> units = plan_sweep_units(grid, out, resume, &progress_out);  // all checks before any work
   forget_manifest(out);
   if (base.threads > 0) omp_set_num_threads(base.threads);
   progress_out << "sweep: " << units.size() << " settings x " << units.front().plan.scenes.size()

@@ -40,7 +40,10 @@ struct RunUnit {
 
 /// The units of a sweep: plan_bench for every setting into out/<hash> (bad input throws before
 /// any work).
-std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const std::filesystem::path& out, bool resume);
+/// `out` is checked once; a setting's folder is made when the setting starts (run_units).
+/// `progress` (if given) hears how far the planning is.
+std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const std::filesystem::path& out, bool resume,
+                                      std::ostream* progress = nullptr);
 /// The single unit of a bench run into `out`.
 std::vector<RunUnit> plan_bench_units(const BenchConfig& config, const std::filesystem::path& out,
                                       bool resume);
@@ -73,10 +76,11 @@ nlohmann::json write_sweep_outputs(const std::filesystem::path& out, const std::
 std::string sweep_summary(const nlohmann::json& sweep);
 
 /// `modelseg sweep`. Returns the exit code (0, or 1 when some records failed).
+/// `max_settings`: a larger grid is refused before it is expanded (sweep_grid.hpp).
 int sweep_command(const BenchConfig& base, const std::filesystem::path& grid_file,
                   const std::filesystem::path& out, bool resume, const std::optional<Shard>& shard,
                   std::ostream& summary_out, std::ostream& progress_out, bool terminal,
-                  const PipelineFactory& factory = nullptr);
+                  const PipelineFactory& factory = nullptr, std::size_t max_settings = kDefaultMaxSettings);
 
 /// `modelseg bench --shard K/N`.
 int bench_shard_command(const BenchConfig& config, const std::filesystem::path& out, bool resume,

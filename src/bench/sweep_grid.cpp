@@ -1,6 +1,7 @@
 // The grid of a parameter sweep: see sweep_grid.hpp.
 #include "bench/sweep_grid.hpp"
 
+#include <cstdint>
 #include <set>
 
 #include "core/config.hpp"
@@ -58,7 +59,25 @@ BenchConfig checked(const json& overrides, const std::string& source, const Benc
 
 }  // namespace
 
-SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, const BenchConfig& base) {
+std::size_t sweep_grid_size(const json& grid, const std::string& source, std::string* shape) {
+  if (!grid.is_object()) fail(source, "a grid must be a JSON object with \"product\" and/or \"settings\"");
+  std::size_t n = 1;
+  std::string made;
+  const auto times = [&](std::size_t k, const std::string& what) {
+    n = (k != 0 && n > SIZE_MAX / k) ? SIZE_MAX : n * k;
+    made += (made.empty() ? "" : " x ") + what;
+  };
+  if (grid.contains("product") && grid.at("product").is_object())
+    for (auto it = grid.at("product").begin(); it != grid.at("product").end(); ++it)
+      if (it.value().is_array()) times(it.value().size(), it.key() + " " + std::to_string(it.value().size()));
+  if (grid.contains("settings") && grid.at("settings").is_array())
+    times(grid.at("settings").size(), std::to_string(grid.at("settings").size()) + " settings");
+  if (shape) *shape = made;
+  return n;
+}
+
+SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, const BenchConfig& base,
+                               std::size_t max_settings) {
   SweepGrid g;
   g.source = source;
   g.json = grid;
@@ -66,6 +85,16 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
   for (auto it = grid.begin(); it != grid.end(); ++it)
     if (it.key() != "product" && it.key() != "settings")
       fail(source, it.key() + " is not a known key (a grid has \"product\" and/or \"settings\")");
+  // The size first, from the lists' lengths: a huge grid is refused before it is expanded.
+  std::string shape;
+  const std::size_t size = sweep_grid_size(grid, source, &shape);
+  if (size > max_settings)
+    fail(source, "the grid has " + (size == SIZE_MAX ? std::string("more than ") + std::to_string(SIZE_MAX)
+                                                      : std::to_string(size)) +
+                     " settings (" + shape + "), more than --max-settings " + std::to_string(max_settings) +
+                     "; every setting is a whole benchmark run, planned and held in memory: make the "
+                     "grid smaller, or give --max-settings " +
+                     std::to_string(size) + " to run it");
 
   // The explicit settings ({} when there are none: the product alone).
   std::vector<json> explicit_settings;
@@ -139,8 +168,8 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
   return g;
 }
 
-SweepGrid load_sweep_grid(const fs::path& file, const BenchConfig& base) {
-  return sweep_grid_from_json(read_json(file), file.string(), base);
+SweepGrid load_sweep_grid(const fs::path& file, const BenchConfig& base, std::size_t max_settings) {
+  return sweep_grid_from_json(read_json(file), file.string(), base, max_settings);
 }
 
 std::vector<std::string> swept_parameters(const std::vector<json>& overrides) {

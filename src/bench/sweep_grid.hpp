@@ -12,6 +12,7 @@
 // range) as a --config file would be. Keys that choose the run's items (dataset, scenes,
 // categories, methods) cannot be swept.
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -35,10 +36,23 @@ struct SweepGrid {
   std::vector<SweepSetting> settings;    ///< in grid order
 };
 
-/// Reads and checks a grid file; ConfigError / InputError naming the file and the problem.
-SweepGrid load_sweep_grid(const std::filesystem::path& file, const BenchConfig& base);
+/// How many settings a sweep runs unless `--max-settings` allows more: each setting is planned
+/// and held in memory (its configuration, plan and records), and a grid's size is a product.
+inline constexpr std::size_t kDefaultMaxSettings = 1000;
+
+/// The number of settings of a grid (explicit settings x the product of the value lists),
+/// counted without expanding it, saturating at SIZE_MAX; `shape` receives how it is made
+/// ("point_based.labeling.k 10 x library.descriptor.support_radius 10 x 2 settings").
+/// ConfigError naming `source` for a grid without the lists it needs.
+std::size_t sweep_grid_size(const nlohmann::json& grid, const std::string& source, std::string* shape = nullptr);
+
+/// Reads and checks a grid file; ConfigError / InputError naming the file and the problem. A
+/// grid of more than `max_settings` settings is refused before it is expanded (the message
+/// says its size and how to allow it: --max-settings).
+SweepGrid load_sweep_grid(const std::filesystem::path& file, const BenchConfig& base,
+                          std::size_t max_settings = kDefaultMaxSettings);
 SweepGrid sweep_grid_from_json(const nlohmann::json& grid, const std::string& source,
-                               const BenchConfig& base);
+                               const BenchConfig& base, std::size_t max_settings = kDefaultMaxSettings);
 
 /// Dotted paths of the leaves of partial configurations (the swept parameters), sorted.
 std::vector<std::string> swept_parameters(const std::vector<nlohmann::json>& overrides);

@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "core/timer.hpp"
 #include "mini_dataset.hpp"
 
 using namespace modelseg;
@@ -179,6 +180,27 @@ TEST(SweepGrid, ABadValueIsNamedByItsPositionAndItself) {
   EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
 }
 
+// Issue 32 item 6: a huge grid is refused by its size, before it is expanded.
+TEST(SweepGrid, AGridOverTheLimitIsRefusedBeforeItIsExpanded) {
+  json grid;
+  for (int v = 0; v < 1000; ++v) {
+    grid["product"]["point_based.labeling.k"].push_back(v + 1);
+    grid["product"]["evaluation.matching.confusion_distance"].push_back(0.001 * (v + 1));
+  }
+  EXPECT_EQ(sweep_grid_size(grid, "g.json"), 1000000u);
+  const double t0 = wall_seconds();
+  const std::string e = error_of([&] { sweep_grid_from_json(grid, "g.json", {}); });
+  EXPECT_LT(wall_seconds() - t0, 1.0) << "the grid was expanded before it was refused";
+  EXPECT_NE(e.find("g.json: the grid has 1000000 settings (evaluation.matching.confusion_distance 1000 x "
+                   "point_based.labeling.k 1000), more than --max-settings 1000"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("give --max-settings 1000000"), std::string::npos) << e;
+  // Within a limit that allows it, a grid runs as before.
+  EXPECT_EQ(sweep_grid_from_json(kGrid, "g.json", {}, 4).settings.size(), 4u);
+  EXPECT_NE(error_of([&] { sweep_grid_from_json(kGrid, "g.json", {}, 3); }).find("has 4 settings"), std::string::npos);
+}
+
 TEST(SweepGrid, OutOfRangeValueIsAnError) {
   const std::string e = error_of([] {
     sweep_grid_from_json(json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"),
@@ -324,6 +346,25 @@ struct TwoShards {
   ~TwoShards() { fs::remove_all(root); }
 };
 }  // namespace
+
+// Issue 32 item 6: the size is said up front, planning reports progress, and a setting's
+// folder is made only when the setting starts.
+TEST(SweepCommand, SaysItsSizeAndMakesASettingsFolderOnlyWhenItStarts) {
+  const fs::path root = test::make_mini_dataset("sweep_lazy");
+  const fs::path grid = write_grid(root, kGrid);
+  std::ostringstream log;
+  const int code = sweep_command(test::mini_config(root), grid, root / "out", false, Shard{1, 12}, log, log, false,
+                                 fake_factory(std::make_shared<test::FakeState>()));
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(log.str().find(grid.string() + ": 4 settings (evaluation.matching.confusion_distance 2 x 2 settings)"),
+            std::string::npos)
+      << log.str();
+  EXPECT_NE(log.str().find("sweep: planned 4/4 settings"), std::string::npos) << log.str();
+  int folders = 0;
+  for (const auto& e : fs::directory_iterator(root / "out")) folders += e.is_directory();
+  EXPECT_EQ(folders, 1) << "shard 1/12 runs one item: one setting's folder";
+  fs::remove_all(root);
+}
 
 TEST(Merge, ShardsOfDifferentConfigurationsAreRefusedAndNothingIsWritten) {
   TwoShards t("merge_config");
