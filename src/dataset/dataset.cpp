@@ -4,13 +4,18 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
 #include "core/error.hpp"
+#include "core/pcd_header_check.hpp"
+#include "core/ply_header_check.hpp"
+#include "dataset/png_io.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "models/catalog.hpp"
+#include "models/mesh_io.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -33,8 +38,78 @@ bool scene_less(const DatasetScene& a, const DatasetScene& b) {
   return a.name < b.name;
 }
 
-// Deep checks of one scene: cloud readable and sized like the camera, labels too, and every
-// labelled pixel a finite point.
+std::string size_text(int w, int h) { return std::to_string(w) + " x " + std::to_string(h); }
+
+/// WIDTH and HEIGHT of a PCD header (0 x 0 when it has none), read from its text.
+std::pair<int, int> pcd_header_size(const fs::path& file) {
+  std::istringstream lines(read_file_head(file, 65536));
+  std::string line;
+  int w = 0, h = 0;
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "WIDTH") words >> w;
+    else if (key == "HEIGHT") words >> h;
+    else if (key == "DATA") break;
+  }
+  return {w, h};
+}
+
+/// The checks of one scene that read headers and the label image only (plain `dataset check`,
+/// and `bench` before any work): the scene file's header against its size (a truncated file),
+/// an organized scene's size against the camera, the label image (a grey PNG of the camera's
+/// size whose ids are the instances'). A size that disagrees is blamed on the one of the
+/// three (cloud, labels, the ground truth's camera) the other two contradict. False when a
+/// problem was found.
+bool check_scene_headers(const DatasetScene& s, const GroundTruth& gt, std::vector<std::string>& problems) {
+  const std::size_t before = problems.size();
+  std::pair<int, int> cloud{0, 0};
+  try {
+    if (read_file_head(s.cloud_file, 3) == "ply") {
+      check_ply_header_sizes(s.cloud_file);
+    } else {
+      cloud = pcd_header_size(s.cloud_file);  // the header's word even when the body is cut
+      check_pcd_header_sizes(s.cloud_file);
+    }
+  } catch (const InputError& e) {
+    problems.push_back(e.what());
+  }
+  if (is_point_label_file(gt.labels_file)) return problems.size() == before;  // per point: deep (needs the cloud)
+  Gray16Image labels;
+  try {
+    labels = read_png_gray16(gt.labels_file);
+  } catch (const InputError& e) {
+    problems.push_back(e.what());
+    return false;
+  }
+  const std::pair<int, int> camera{gt.camera.width, gt.camera.height}, image{labels.width, labels.height};
+  const bool organized = cloud.second > 1;
+  if (image != camera) {
+    if (organized && cloud == image)
+      problems.push_back(s.groundtruth_file.string() + ": camera.width x camera.height is " +
+                         size_text(camera.first, camera.second) + ", but the scene " + s.cloud_file.string() +
+                         " and its label image are " + size_text(image.first, image.second));
+    else
+      problems.push_back(gt.labels_file.string() + ": label image is " + size_text(image.first, image.second) +
+                         ", the camera of " + s.groundtruth_file.string() + " is " +
+                         size_text(camera.first, camera.second));
+  } else if (organized && cloud != camera) {
+    problems.push_back(s.cloud_file.string() + ": cloud is " + size_text(cloud.first, cloud.second) +
+                       ", the ground truth camera is " + size_text(camera.first, camera.second));
+  }
+  std::set<int> ids;
+  for (const auto& i : gt.instances) ids.insert(i.id);
+  std::size_t unknown = 0;
+  for (const auto l : labels.pixels) unknown += l != 0 && !ids.count(static_cast<int>(l));
+  if (unknown)
+    problems.push_back(gt.labels_file.string() + ": " + std::to_string(unknown) +
+                       " pixels carry an id that no instance has");
+  return problems.size() == before;
+}
+
+// Deep checks of one scene, after check_scene_headers found nothing: the cloud readable, its
+// labels (per point for an unorganized scene), and every labelled pixel a finite point.
 void check_scene_files(const DatasetScene& s, const GroundTruth& gt, std::vector<std::string>& problems) {
   try {
     const SceneCloudPtr cloud = load_scene_cloud(s.cloud_file);
@@ -56,28 +131,13 @@ void check_scene_files(const DatasetScene& s, const GroundTruth& gt, std::vector
                            " points carry an id that no instance has");
       return;
     }
-    if (static_cast<int>(cloud->width) != gt.camera.width || static_cast<int>(cloud->height) != gt.camera.height) {
-      problems.push_back(s.cloud_file.string() + ": cloud is " + std::to_string(cloud->width) + " x " +
-                         std::to_string(cloud->height) + ", the ground truth camera is " +
-                         std::to_string(gt.camera.width) + " x " + std::to_string(gt.camera.height));
-      return;
-    }
     const LabelImage labels = read_labels(gt.labels_file, gt.camera);
-    std::set<int> ids;
-    for (const auto& i : gt.instances) ids.insert(i.id);
-    std::size_t nonfinite = 0, unknown = 0;
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      if (labels[k] == 0) continue;
-      const auto& p = cloud->points[k];
-      if (!std::isfinite(p.z)) ++nonfinite;
-      if (!ids.count(static_cast<int>(labels[k]))) ++unknown;
-    }
+    std::size_t nonfinite = 0;
+    for (std::size_t k = 0; k < labels.size(); ++k)
+      if (labels[k] != 0 && !std::isfinite(cloud->points[k].z)) ++nonfinite;
     if (nonfinite)
       problems.push_back(gt.labels_file.string() + ": " + std::to_string(nonfinite) +
                          " labelled pixels have no finite point");
-    if (unknown)
-      problems.push_back(gt.labels_file.string() + ": " + std::to_string(unknown) +
-                         " pixels carry an id that no instance has");
   } catch (const InputError& e) {
     problems.push_back(e.what());
   }
@@ -151,7 +211,7 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
       for (const auto& i : gt.instances)
         if (!known.count(i.model)) problem(s.groundtruth_file, "instance " + std::to_string(i.id) + " names unknown model \"" + i.model + "\"");
       if (!fs::exists(gt.labels_file)) problem(gt.labels_file, "label file missing");
-      else if (options.deep) check_scene_files(s, gt, problems);
+      else if (check_scene_headers(s, gt, problems) && options.deep) check_scene_files(s, gt, problems);
     } catch (const InputError& e) {
       problems.push_back(e.what());
     }

@@ -43,8 +43,11 @@ struct Dataset {
 };
 
 struct DatasetCheckOptions {
-  /// Also read every PCD (load_scene_cloud) and label image and check that their sizes
-  /// match the camera and that labelled pixels hold finite points.
+  /// Also read every scene file (load_scene_cloud) and check that labelled pixels hold finite
+  /// points, and an unorganized scene's per-point labels. Without it (`dataset check`, and
+  /// `bench` before any work) every scene's header is checked against its file's size (a
+  /// truncated file), an organized scene's size against the camera, and its label image read:
+  /// a grey PNG of the camera's size whose ids are the instances' (a few ms a scene).
   bool deep = false;
 };
 

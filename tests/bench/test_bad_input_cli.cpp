@@ -16,6 +16,7 @@
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/source_dir.hpp"
+#include "dataset/png_io.hpp"
 #include "mini_dataset.hpp"
 
 namespace {
@@ -394,4 +395,42 @@ TEST_F(BadInputCli, OrganizedSceneBehindTheSensorIsAnError) {
   EXPECT_TRUE(has(c.err, (dir_ / "behind.pcd").string() + ": organized scene with no point in front of the sensor"))
       << c.err;
   EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
+}
+
+// Items 2 and 11: `dataset check` (plain, not --deep) and `bench` (before any work) refuse the
+// same inputs with the same words: an id no instance has, a label image in RGB or of the wrong
+// size, a truncated scene, a camera size that disagrees with the scene and its labels (blamed on
+// the ground truth's camera).
+TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
+  const fs::path root = test::make_mini_dataset("badcli_scenes");
+  const fs::path gt = root / "groundtruth";
+  // simple_a: a pixel with id 7 (the instances are 1 and 2).
+  std::vector<std::uint16_t> ids(test::kW * test::kH, 0);
+  ids[100] = 7;
+  write_png_gray16(gt / "simple_a.labels.png", test::kW, test::kH, ids);
+  // simple_b: the label image in RGB.
+  write_png_rgb8(gt / "simple_b.labels.png", test::kW, test::kH, std::vector<std::uint8_t>(3 * test::kW * test::kH, 0));
+  // dense_a: a truncated scene, and a camera width that the scene and labels contradict.
+  const fs::path pcd = root / "scenes" / "dense" / "dense_a.pcd";
+  const std::string bytes = read_text_file(pcd);
+  write_text_atomic(pcd, bytes.substr(0, bytes.size() * 2 / 3));
+  json j = read_json(gt / "dense_a.json");
+  j["camera"]["width"] = 41;
+  write_json_atomic(gt / "dense_a.json", j);
+  const std::vector<std::string> expected = {
+      (gt / "simple_a.labels.png").string() + ": 1 pixels carry an id that no instance has",
+      (gt / "simple_b.labels.png").string() + ": expected a single-channel (grey) PNG",
+      pcd.string() + ": ",
+      (gt / "dense_a.json").string() + ": camera.width x camera.height is 41 x 30, but the scene"};
+  const Cli check = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(check.code, 2);
+  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
+  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(bench.code, 2);
+  for (const auto& e : expected) {
+    EXPECT_TRUE(has(check.err, e)) << e << "\n" << check.err;
+    EXPECT_TRUE(has(bench.err, e)) << e << "\n" << bench.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+  fs::remove_all(root);
 }
