@@ -176,8 +176,9 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
   if (!problems.empty()) return problems;
 
   std::map<std::string, DatasetScene> by_name;
+  std::error_code ec;  // an entry whose status cannot be read is dataset_files' problem
   for (const auto& cat : fs::directory_iterator(scenes_dir)) {
-    if (!cat.is_directory()) continue;
+    if (!cat.is_directory(ec)) continue;
     const std::string category = cat.path().filename().string();
     if (category == "specs" || category == "previews") continue;  // the generator's own files
     for (const auto& f : fs::directory_iterator(cat.path())) {
@@ -210,7 +211,7 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
         problem(s.groundtruth_file, "category \"" + gt.category + "\" but the scene is in scenes/" + s.category);
       for (const auto& i : gt.instances)
         if (!known.count(i.model)) problem(s.groundtruth_file, "instance " + std::to_string(i.id) + " names unknown model \"" + i.model + "\"");
-      if (!fs::exists(gt.labels_file)) problem(gt.labels_file, "label file missing");
+      if (!fs::exists(gt.labels_file, ec)) problem(gt.labels_file, ec ? "cannot be read: " + ec.message() : "label file missing");
       else if (check_scene_headers(s, gt, problems) && options.deep) check_scene_files(s, gt, problems);
     } catch (const InputError& e) {
       problems.push_back(e.what());
@@ -221,6 +222,29 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
   std::sort(ds.scenes.begin(), ds.scenes.end(), scene_less);
   if (listing) *listing = std::move(ds);
   return problems;
+}
+
+std::vector<std::string> dataset_files(const fs::path& root, std::vector<std::string>& problems) {
+  std::vector<std::string> files;
+  for (const char* sub : {"scenes", "groundtruth", "models"}) {
+    const fs::path dir = root / sub;
+    std::error_code ec;
+    if (!fs::is_directory(dir, ec)) continue;
+    fs::recursive_directory_iterator it(dir, ec), end;
+    if (ec) problems.push_back(InputError(dir, "cannot be read: " + ec.message()).what());
+    for (; !ec && it != end; it.increment(ec)) {
+      std::error_code st;
+      const fs::file_status status = it->status(st);
+      if (st && status.type() != fs::file_type::not_found) {
+        problems.push_back(InputError(it->path(), "cannot be read: " + st.message() + " (remove it or fix the link)").what());
+        continue;
+      }
+      if (status.type() == fs::file_type::regular) files.push_back(fs::relative(it->path(), root).generic_string());
+    }
+    if (ec) problems.push_back(InputError(dir, "cannot be read: " + ec.message()).what());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 void throw_dataset_problems(const fs::path& root, const std::vector<std::string>& problems) {
@@ -257,6 +281,7 @@ std::vector<std::string> check_dataset_folder(const fs::path& root, const fs::pa
       problems.push_back(e.what());
     }
   }
+  dataset_files(root, problems);  // what bench's dataset checksum reads must be readable
   auto more = check_dataset(root, names, options, listing);
   // Without a catalogue every model name is unknown: those lines would only repeat the problem.
   for (auto& p : more)

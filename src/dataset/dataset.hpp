@@ -67,6 +67,12 @@ std::vector<std::string> check_dataset_folder(const std::filesystem::path& root,
                                               const DatasetCheckOptions& options = {},
                                               Dataset* listing = nullptr, Catalog* catalog = nullptr);
 
+/// Every regular file under `root`'s scenes/, groundtruth/ and models/ (what the dataset's
+/// checksum reads), relative to `root` in generic form, sorted. An entry whose status cannot be
+/// read (a symlink loop: "Too many levels of symbolic links") is added to `problems`, naming it.
+/// Directory symlinks are not followed.
+std::vector<std::string> dataset_files(const std::filesystem::path& root, std::vector<std::string>& problems);
+
 /// InputError "dataset ROOT has N problem(s):" with one problem per line (none: returns).
 void throw_dataset_problems(const std::filesystem::path& root, const std::vector<std::string>& problems);
 

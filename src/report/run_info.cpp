@@ -1,4 +1,5 @@
 #include "report/run_info.hpp"
+#include "dataset/dataset.hpp"
 
 #include <unistd.h>
 
@@ -53,14 +54,9 @@ std::string utc_now() {
 }
 
 std::string dataset_checksum(const fs::path& root) {
-  std::vector<std::string> files;
-  for (const char* sub : {"scenes", "groundtruth", "models"}) {
-    const fs::path dir = root / sub;
-    if (!fs::is_directory(dir)) continue;
-    for (const auto& e : fs::recursive_directory_iterator(dir))
-      if (e.is_regular_file()) files.push_back(fs::relative(e.path(), root).generic_string());
-  }
-  std::sort(files.begin(), files.end());
+  std::vector<std::string> problems;
+  const std::vector<std::string> files = dataset_files(root, problems);
+  throw_dataset_problems(root, problems);
   std::string lines;
   for (const auto& f : files) lines += f + " " + sha256_file(root / f) + "\n";
   return sha256_text(lines);

@@ -434,3 +434,20 @@ TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
   EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
   fs::remove_all(root);
 }
+
+// Item 12: a symlink loop in a dataset folder is a problem naming the path, in check and bench
+// alike (bench's dataset checksum reads what the check reads).
+TEST_F(BadInputCli, ASymlinkLoopInADatasetIsNamedByCheckAndBench) {
+  const fs::path root = test::make_mini_dataset("badcli_loop");
+  fs::create_symlink("loop", root / "models" / "loop");
+  const std::string expected = (root / "models" / "loop").string() + ": cannot be read: Too many levels of symbolic links";
+  const Cli check = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(check.code, 2);
+  EXPECT_TRUE(has(check.err, expected)) << check.err;
+  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
+  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(bench.code, 2);
+  EXPECT_TRUE(has(bench.err, expected)) << bench.err;
+  EXPECT_FALSE(has(bench.err, "filesystem error")) << bench.err;
+  fs::remove_all(root);
+}
