@@ -1,5 +1,6 @@
 #include "core/pose.hpp"
 
+#include <sstream>
 #include <stdexcept>
 
 namespace modelseg {
@@ -20,6 +21,13 @@ Pose pose_from_json(const nlohmann::json& j) {
   };
   if (j.is_array() && j.size() == 16) {
     for (int i = 0; i < 16; ++i) m(i / 4, i % 4) = number(j[i]);
+    // A rigid transform's bottom row is 0 0 0 1; anything else (a projective or scaled matrix)
+    // would be dropped silently below.
+    if (!((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() <= 1e-9)) {
+      std::ostringstream row;
+      row << m(3, 0) << " " << m(3, 1) << " " << m(3, 2) << " " << m(3, 3);
+      throw std::invalid_argument("pose's bottom row is " + row.str() + ", expected 0 0 0 1 (a rigid transform)");
+    }
   } else if (j.is_object() && j.contains("R") && j.contains("t") && j["R"].size() == 9 &&
              j["t"].size() == 3) {
     for (int i = 0; i < 9; ++i) m(i / 3, i % 3) = number(j["R"][i]);

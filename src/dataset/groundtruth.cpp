@@ -86,7 +86,8 @@ GroundTruth read_groundtruth(const fs::path& json_file) {
     if (!ids.insert(g.id).second)
       throw InputError(json_file, where + ".id " + std::to_string(g.id) + " is used twice");
     g.model = text(e, "model", json_file, where);
-    g.pose = pose_of(member(e, "pose", json_file, where), json_file, where + ".pose");
+    g.pose = pose_of(member(e, "pose", json_file, where), json_file,
+                    where + ".pose (model \"" + quote_cut(g.model, 80) + "\")");
     g.visible_fraction = number(e, "visible_fraction", json_file, where);
     if (g.visible_fraction < 0 || g.visible_fraction > 1)
       throw InputError(json_file, where + ".visible_fraction must be in [0, 1]");

@@ -191,6 +191,16 @@ TEST(GroundTruth, MissingCameraOrBadPoseIsAnError) {
   bad_pose["instances"][0]["pose"][0] = 3.0;
   write_json_atomic(d / "c.json", bad_pose);
   EXPECT_NE(error_of([&] { read_groundtruth(d / "c.json"); }).find("instances[0].pose"), std::string::npos);
+  // Issue 32: a pose whose bottom row is not 0 0 0 1 is refused naming the file and the object.
+  nlohmann::json projective = j;
+  projective["instances"][0]["pose"][14] = 0.5;
+  write_json_atomic(d / "p.json", projective);
+  const std::string p = error_of([&] { read_groundtruth(d / "p.json"); });
+  EXPECT_NE(p.find((d / "p.json").string() + ": instances[0].pose (model \"" +
+                   j["instances"][0]["model"].get<std::string>() +
+                   "\"): pose's bottom row is 0 0 0.5 1, expected 0 0 0 1"),
+            std::string::npos)
+      << p;
   write_text_atomic(d / "d.json", "{ not json");
   EXPECT_NE(error_of([&] { read_groundtruth(d / "d.json"); }).find("d.json: invalid JSON"), std::string::npos);
 }
