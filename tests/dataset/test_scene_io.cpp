@@ -170,6 +170,20 @@ TEST_F(SceneIo, PointsOutsideAPlausibleRangeAreDroppedAndCounted) {
   EXPECT_NE(f.warnings[0].find("11 points"), std::string::npos) << f.warnings[0];
 }
 
+// Issue 32: infinite points are counted in the far-points warning, not dropped unsaid (the
+// field reader clamps them to the largest float, so the range check counts them).
+TEST_F(SceneIo, InfinitePointsAreCountedWithTheFarOnes) {
+  auto c = patch(0.9f);
+  for (int k = 0; k < 3; ++k) c[k * 100 + 3].z = std::numeric_limits<float>::infinity();
+  for (int k = 3; k < 5; ++k) c[k * 100 + 3].x = c[k * 100 + 3].z = 1e30f;
+  pcl::io::savePCDFileBinary((dir_ / "inf.pcd").string(), c);
+  const SceneFile f = read_scene(dir_ / "inf.pcd");
+  EXPECT_EQ(f.implausible_points, 5);
+  EXPECT_EQ(f.finite_points, 1600 - 5);
+  ASSERT_EQ(f.warnings.size(), 1u);
+  EXPECT_NE(f.warnings[0].find("5 points of " + (dir_ / "inf.pcd").string()), std::string::npos) << f.warnings[0];
+}
+
 TEST_F(SceneIo, ViewpointFromThePcdOrTheOption) {
   auto c = patch(0.9f);
   c.sensor_origin_ = Eigen::Vector4f(0.1f, 0.f, -0.2f, 0.f);
