@@ -110,6 +110,7 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
                    Progress& progress) {
   BenchRun run;
   const double t0 = wall_seconds();
+  if (plan.resume) remove_stale_temporaries(plan.out);  // a killed run's half-written files
   std::map<std::string, std::map<std::string, int>> gallery_taken;  // method -> stage -> crops
   std::vector<std::string> steps = plan.methods;
   steps.push_back(kModelFreeMethod);

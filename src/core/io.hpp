@@ -16,6 +16,11 @@ namespace modelseg {
 void write_file_atomic(const std::filesystem::path& target,
                        const std::function<void(const std::filesystem::path& tmp)>& write);
 
+/// Removes the temporaries write_file_atomic leaves when a process is killed while writing
+/// (`<file>.tmp.<pid>`, the pid no longer running) in `dir` and its sub-folders; returns how
+/// many. For a resumed run, so a killed run's `timings.csv.tmp.1234` does not outlive it.
+int remove_stale_temporaries(const std::filesystem::path& dir);
+
 /// Writes `text` to `target` atomically.
 void write_text_atomic(const std::filesystem::path& target, const std::string& text);
 

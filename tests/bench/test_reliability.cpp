@@ -65,6 +65,22 @@ TEST(Reliability, ResumeRedoesARecordWhoseLabelsPngOrRecordIsDamaged) {
   fs::remove_all(root);
 }
 
+// Issue 32: a run killed while writing leaves <file>.tmp.<pid>; a resumed run removes them.
+TEST(Reliability, ResumeRemovesAKilledRunsTemporaries) {
+  const fs::path root = test::make_mini_dataset("rel_tmp");
+  const BenchConfig c = config_for(root);
+  run_once(c, root / "out", false, std::make_shared<test::FakeState>());
+  const std::string dead = "4194303";  // beyond the usual pid range: no such process
+  write_text_atomic(root / "out" / ("timings.csv.tmp." + dead), "half");
+  write_text_atomic(root / "out" / "scenes" / ("simple_a.ppf.json.tmp." + dead), "half");
+  write_text_atomic(root / "out" / "notes.tmp.txt", "not ours");
+  run_once(c, root / "out", true, std::make_shared<test::FakeState>());
+  EXPECT_FALSE(fs::exists(root / "out" / ("timings.csv.tmp." + dead)));
+  EXPECT_FALSE(fs::exists(root / "out" / "scenes" / ("simple_a.ppf.json.tmp." + dead)));
+  EXPECT_TRUE(fs::exists(root / "out" / "notes.tmp.txt"));
+  fs::remove_all(root);
+}
+
 TEST(Reliability, FiguresTurnedOnInAResumedRunDrawThePanels) {
   const fs::path root = test::make_mini_dataset("rel_panels");
   BenchConfig c = config_for(root);
