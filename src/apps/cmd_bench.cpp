@@ -23,7 +23,7 @@ const bool registered = modelseg::register_command(
        sub.add_option("--config", opt->config,
                       "JSON file overriding any subset of the configuration (modelseg config "
                       "--reference lists the keys); e.g. benchmarks/ci.json");
-       sub.add_option("--out", opt->out, "output folder")->capture_default_str();
+       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")->capture_default_str();
        sub.add_option("--dataset", opt->dataset,
                       "dataset folder, e.g. build/validation (overrides the config key `dataset`)");
        sub.add_flag("--resume", opt->resume,

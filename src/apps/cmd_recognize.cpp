@@ -111,7 +111,8 @@ const bool registered = modelseg::register_command(
        sub.add_option("--config", args->config,
                       "JSON configuration; its \"library\", \"virtual_camera\", \"segmentation\" and "
                       "the method's sections apply (see modelseg config --reference)");
-       sub.add_option("--out", args->out, "Output JSON (hypotheses, stage timings), written atomically")
+       sub.add_option("--out", args->out, "Output JSON (hypotheses, stage timings), written atomically; missing parent folders are "
+                      "created, as bench creates its --out")
            ->required();
        sub.add_option("--labels", args->labels,
                       "Also write a PCD with one label per scene point (0 = unexplained, k = "

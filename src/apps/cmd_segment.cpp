@@ -45,7 +45,8 @@ const bool registered = modelseg::register_command(
            ->required();
        modelseg::add_scene_file_options(sub, args->scene_file, "--units");
        sub.add_option("--out", args->out,
-                      "Output PCD: the scene's points with fields x y z label, written atomically")
+                      "Output PCD: the scene's points with fields x y z label, written atomically; missing "
+                      "parent folders are created")
            ->required();
        sub.add_option("--config", args->config,
                       "JSON configuration; its \"segmentation\" section applies (see modelseg "

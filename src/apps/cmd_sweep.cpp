@@ -23,7 +23,7 @@ const bool registered = modelseg::register_command(
                       "grid JSON: {\"product\": {\"a.b\": [values]}, \"settings\": [partial configs]}, "
                       "e.g. benchmarks/sweeps/labeling_k.json")
            ->required();
-       sub.add_option("--out", opt->out, "output folder")->required();
+       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")->required();
        sub.add_option("--shard", opt->shard,
                       "K/N: run only items K, K+N, ... of the (setting, scene) items; combine with "
                       "`modelseg merge`");

@@ -451,3 +451,17 @@ TEST_F(BadInputCli, ASymlinkLoopInADatasetIsNamedByCheckAndBench) {
   EXPECT_FALSE(has(bench.err, "filesystem error")) << bench.err;
   fs::remove_all(root);
 }
+
+// Issue 32 (minor): every command creates a missing parent folder of its --out, and says so.
+TEST_F(BadInputCli, OutputsCreateMissingParentFoldersAndTheHelpSaysSo) {
+  for (const char* cmd : {"recognize", "segment", "bench", "sweep"}) {
+    const Cli h = run(std::string(cmd) + " --help");
+    EXPECT_EQ(h.code, 0) << cmd;
+    EXPECT_TRUE(has(h.out, "missing parent folders")) << cmd << ":\n" << h.out;
+  }
+  const fs::path out = dir_ / "a" / "b" / "l.pcd";
+  const Cli c = run("segment --scene " + (repo / "scenes" / "simple" / "simple_01.pcd").string() + " --out " +
+                    out.string());
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(fs::exists(out));
+}
