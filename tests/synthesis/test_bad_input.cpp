@@ -157,12 +157,14 @@ TEST(Cli, DatasetCheckReportsMismatchedAndTruncatedFiles) {
   EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 2);
   EXPECT_NE(err.find("clutter_01.json: ground truth without a scene"), std::string::npos) << err;
   EXPECT_NE(err.find("dense_01.pcd: scene without ground truth"), std::string::npos) << err;
-  // A truncated cloud: found by the deep check, named.
+  // A truncated cloud: found by the plain check (the header against the file's size, as bench
+  // checks it before any work) and the deep one, named.
   fs::remove(d / "groundtruth" / "clutter_01.json");
   fs::remove_all(d / "scenes" / "dense");
   const std::string bytes = read_text_file(d / "scenes" / "simple" / "simple_01.pcd");
   write_text_atomic(d / "scenes" / "simple" / "simple_01.pcd", bytes.substr(0, bytes.size() - 1000));
-  EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 0) << "the shallow check reads no cloud";
+  EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 2);
+  EXPECT_NE(err.find("simple_01.pcd: truncated PCD"), std::string::npos) << err;
   EXPECT_EQ(run_cli("dataset check --deep --dataset " + d.string(), err), 2);
   EXPECT_NE(err.find("simple_01.pcd: truncated PCD"), std::string::npos) << err;
   EXPECT_THROW(load_scene_cloud(d / "scenes" / "simple" / "simple_01.pcd"), InputError);
