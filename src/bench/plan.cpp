@@ -35,7 +35,9 @@ bool contains(const std::vector<std::string>& v, const std::string& x) {
 const char* const kRunOnlyKeys[] = {"methods", "scenes",  "categories",     "threads",
                                     "paper_results", "figures", "panel_subsample"};
 
-void check_output_dir(const fs::path& out) {
+}  // namespace
+
+void check_bench_output_dir(const fs::path& out) {
   std::error_code ec;
   fs::create_directories(out, ec);
   if (ec) throw InputError(out, "output folder cannot be created: " + ec.message());
@@ -49,7 +51,10 @@ void check_output_dir(const fs::path& out) {
   fs::remove(probe, ec);
 }
 
-/// With --resume: every stored record of the planned scenes must come from the same config.
+namespace {
+
+/// With --resume: every stored record of the planned scenes must come from the same config
+/// (a damaged one is left to run_bench, which computes it again).
 void check_resumable(const BenchPlan& plan) {
   std::vector<std::string> methods = plan.methods;
   methods.push_back(kModelFreeMethod);
@@ -57,7 +62,12 @@ void check_resumable(const BenchPlan& plan) {
     for (const auto& m : methods) {
       const fs::path file = plan.out / "scenes" / scene_record_filename(s.name, m);
       if (!fs::exists(file)) continue;
-      const SceneRecord r = scene_record_from_json(read_json(file), file.string());
+      SceneRecord r;
+      try {
+        r = scene_record_from_json(read_json(file), file.string());
+      } catch (const InputError&) {
+        continue;  // a damaged record is computed again (run_bench says so)
+      }
       if (r.config_hash != plan.config_hash)
         throw ConfigError(file.string() +
                           ": was made with a different configuration or dataset; --resume "
@@ -68,9 +78,10 @@ void check_resumable(const BenchPlan& plan) {
 /// The segmenter's own inputs: a usable LCCP configuration; with segmentation.method "file",
 /// every planned scene's label file, readable and of the scene's size (an unorganized scene's
 /// grid size is known only once it is projected: there only that the file exists).
-void check_segmentation_inputs(const SegmentationConfig& config, const std::vector<DatasetScene>& scenes) {
+void check_segmentation_inputs(const SegmentationConfig& config, const std::vector<DatasetScene>& scenes,
+                               const std::string& source) {
   if (const std::string problem = segmentation_config_problem(config); !problem.empty())
-    throw ConfigError("configuration: " + problem);
+    throw ConfigError(source + ": " + problem);
   if (config.method != "file") return;
   for (const auto& s : scenes) {
     const fs::path file = label_file_path(s.cloud_file, config.file);
@@ -86,8 +97,9 @@ void check_segmentation_inputs(const SegmentationConfig& config, const std::vect
 
 }  // namespace
 
-BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume) {
-  check_methods(config, "configuration");
+BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume, bool create_out) {
+  const std::string source = config_source(config);  // what config errors name
+  check_methods(config, source);
   BenchPlan plan;
   plan.out = out;
   plan.resume = resume;
@@ -105,7 +117,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
 
   for (const auto& m : config.models)
     if (!catalog.contains(m))
-      throw ConfigError("configuration: models names \"" + m + "\", which " + catalog_file.string() +
+      throw ConfigError(source + ": models names \"" + m + "\", which " + catalog_file.string() +
                         " does not have (it has: " + join(model_names(catalog)) + ")");
   for (const auto& info : catalog.models)
     if (config.models.empty() || contains(config.models, info.name)) plan.models.push_back(info.name);
@@ -113,14 +125,14 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   const auto categories = dataset.categories();
   for (const auto& c : config.categories)
     if (!contains(categories, c))
-      throw ConfigError("configuration: categories names \"" + c + "\", the dataset " +
+      throw ConfigError(source + ": categories names \"" + c + "\", the dataset " +
                         plan.dataset_root.string() + " has: " + join(categories));
   std::set<std::string> wanted(config.scenes.begin(), config.scenes.end());
   for (const auto& name : config.scenes) {
     bool found = false;
     for (const auto& s : dataset.scenes) found = found || s.name == name;
     if (!found)
-      throw ConfigError("configuration: scenes names \"" + name + "\", which the dataset " +
+      throw ConfigError(source + ": scenes names \"" + name + "\", which the dataset " +
                         plan.dataset_root.string() + " does not have");
   }
   for (const auto& s : dataset.scenes) {
@@ -130,8 +142,8 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
     if (!contains(plan.categories, s.category)) plan.categories.push_back(s.category);
   }
   if (plan.scenes.empty())
-    throw ConfigError("configuration: the scenes and categories filters select no scene");
-  check_segmentation_inputs(config.segmentation, plan.scenes);
+    throw ConfigError(source + ": the scenes and categories filters select no scene");
+  check_segmentation_inputs(config.segmentation, plan.scenes, source);
 
   plan.paper = find_paper_results(config.paper_results);
   std::string not_the_papers;
@@ -139,7 +151,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
     not_the_papers = paper_mismatch(*plan.paper, plan.categories, plan.models);
     if (!not_the_papers.empty()) plan.paper.reset();
   }
-  check_output_dir(out);
+  if (create_out) check_bench_output_dir(out);
 
   // What decides a record: the config without the run-only keys, and the dataset's bytes.
   const std::string checksum = dataset_checksum(plan.dataset_root);

@@ -1,6 +1,9 @@
 #include "core/io.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <fstream>
 #include <iomanip>
@@ -44,6 +47,25 @@ void write_file_atomic(const fs::path& target, const std::function<void(const fs
   }
 }
 
+int remove_stale_temporaries(const fs::path& dir) {
+  int removed = 0;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return 0;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    std::error_code st;
+    if (!it->is_regular_file(st)) continue;
+    const std::string name = it->path().filename().string();
+    const std::size_t at = name.rfind(".tmp.");
+    if (at == std::string::npos || at + 5 >= name.size()) continue;
+    const std::string digits = name.substr(at + 5);
+    if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long pid = std::stol(digits);
+    if (pid == ::getpid() || pid <= 0 || ::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    if (fs::remove(it->path(), st)) ++removed;
+  }
+  return removed;
+}
+
 void write_text_atomic(const fs::path& target, const std::string& text) {
   write_file_atomic(target, [&](const fs::path& tmp) {
     std::ofstream out(tmp, std::ios::binary);
@@ -58,9 +80,18 @@ void write_json_atomic(const fs::path& target, const nlohmann::json& j) {
   write_text_atomic(target, j.dump(2) + "\n");
 }
 
+void require_regular_file(const fs::path& path, const std::string& not_found, const std::string& expected) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found) throw InputError(path, not_found);
+  if (ec) throw InputError(path, "cannot be read: " + ec.message());
+  if (st.type() == fs::file_type::directory) throw InputError(path, "is a directory, expected " + expected);
+  if (st.type() != fs::file_type::regular)
+    throw InputError(path, "is not a regular file (a FIFO, socket or device), expected " + expected);
+}
+
 std::string read_text_file(const fs::path& path) {
-  if (!fs::exists(path)) throw InputError(path, "file not found");
-  if (fs::is_directory(path)) throw InputError(path, "is a directory, expected a file");
+  require_regular_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "cannot be read");
   std::ostringstream s;
@@ -72,6 +103,25 @@ namespace {
 struct DuplicateKey {
   std::string path;
 };
+}  // namespace
+
+namespace {
+/// nlohmann's message in the user's words: without its "[json.exception.parse_error.101] "
+/// prefix, and out_of_range.406 ("number overflow parsing '1e999'") as "number 1e999 is out of
+/// range".
+std::string json_problem(std::string what) {
+  if (what.rfind("[json.exception.", 0) == 0) {
+    const std::size_t end = what.find("] ");
+    if (end != std::string::npos) what.erase(0, end + 2);
+  }
+  const std::string overflow = "number overflow parsing '";
+  if (what.rfind(overflow, 0) == 0) {
+    std::string number = what.substr(overflow.size());
+    if (!number.empty() && number.back() == '\'') number.pop_back();
+    return "number " + quote_cut(number, 80) + " is out of range (beyond what a double holds)";
+  }
+  return what;
+}
 }  // namespace
 
 nlohmann::json parse_json_strict(const std::string& text) {
@@ -118,8 +168,7 @@ nlohmann::json parse_json_strict(const std::string& text) {
                                 "\" (JSON objects must not repeat a key; which one would count is "
                                 "ambiguous)");
   } catch (const json::exception& e) {
-    // parse_error, and out_of_range.406 for numbers such as 1e999 that overflow a double.
-    throw std::invalid_argument(e.what());
+    throw std::invalid_argument(json_problem(e.what()));
   }
 }
 

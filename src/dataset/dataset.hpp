@@ -43,8 +43,11 @@ struct Dataset {
 };
 
 struct DatasetCheckOptions {
-  /// Also read every PCD (load_scene_cloud) and label image and check that their sizes
-  /// match the camera and that labelled pixels hold finite points.
+  /// Also read every scene file (load_scene_cloud) and check that labelled pixels hold finite
+  /// points, and an unorganized scene's per-point labels. Without it (`dataset check`, and
+  /// `bench` before any work) every scene's header is checked against its file's size (a
+  /// truncated file), an organized scene's size against the camera, and its label image read:
+  /// a grey PNG of the camera's size whose ids are the instances' (a few ms a scene).
   bool deep = false;
 };
 
@@ -63,6 +66,12 @@ std::vector<std::string> check_dataset_folder(const std::filesystem::path& root,
                                               const std::filesystem::path& catalog_file,
                                               const DatasetCheckOptions& options = {},
                                               Dataset* listing = nullptr, Catalog* catalog = nullptr);
+
+/// Every regular file under `root`'s scenes/, groundtruth/ and models/ (what the dataset's
+/// checksum reads), relative to `root` in generic form, sorted. An entry whose status cannot be
+/// read (a symlink loop: "Too many levels of symbolic links") is added to `problems`, naming it.
+/// Directory symlinks are not followed.
+std::vector<std::string> dataset_files(const std::filesystem::path& root, std::vector<std::string>& problems);
 
 /// InputError "dataset ROOT has N problem(s):" with one problem per line (none: returns).
 void throw_dataset_problems(const std::filesystem::path& root, const std::vector<std::string>& problems);

@@ -16,6 +16,7 @@
 #include <pcl/point_types.h>
 
 #include "core/error.hpp"
+#include "core/io.hpp"
 #include "core/pcd_header_check.hpp"
 #include "core/ply_header_check.hpp"
 #include "dataset/cloud_fields.hpp"
@@ -110,8 +111,7 @@ std::string ply_units_comment(const fs::path& file) {
 }
 
 SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
-  if (!fs::exists(file)) throw InputError(file, "file not found");
-  if (fs::is_directory(file)) throw InputError(file, "is a directory, expected a PCD or PLY scene file");
+  require_regular_file(file, "file not found", "a PCD or PLY scene file");
   SceneFile out;
   out.path = file;
 
@@ -199,6 +199,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   std::vector<double> range(cloud->size(), std::numeric_limits<double>::infinity());
   std::vector<double> finite_range;
   finite_range.reserve(cloud->size());
+  std::size_t in_front = 0;  // finite points with z > 0 in the sensor's frame
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     auto& p = (*cloud)[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
@@ -207,6 +208,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     }
     const Eigen::Vector3d q = p.getVector3fMap().cast<double>() * scale;
     const Eigen::Vector3d s = (to_sensor.cast<double>() * (q - out.viewpoint.cast<double>()));
+    in_front += s.z() > 0.0;
     range[i] = out.organized ? std::abs(s.z()) : s.norm();
     if (!std::isfinite(range[i])) range[i] = std::numeric_limits<double>::infinity();
     finite_range.push_back(range[i]);
@@ -214,6 +216,13 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   const std::size_t invalid_points = cloud->size() - finite_range.size();
   if (finite_range.empty())
     throw InputError(file, "has no finite point (all " + std::to_string(cloud->size()) + " are NaN or infinite)");
+  // An organized scene is a depth image: its sensor looks along +z, so a point at z <= 0 is
+  // behind it, and a scene with no point in front would run to nothing.
+  if (out.organized && in_front == 0)
+    throw InputError(file, "organized scene with no point in front of the sensor: all " +
+                               std::to_string(finite_range.size()) +
+                               " finite points have z <= 0 in the sensor's frame (a depth image's "
+                               "sensor looks along +z; flip the z axis, or give the file's VIEWPOINT)");
   auto mid = finite_range.begin() + static_cast<std::ptrdiff_t>(finite_range.size() / 2);
   std::nth_element(finite_range.begin(), mid, finite_range.end());
   const double median = *mid;
@@ -257,14 +266,20 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
                                (kept.size() == 1 ? "" : "s") + ", " + types + "): the file holds no positions" +
                                (invalid_points > 0 ? " (and " + std::to_string(invalid_points) + " invalid points)" : ""));
   if (!(depth >= min_plausible_depth && depth <= max_plausible_depth)) {
+    // How to say the unit: the running command's option, else (a dataset scene) the file itself.
+    const auto say = [&](const std::string& unit) {
+      return options.units_flag.empty()
+                 ? "convert the file to metres" + std::string(unit == "mm" ? " (or give a PLY comment \"units mm\")" : "")
+                 : "give " + options.units_flag + " " + unit + (unit == "mm" ? " (or a PLY comment \"units mm\")" : "");
+    };
     std::string hint;
     const double in_m = depth;  // in the unit read
     if (in_m > max_plausible_depth && in_m * 0.001 >= min_plausible_depth && in_m * 0.001 <= max_plausible_depth)
-      hint = "the file looks like millimetres: give --units mm (or a PLY comment \"units mm\")";
+      hint = "the file looks like millimetres: " + say("mm");
     else if (in_m > max_plausible_depth && in_m * 0.01 >= min_plausible_depth && in_m * 0.01 <= max_plausible_depth)
-      hint = "the file looks like centimetres: give --units cm";
+      hint = "the file looks like centimetres: " + say("cm");
     else
-      hint = "expected metres (or give --units)";
+      hint = options.units_flag.empty() ? "expected metres" : "expected metres (or give " + options.units_flag + ")";
     throw InputError(file, "implausible units: median distance from the sensor is " + format_number(depth) +
                                " m read as " + out.units + " (plausible: " + format_number(min_plausible_depth) +
                                " to " + format_number(max_plausible_depth) + " m); " + hint + "; measured over " +

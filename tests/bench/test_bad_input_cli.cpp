@@ -1,6 +1,7 @@
 // Issue 15 through the command line: every bad input named, exit code 2, nothing silently
 // wrong. Runs the built program ($MODELSEG_BINARY, set by ctest).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/source_dir.hpp"
+#include "dataset/png_io.hpp"
 #include "mini_dataset.hpp"
 
 namespace {
@@ -296,3 +298,188 @@ TEST_F(BadInputCli, PclWarningsStayQuiet) {
 }
 
 }  // namespace
+
+// Issue 32: bad input gets a clear error naming the file and the problem, through every command.
+namespace issue32 {
+
+/// A 40 x 30 organized scene (a plane at depth `z`, in the file's units) at `file`.
+void write_plane_scene(const fs::path& file, float z) {
+  SceneCloud c;
+  c.width = 40;
+  c.height = 30;
+  c.is_dense = true;
+  c.points.resize(40 * 30);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) {
+      auto& p = c.points[y * 40 + x];
+      p.x = (x - 19.5f) / 40.0f * std::abs(z);
+      p.y = (y - 14.5f) / 40.0f * std::abs(z);
+      p.z = z;
+      p.r = p.g = p.b = 128;
+      p.a = 255;
+    }
+  save_scene_cloud(file, c);
+}
+
+}  // namespace issue32
+
+// Item 8: the units hint names the option of the command that runs.
+TEST_F(BadInputCli, UnitsHintNamesTheRunningCommandsOption) {
+  issue32::write_plane_scene(dir_ / "mm.pcd", 800.0f);
+  Cli c = run("recognize --scene " + (dir_ / "mm.pcd").string() + " --models " + (repo / "models").string() +
+              " --out " + (dir_ / "r.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "mm.pcd").string() + ": implausible units")) << c.err;
+  EXPECT_TRUE(has(c.err, "give --scene-units mm")) << c.err;
+  EXPECT_FALSE(has(c.err, "give --units")) << c.err;
+  c = run("segment --scene " + (dir_ / "mm.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, "give --units mm")) << c.err;
+}
+
+// Item 15: a JSON number that overflows, or a syntax error, in the user's words with the file.
+TEST_F(BadInputCli, JsonErrorsNameTheFileWithoutTheLibrarysExceptionNames) {
+  write_text_atomic(dir_ / "c.json", "{\"threads\": 1e999}");
+  Cli c = run("config --print --config " + (dir_ / "c.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": invalid JSON: number 1e999 is out of range")) << c.err;
+  EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
+  write_text_atomic(dir_ / "s.json", "{\"threads\": }");
+  c = run("config --print --config " + (dir_ / "s.json").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "s.json").string() + ": invalid JSON: parse error")) << c.err;
+  EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
+}
+
+// Item 16: a bench configuration's unknown scene, category or model names the config file.
+TEST_F(BadInputCli, BenchConfigErrorsNameTheConfigFile) {
+  const fs::path root = test::make_mini_dataset("badcli_cfgname");
+  const std::pair<const char*, json> cases[] = {{"scenes", json::array({"nowhere_01"})},
+                                                {"categories", json::array({"nowhere"})},
+                                                {"models", json::array({"nothing"})}};
+  for (const auto& [key, value] : cases) {
+    write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {key, value}});
+    const Cli c = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(c.code, 2) << key;
+    EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": " + key + " names")) << c.err;
+    EXPECT_FALSE(has(c.err, "configuration: ")) << c.err;
+  }
+  fs::remove_all(root);
+}
+
+// Item 1: every reader of a results folder refuses an interrupted run, with compare's message.
+TEST_F(BadInputCli, ExportBopRefusesAnIncompleteRunAsCompareDoes) {
+  fs::create_directories(dir_ / "killed");
+  fs::copy_file(repo / "results" / "reference-ci" / "results.json", dir_ / "killed" / "results.json");
+  begin_output_set(dir_ / "killed");
+  const std::string message = (dir_ / "killed").string() + ": holds an incomplete run";
+  const Cli e = run("export-bop " + (dir_ / "killed").string() + " --out " + (dir_ / "bop").string());
+  EXPECT_EQ(e.code, 2);
+  EXPECT_TRUE(has(e.err, message)) << e.err;
+  EXPECT_FALSE(fs::exists(dir_ / "bop"));
+  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, message)) << c.err;
+}
+
+// Item 7: a FIFO (or other non-regular file) as a scene, model or config is refused at once
+// instead of blocking forever on open. `timeout` ends the old behaviour's wait.
+TEST_F(BadInputCli, NonRegularInputFilesAreRefusedWithoutBlocking) {
+  const fs::path fifo = dir_ / "scene.pcd";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string bin = std::string("timeout 30 ") + std::getenv("MODELSEG_BINARY");
+  const auto run_timed = [&](const std::string& args) {
+    const int rc = std::system((bin + " " + args + " > " + (dir_ / "o").string() + " 2> " + (dir_ / "e").string()).c_str());
+    return std::make_pair(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text_file(dir_ / "e"));
+  };
+  const std::string expected = fifo.string() + ": is not a regular file (a FIFO, socket or device)";
+  auto [code, err] = run_timed("segment --scene " + fifo.string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
+  std::tie(code, err) = run_timed("config --print --config " + fifo.string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
+  std::tie(code, err) = run_timed("models list --models " + fifo.string());
+  EXPECT_EQ(code, 2);
+  EXPECT_TRUE(has(err, expected)) << err;
+}
+
+// Item 5: an organized scene whose every point is behind the sensor (z < 0) is an error naming
+// the file, not a run to zero hypotheses.
+TEST_F(BadInputCli, OrganizedSceneBehindTheSensorIsAnError) {
+  issue32::write_plane_scene(dir_ / "behind.pcd", -0.8f);
+  const Cli c = run("segment --scene " + (dir_ / "behind.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  EXPECT_EQ(c.code, 2);
+  EXPECT_TRUE(has(c.err, (dir_ / "behind.pcd").string() + ": organized scene with no point in front of the sensor"))
+      << c.err;
+  EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
+}
+
+// Items 2 and 11: `dataset check` (plain, not --deep) and `bench` (before any work) refuse the
+// same inputs with the same words: an id no instance has, a label image in RGB or of the wrong
+// size, a truncated scene, a camera size that disagrees with the scene and its labels (blamed on
+// the ground truth's camera).
+TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
+  const fs::path root = test::make_mini_dataset("badcli_scenes");
+  const fs::path gt = root / "groundtruth";
+  // simple_a: a pixel with id 7 (the instances are 1 and 2).
+  std::vector<std::uint16_t> ids(test::kW * test::kH, 0);
+  ids[100] = 7;
+  write_png_gray16(gt / "simple_a.labels.png", test::kW, test::kH, ids);
+  // simple_b: the label image in RGB.
+  write_png_rgb8(gt / "simple_b.labels.png", test::kW, test::kH, std::vector<std::uint8_t>(3 * test::kW * test::kH, 0));
+  // dense_a: a truncated scene, and a camera width that the scene and labels contradict.
+  const fs::path pcd = root / "scenes" / "dense" / "dense_a.pcd";
+  const std::string bytes = read_text_file(pcd);
+  write_text_atomic(pcd, bytes.substr(0, bytes.size() * 2 / 3));
+  json j = read_json(gt / "dense_a.json");
+  j["camera"]["width"] = 41;
+  write_json_atomic(gt / "dense_a.json", j);
+  const std::vector<std::string> expected = {
+      (gt / "simple_a.labels.png").string() + ": 1 pixels carry an id that no instance has",
+      (gt / "simple_b.labels.png").string() + ": expected a single-channel (grey) PNG",
+      pcd.string() + ": ",
+      (gt / "dense_a.json").string() + ": camera.width x camera.height is 41 x 30, but the scene"};
+  const Cli check = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(check.code, 2);
+  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
+  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(bench.code, 2);
+  for (const auto& e : expected) {
+    EXPECT_TRUE(has(check.err, e)) << e << "\n" << check.err;
+    EXPECT_TRUE(has(bench.err, e)) << e << "\n" << bench.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+  fs::remove_all(root);
+}
+
+// Item 12: a symlink loop in a dataset folder is a problem naming the path, in check and bench
+// alike (bench's dataset checksum reads what the check reads).
+TEST_F(BadInputCli, ASymlinkLoopInADatasetIsNamedByCheckAndBench) {
+  const fs::path root = test::make_mini_dataset("badcli_loop");
+  fs::create_symlink("loop", root / "models" / "loop");
+  const std::string expected = (root / "models" / "loop").string() + ": cannot be read: Too many levels of symbolic links";
+  const Cli check = run("dataset check --dataset " + root.string());
+  EXPECT_EQ(check.code, 2);
+  EXPECT_TRUE(has(check.err, expected)) << check.err;
+  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
+  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(bench.code, 2);
+  EXPECT_TRUE(has(bench.err, expected)) << bench.err;
+  EXPECT_FALSE(has(bench.err, "filesystem error")) << bench.err;
+  fs::remove_all(root);
+}
+
+// Issue 32 (minor): every command creates a missing parent folder of its --out, and says so.
+TEST_F(BadInputCli, OutputsCreateMissingParentFoldersAndTheHelpSaysSo) {
+  for (const char* cmd : {"recognize", "segment", "bench", "sweep"}) {
+    const Cli h = run(std::string(cmd) + " --help");
+    EXPECT_EQ(h.code, 0) << cmd;
+    EXPECT_TRUE(has(h.out, "missing parent folders")) << cmd << ":\n" << h.out;
+  }
+  const fs::path out = dir_ / "a" / "b" / "l.pcd";
+  const Cli c = run("segment --scene " + (repo / "scenes" / "simple" / "simple_01.pcd").string() + " --out " +
+                    out.string());
+  EXPECT_EQ(c.code, 0) << c.err;
+  EXPECT_TRUE(fs::exists(out));
+}

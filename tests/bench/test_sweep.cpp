@@ -17,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "core/timer.hpp"
 #include "mini_dataset.hpp"
 
 using namespace modelseg;
@@ -168,6 +169,38 @@ TEST(SweepGrid, WrongTypeIsAnError) {
   EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
 }
 
+// Issue 32 item 13: a bad value is named by its position and itself, not only by a number
+// that may be another value of the list.
+TEST(SweepGrid, ABadValueIsNamedByItsPositionAndItself) {
+  const std::string e = error_of([] {
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [2, "two", 3]}})"), "g.json", {});
+  });
+  EXPECT_NE(e.find("g.json product \"point_based.labeling.k\" position 2 of 3 (value \"two\")"), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
+}
+
+// Issue 32 item 6: a huge grid is refused by its size, before it is expanded.
+TEST(SweepGrid, AGridOverTheLimitIsRefusedBeforeItIsExpanded) {
+  json grid;
+  for (int v = 0; v < 1000; ++v) {
+    grid["product"]["point_based.labeling.k"].push_back(v + 1);
+    grid["product"]["evaluation.matching.confusion_distance"].push_back(0.001 * (v + 1));
+  }
+  EXPECT_EQ(sweep_grid_size(grid, "g.json"), 1000000u);
+  const double t0 = wall_seconds();
+  const std::string e = error_of([&] { sweep_grid_from_json(grid, "g.json", {}); });
+  EXPECT_LT(wall_seconds() - t0, 1.0) << "the grid was expanded before it was refused";
+  EXPECT_NE(e.find("g.json: the grid has 1000000 settings (evaluation.matching.confusion_distance 1000 x "
+                   "point_based.labeling.k 1000), more than --max-settings 1000"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("give --max-settings 1000000"), std::string::npos) << e;
+  // Within a limit that allows it, a grid runs as before.
+  EXPECT_EQ(sweep_grid_from_json(kGrid, "g.json", {}, 4).settings.size(), 4u);
+  EXPECT_NE(error_of([&] { sweep_grid_from_json(kGrid, "g.json", {}, 3); }).find("has 4 settings"), std::string::npos);
+}
+
 TEST(SweepGrid, OutOfRangeValueIsAnError) {
   const std::string e = error_of([] {
     sweep_grid_from_json(json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"),
@@ -314,6 +347,25 @@ struct TwoShards {
 };
 }  // namespace
 
+// Issue 32 item 6: the size is said up front, planning reports progress, and a setting's
+// folder is made only when the setting starts.
+TEST(SweepCommand, SaysItsSizeAndMakesASettingsFolderOnlyWhenItStarts) {
+  const fs::path root = test::make_mini_dataset("sweep_lazy");
+  const fs::path grid = write_grid(root, kGrid);
+  std::ostringstream log;
+  const int code = sweep_command(test::mini_config(root), grid, root / "out", false, Shard{1, 12}, log, log, false,
+                                 fake_factory(std::make_shared<test::FakeState>()));
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(log.str().find(grid.string() + ": 4 settings (evaluation.matching.confusion_distance 2 x 2 settings)"),
+            std::string::npos)
+      << log.str();
+  EXPECT_NE(log.str().find("sweep: planned 4/4 settings"), std::string::npos) << log.str();
+  int folders = 0;
+  for (const auto& e : fs::directory_iterator(root / "out")) folders += e.is_directory();
+  EXPECT_EQ(folders, 1) << "shard 1/12 runs one item: one setting's folder";
+  fs::remove_all(root);
+}
+
 TEST(Merge, ShardsOfDifferentConfigurationsAreRefusedAndNothingIsWritten) {
   TwoShards t("merge_config");
   BenchConfig other = t.config;
@@ -352,6 +404,48 @@ TEST(Merge, AMissingShardOrUnfinishedFolderIsRefused) {
   EXPECT_NE(e.find("shards missing from the merge: 2/2"), std::string::npos) << e;
   e = error_of([&] { merge({t.dirs[0], t.root / "nothing"}, t.root / "merged"); });
   EXPECT_NE(e.find("nothing/shard.json: not found"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+/// The first file of `dir`/scenes whose name ends in `suffix`.
+fs::path first_file(const fs::path& dir, const std::string& suffix) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir / "scenes")) {
+    const std::string n = e.path().filename().string();
+    if (n.size() > suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0)
+      files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files.empty() ? fs::path() : files.front();
+}
+
+// Issue 32 item 9: a truncated record is named in the shard, and nothing is written.
+TEST(Merge, ATruncatedRecordIsNamedInTheShardAndNothingIsWritten) {
+  TwoShards t("merge_trunc");
+  const fs::path rec = first_file(t.dirs[1], ".point-based.json");
+  ASSERT_FALSE(rec.empty());
+  const std::string text = read_text_file(rec);
+  write_text_atomic(rec, text.substr(0, text.size() / 2));
+  const std::string e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(rec.string() + ": invalid JSON"), std::string::npos) << e;
+  EXPECT_EQ(e.find((t.root / "merged").string()), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+}
+
+// Issue 32 item 4: a shard missing a labels PNG (or holding a truncated one) is refused.
+TEST(Merge, AShardMissingOrDamagingALabelsPngIsRefused) {
+  TwoShards t("merge_nolabels");
+  const fs::path png = first_file(t.dirs[1], ".point-based.labels.png");
+  ASSERT_FALSE(png.empty());
+  const std::string bytes = read_text_file(png);
+  fs::remove(png);
+  std::string e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(png.string() + ": missing"), std::string::npos) << e;
+  EXPECT_FALSE(fs::exists(t.root / "merged"));
+  write_text_atomic(png, bytes.substr(0, bytes.size() / 2));
+  e = error_of([&] { merge(t.dirs, t.root / "merged"); });
+  EXPECT_NE(e.find(png.string()), std::string::npos) << e;
+  EXPECT_NE(e.find("damaged labels PNG"), std::string::npos) << e;
   EXPECT_FALSE(fs::exists(t.root / "merged"));
 }
 
