@@ -7,6 +7,7 @@
 #include <pcl/point_types.h>
 
 #include "bench/model_filter.hpp"
+#include "bench/pipeline.hpp"
 #include "core/error.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "evaluation/bop_metrics.hpp"
@@ -55,12 +56,16 @@ json bop_run_scores(const BenchPlan& plan, const BenchConfig& config, const std:
     GroundTruth truth;
     std::vector<float> test;
     try {
-      truth = read_groundtruth(s.groundtruth_file);
+      // As the methods saw the scene: an unorganized one on its virtual camera's grid, the
+      // ground truth's poses and camera with it (the records' poses are in that frame), so VSD
+      // compares with the grid's distance image.
+      const LoadedScene scene = load_scene(s, config.virtual_camera);
+      truth = scene.truth;
       keep_models(truth, config.models);  // the run's models only (bench/model_filter.hpp)
-      const SceneCloudPtr cloud = load_scene_cloud(s.cloud_file);
-      std::vector<float> x(cloud->size()), y(cloud->size()), z(cloud->size());
-      for (std::size_t i = 0; i < cloud->size(); ++i)
-        x[i] = cloud->points[i].x, y[i] = cloud->points[i].y, z[i] = cloud->points[i].z;
+      const SceneCloud& cloud = *scene.cloud;
+      std::vector<float> x(cloud.size()), y(cloud.size()), z(cloud.size());
+      for (std::size_t i = 0; i < cloud.size(); ++i)
+        x[i] = cloud.points[i].x, y[i] = cloud.points[i].y, z[i] = cloud.points[i].z;
       test = scene_distance(x, y, z);
       if (test.size() != std::size_t(truth.camera.width) * truth.camera.height)
         throw InputError(s.cloud_file, "cloud size does not match the camera");

@@ -86,7 +86,13 @@ TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
     EXPECT_EQ(scene["attribution"].size(), 14u);
     EXPECT_GE(found, 11) << scene["attribution"].dump();
     EXPECT_GT(r["segmentation"][m]["all"]["covering"].get<double>(), 0.5);
+    // BOP, through the virtual camera (the frame of the records' poses): all three recalls.
+    const json& bop = r["bop"][m]["all"];
+    EXPECT_EQ(bop["instances"].get<int>(), 14) << bop.dump();  // all 14 are at least 10 % visible
+    for (const char* k : {"ar", "ar_vsd", "ar_mssd", "ar_mspd"}) EXPECT_GE(bop[k].get<double>(), 0.5) << k << bop.dump();
   }
+  for (const auto& w : r["run"]["warnings"])
+    EXPECT_NE(w.get<std::string>().rfind("BOP scores:", 0), 0u) << w;  // no scene left out
   fs::remove_all(root);
 }
 
