@@ -16,7 +16,7 @@ packages=(
   libssl-dev libpng-dev libglu1-mesa-dev libembree-dev libbullet-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libopencv-contrib-dev libopencv-dev
-  python3 python3-matplotlib
+  python3 python3-matplotlib python3-yaml
 )
 if [[ "${MODELSEG_FUZZ_PACKAGES:-0}" == 1 ]]; then
   packages+=(clang libclang-rt-14-dev)

@@ -11,7 +11,7 @@ EXAMPLES = os.path.join(ROOT, "docs", "examples")
 
 try:
     import yaml
-except ImportError:  # python3-yaml is not one of scripts/setup.sh's packages
+except ImportError:  # python3-yaml (scripts/setup.sh installs it)
     yaml = None
 
 
