@@ -45,6 +45,9 @@ start=$(date +%s)
   { cat "$work/warm.log" >&2; echo "memcheck: the warm-up bench failed" >&2; exit 2; }
 warm=$(date +%s)
 
+# The program starts itself again to set OMP_WAIT_POLICY when it is unset (src/apps/main.cpp);
+# under valgrind that new process would run outside it, so the policy is set here.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 opts=(--tool=memcheck --error-exitcode=3 --leak-check=no --num-callers=30 --log-file="$work/valgrind.log")
 [[ "${MEMCHECK_ORIGINS:-0}" == 1 ]] && opts+=(--track-origins=yes)
 set +e

@@ -41,7 +41,9 @@ std::string cut_lines(const std::string& message) {
 /// (another shard, a build), slowed it down: a bench run of two scenes took 1.4-2x the wall
 /// time of passive waiting (docs/performance.md). libgomp reads OMP_WAIT_POLICY once, when it
 /// is loaded, before main, and has no call to change it; so unless the user chose a policy,
-/// the program sets it and runs itself again (once: the variable is then set).
+/// the program sets it and runs itself again (once: the variable is then set). A wrapper that
+/// runs the program inside another (valgrind) sets the variable itself (scripts/memcheck.sh), or
+/// the second process would run outside it.
 void wait_passively(char** argv) {
   if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
   ::setenv("OMP_WAIT_POLICY", "passive", 1);
