@@ -29,6 +29,35 @@ double cross_spread(const std::vector<Eigen::Vector3f>& pts) {
   return std::sqrt(std::max(0.0, es.eigenvalues()(1)));  // ascending: (1) is the middle one
 }
 
+/// Whether the points' cross spread is below `limit`, as cross_spread(pts) < limit decides. Three
+/// points (every triplet the grouping tries) have a covariance of rank two, whose middle
+/// eigenvalue is 2Q / (T + sqrt(T^2 - 4Q)) (T its trace, Q the sum of its principal 2x2 minors):
+/// where that is clearly off limit^2 (by far more than either computation's rounding) it
+/// decides, saving the iterative eigen solver most of the grouping's triplets; near the limit,
+/// and for more points, the solver does, so every decision is the solver's.
+bool spread_below(const std::vector<Eigen::Vector3f>& pts, double limit) {
+  if (pts.size() == 3) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const auto& p : pts) mean += p.cast<double>();
+    mean /= 3.0;
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (const auto& p : pts) {
+      const Eigen::Vector3d d = p.cast<double>() - mean;
+      cov += d * d.transpose();
+    }
+    cov /= 3.0;
+    const double t = cov.trace();
+    const double q = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(0, 1) + cov(0, 0) * cov(2, 2) -
+                     cov(0, 2) * cov(0, 2) + cov(1, 1) * cov(2, 2) - cov(1, 2) * cov(1, 2);
+    const double root = std::sqrt(std::max(0.0, t * t - 4.0 * q));
+    const double middle = t + root > 0.0 ? 2.0 * q / (t + root) : 0.0;
+    const double margin = 1e-9 * limit * limit + 1e-12 * t;
+    if (middle > limit * limit + margin) return false;
+    if (middle < limit * limit - margin) return true;
+  }
+  return cross_spread(pts) < limit;
+}
+
 struct Fit {
   Pose pose = Pose::Identity();
   std::vector<int> inliers;  // positions in the group
@@ -241,7 +270,7 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
 bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::vector<Eigen::Vector3f>& to,
                           double min_spread, Pose& pose) {
   if (from.size() < 3 || from.size() != to.size()) return false;
-  if (cross_spread(from) < min_spread || cross_spread(to) < min_spread) return false;
+  if (spread_below(from, min_spread) || spread_below(to, min_spread)) return false;
   Eigen::Matrix3Xd a(3, from.size()), b(3, to.size());
   for (std::size_t i = 0; i < from.size(); ++i) {
     a.col(static_cast<Eigen::Index>(i)) = from[i].cast<double>();

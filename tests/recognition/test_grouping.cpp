@@ -2,7 +2,10 @@
 // PCL 1.13 GeometricConsistencyGrouping pitfalls that made the project write its own.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
+
+#include <Eigen/Eigenvalues>
 #include <set>
 
 #include <pcl/correspondence.h>
@@ -342,6 +345,68 @@ TEST(Grouping, GrouperAtManyThresholdsEqualsGroupingAfresh) {
       for (int t : {3, 7, 12, 5, 3}) expect_same_groups(up.groups(t), group_correspondences(s.model, s.scene, s.corr, t, config));
       EXPECT_GE(groups_at_3, 2u);  // both objects, and groups of wrong matches: a real test
     }
+}
+
+}  // namespace
+}  // namespace modelseg
+
+namespace modelseg {
+namespace {
+
+/// The spread test's reference: sqrt of the middle eigenvalue of the points' covariance, by the
+/// iterative eigen solver (what absolute_orientation compared with min_spread).
+double reference_spread(const std::vector<Eigen::Vector3f>& pts) {
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : pts) mean += p.cast<double>();
+  mean /= double(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& p : pts) cov += (p.cast<double>() - mean) * (p.cast<double>() - mean).transpose();
+  cov /= double(pts.size());
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(1)));
+}
+
+// absolute_orientation refuses a triplet whose spread across its main direction is below
+// min_spread; it decides clear cases in closed form and near ones by the eigen solver, so its
+// verdict must be the solver's on every triplet, also within a hair of the limit (found by
+// bisection) and for exactly collinear points.
+TEST(Grouping, TripletSpreadVerdictIsTheEigenSolversEvenAtTheLimit) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-0.1f, 0.1f);
+  const double limit = 0.004;
+  int degenerate = 0, near = 0, checked = 0;
+  auto expect_same = [&](const std::vector<Eigen::Vector3f>& pts) {
+    Pose p;
+    const bool refused = reference_spread(pts) < limit;
+    EXPECT_EQ(absolute_orientation(pts, pts, limit, p), !refused);
+    degenerate += refused;
+    ++checked;
+  };
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3f a(u(rng), u(rng), u(rng)), dir = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Vector3f off = dir.unitOrthogonal();
+    const float len = 0.02f + std::fabs(u(rng));
+    auto triplet = [&](float h) {
+      return std::vector<Eigen::Vector3f>{a, a + len * dir, a + 0.5f * len * dir + h * off};
+    };
+    expect_same(triplet(0.0f));                   // collinear
+    expect_same(triplet(std::fabs(u(rng)) * 0.2f));  // anywhere
+    // The offset where the verdict flips, and float offsets just around it.
+    float lo = 0.0f, hi = 0.1f;
+    for (int i = 0; i < 60; ++i) {
+      const float mid = 0.5f * (lo + hi);
+      (reference_spread(triplet(mid)) < limit ? lo : hi) = mid;
+    }
+    for (float h = lo; h <= hi; h = std::nextafter(h, 1.0f)) {
+      expect_same(triplet(h));
+      ++near;
+    }
+    expect_same(triplet(std::nextafter(lo, 0.0f)));
+    expect_same(triplet(std::nextafter(hi, 1.0f)));
+  }
+  EXPECT_GT(degenerate, 2000);  // both verdicts, many of them at the limit
+  EXPECT_GT(checked - degenerate, 4000);
+  EXPECT_GE(near, 2000);
 }
 
 }  // namespace
