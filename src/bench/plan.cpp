@@ -161,6 +161,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   plan.config_hash = sha256_text(content.dump() + "\n" + checksum);
   if (resume) check_resumable(plan);
 
+  const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
   plan.run = {{"version", MODELSEG_VERSION},
               {"git_commit", git_commit(source_dir())},
               {"date", utc_now()},
@@ -169,7 +170,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
                 {"cpu", cpu_model()},
                 {"cores", cpu_cores()},
                 // The program sets "passive" unless the user chose (apps/main.cpp).
-                {"omp_wait_policy", std::getenv("OMP_WAIT_POLICY") ? std::getenv("OMP_WAIT_POLICY") : "default"}}},
+                {"omp_wait_policy", wait_policy ? wait_policy : "default"}}},
               {"threads", config.threads > 0 ? config.threads : cpu_cores()},
               {"dataset",
                {{"path", fs::absolute(plan.dataset_root).lexically_normal().string()},

@@ -68,20 +68,19 @@ class IcpMemo {
                            const std::vector<int>& models, const std::vector<Pose>& initial,
                            const IcpConfig& config) {
     const int n = static_cast<int>(models.size());
+    std::vector<std::vector<double>> keys;
+    for (int i = 0; i < n; ++i) keys.push_back(key(models[i], initial[i]));
     std::vector<int> missing;  // the first of each pose not in the memo
+    std::set<std::vector<double>> queued;
     for (int i = 0; i < n; ++i)
-      if (memo_.count(key(models[i], initial[i])) == 0 &&
-          std::none_of(missing.begin(), missing.end(),
-                       [&](int j) { return key(models[j], initial[j]) == key(models[i], initial[i]); }))
-        missing.push_back(i);
+      if (memo_.count(keys[i]) == 0 && queued.insert(keys[i]).second) missing.push_back(i);
     std::vector<Pose> refined(missing.size());
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < static_cast<int>(missing.size()); ++k)
       refined[k] = refine_pose_icp(features, library, models[missing[k]], initial[missing[k]], config, partners_);
-    for (std::size_t k = 0; k < missing.size(); ++k)
-      memo_.emplace(key(models[missing[k]], initial[missing[k]]), refined[k]);
+    for (std::size_t k = 0; k < missing.size(); ++k) memo_.emplace(keys[missing[k]], refined[k]);
     std::vector<Pose> out;
-    for (int i = 0; i < n; ++i) out.push_back(memo_.at(key(models[i], initial[i])));
+    for (int i = 0; i < n; ++i) out.push_back(memo_.at(keys[i]));
     return out;
   }
 

@@ -13,9 +13,8 @@ namespace modelseg {
 
 namespace {
 
-/// Spread of points across their main direction: sqrt of the covariance's middle eigenvalue.
-double cross_spread(const std::vector<Eigen::Vector3f>& pts) {
-  if (pts.size() < 3) return 0.0;
+/// Covariance of the points about their mean.
+Eigen::Matrix3d covariance(const std::vector<Eigen::Vector3f>& pts) {
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const auto& p : pts) mean += p.cast<double>();
   mean /= double(pts.size());
@@ -24,28 +23,20 @@ double cross_spread(const std::vector<Eigen::Vector3f>& pts) {
     const Eigen::Vector3d d = p.cast<double>() - mean;
     cov += d * d.transpose();
   }
-  cov /= double(pts.size());
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
-  return std::sqrt(std::max(0.0, es.eigenvalues()(1)));  // ascending: (1) is the middle one
+  return cov / double(pts.size());
 }
 
-/// Whether the points' cross spread is below `limit`, as cross_spread(pts) < limit decides. Three
+/// Whether the points' spread across their main direction (sqrt of their covariance's middle
+/// eigenvalue, by the eigen solver; 0 for fewer than three points) is below `limit`. Three
 /// points (every triplet the grouping tries) have a covariance of rank two, whose middle
 /// eigenvalue is 2Q / (T + sqrt(T^2 - 4Q)) (T its trace, Q the sum of its principal 2x2 minors):
 /// where that is clearly off limit^2 (by far more than either computation's rounding) it
 /// decides, saving the iterative eigen solver most of the grouping's triplets; near the limit,
 /// and for more points, the solver does, so every decision is the solver's.
 bool spread_below(const std::vector<Eigen::Vector3f>& pts, double limit) {
+  if (pts.size() < 3) return 0.0 < limit;
+  const Eigen::Matrix3d cov = covariance(pts);
   if (pts.size() == 3) {
-    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-    for (const auto& p : pts) mean += p.cast<double>();
-    mean /= 3.0;
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-    for (const auto& p : pts) {
-      const Eigen::Vector3d d = p.cast<double>() - mean;
-      cov += d * d.transpose();
-    }
-    cov /= 3.0;
     const double t = cov.trace();
     const double q = cov(0, 0) * cov(1, 1) - cov(0, 1) * cov(0, 1) + cov(0, 0) * cov(2, 2) -
                      cov(0, 2) * cov(0, 2) + cov(1, 1) * cov(2, 2) - cov(1, 2) * cov(1, 2);
@@ -55,7 +46,8 @@ bool spread_below(const std::vector<Eigen::Vector3f>& pts, double limit) {
     if (middle > limit * limit + margin) return false;
     if (middle < limit * limit - margin) return true;
   }
-  return cross_spread(pts) < limit;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(1))) < limit;  // ascending: (1) is the middle one
 }
 
 struct Fit {
