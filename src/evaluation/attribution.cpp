@@ -145,12 +145,18 @@ std::vector<const PatchView*> reaching_patches(const std::vector<PatchView>& pat
   return out;
 }
 
-/// Its patch: the reaching patch holding most of its points (ties: the first).
+/// Its patch: the last reaching patch that held at least half as many of its points as the
+/// reaching patch holding most. Points a recognised patch leaves unexplained are split off and
+/// seed later patches (section 4.2), so a later patch holding most of the instance again is
+/// where it was last tried (a part in its host's segment: the host's patch first, then its own
+/// remnant); a later patch with a small rest of it is not.
 const PatchView* own_patch(const std::vector<const PatchView*>& reaching, std::uint32_t id) {
-  const PatchView* best = nullptr;
+  int most = 0;
+  for (const PatchView* p : reaching) most = std::max(most, p->held.at(id));
+  const PatchView* last = nullptr;
   for (const PatchView* p : reaching)
-    if (!best || p->held.at(id) > best->held.at(id)) best = p;
-  return best;
+    if (2 * p->held.at(id) >= most) last = p;
+  return last;
 }
 
 /// patch_mixed: the patch held more than mixed_share of another instance's points, and more of

@@ -27,8 +27,10 @@
 //   segment-based (after found, wrong_pose_accepted, rejected):
 //   never_seeded           no surface patch reached it: none held min_patch_share of its points;
 //   no_correspondences     fewer than 3 correct correspondences in the patches that reached it;
-//   marked_unrecognizable  its patch (the one holding most of its points) failed: nothing was
-//                          accepted at any grouping threshold, the seed was marked unrecognizable;
+//   marked_unrecognizable  its patch (the last patch holding at least half as many of its points
+//                          as the patch holding most: a remnant split off a recognised patch
+//                          is tried after it) failed: nothing was accepted at any grouping
+//                          threshold, the seed was marked unrecognizable;
 //   patch_mixed            its patch was recognised but held most (more than mixed_share) of
 //                          another instance's points, and more of them than of this one: the
 //                          adaptive grouping stops at the first threshold where anything verifies;

@@ -235,6 +235,33 @@ TEST(Attribution, SegmentBasedPatchStages) {
   }
 }
 
+TEST(Attribution, APartLastTriedInItsOwnRemnantIsAttributedThere) {
+  const GroundTruth gt = truth();
+  const LabelImage l = labels();
+  RecognitionDiagnostics d = empty_diagnostics();
+  d.patch_based = true;
+  add_correspondences(d, gt, 2, 0, 6, 0.0, l);
+  // Patch 0: all of instance 1 (100 points) and all of instance 2 (40), recognised (as
+  // instance 1); patch 1: 30 of instance 2's points (its remnant, 30 >= 40 / 2), failed.
+  DiagnosticPatch host, remnant, rest;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < 14; ++x) host.points.push_back(y * kW + x);
+  host.outcome = PatchOutcome::recognised;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 10; x < 13; ++x) remnant.points.push_back(y * kW + x);
+  remnant.outcome = PatchOutcome::unrecognizable;
+  d.patches = {host, remnant};
+  EXPECT_EQ(attribute(d).at(2).stage, "marked_unrecognizable");
+  // Alone, the host's patch decides: it held more of instance 1 than of instance 2.
+  d.patches = {host};
+  EXPECT_EQ(attribute(d).at(2).stage, "patch_mixed");
+  // A later patch with a small rest (10 of 40 < 40 / 2) is not where it was tried.
+  for (int y = 0; y < kH; ++y) rest.points.push_back(y * kW + 13);
+  rest.outcome = PatchOutcome::unrecognizable;
+  d.patches = {host, rest};
+  EXPECT_EQ(attribute(d).at(2).stage, "patch_mixed");
+}
+
 TEST(Attribution, UnrecordedDiagnosticsLeaveStagesOpen) {
   RecognitionDiagnostics none;  // recorded = false
   const std::vector<Hypothesis> accepted{accepted_hyp("pendulum", at(0.0, 0.0, 1.0))};
