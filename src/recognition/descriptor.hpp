@@ -19,6 +19,17 @@ struct DescriptorConfig {
   /// SHOT's own (see recognition/detail/shot.hpp).
   bool centroid_axis = true;
   double min_centroid_offset = 0.05;
+  /// Second descriptor scale for small models: a model whose catalogue diameter is at most
+  /// small_model_diameter (m; 0 = one scale for all) is described with SHOT at
+  /// small_support_radius (m) instead, and every scene keypoint gets a descriptor at that radius
+  /// too, matched against those models only. A 30 mm support around a keypoint on a 65 mm part
+  /// reaches across most of it, so what occludes or holds the part (a peg's collar in a
+  /// separator's hole, the surface it stands on) fills the histogram; a smaller support
+  /// describes the part's own visible surface. 0.1 m lies between the catalogue's small parts
+  /// (62-74 mm) and its plates (183-249 mm); the radius, 20 mm, was chosen on the validation
+  /// split from 15, 20 and 25 mm (docs/tuning-study.md).
+  double small_model_diameter = 0.1;
+  double small_support_radius = 0.02;
 
   template <class V>
   void visit(V& v) {
@@ -30,13 +41,35 @@ struct DescriptorConfig {
             "reference frame x axis towards the support's centroid where it is off-centre");
     v.field("min_centroid_offset", min_centroid_offset, "",
             "centroid offset (fraction of the support radius) that makes the x axis", 0.0, 1.0);
+    v.field("small_model_diameter", small_model_diameter, "m",
+            "models with a catalogue diameter up to this are described at small_support_radius, "
+            "and scene keypoints at both radii (0 = one scale)",
+            0.0, 10.0);
+    v.field("small_support_radius", small_support_radius, "m",
+            "SHOT support radius of the small models (see small_model_diameter)", 0.002, 0.5);
   }
   /// The local reference frame's radius in use.
   double frame() const { return frame_radius > 0 ? frame_radius : support_radius; }
+  /// Whether scene keypoints get descriptors at small_support_radius too.
+  bool two_scales() const { return small_model_diameter > 0.0 && small_support_radius != support_radius; }
+  /// The support radius a model of catalogue diameter `diameter` (m; 0 = unknown) is described at.
+  double radius_for(double diameter) const {
+    return two_scales() && diameter > 0.0 && diameter <= small_model_diameter ? small_support_radius
+                                                                              : support_radius;
+  }
+  /// This config with one scale, `radius` (the local reference frame at frame_radius if set).
+  DescriptorConfig at_radius(double radius) const {
+    DescriptorConfig c = *this;
+    c.support_radius = radius;
+    c.small_model_diameter = 0.0;
+    return c;
+  }
   /// Descriptors computed with equal configs are comparable (threads do not change them).
   bool compatible(const DescriptorConfig& o) const {
     return support_radius == o.support_radius && frame() == o.frame() && centroid_axis == o.centroid_axis &&
-           min_centroid_offset == o.min_centroid_offset;
+           min_centroid_offset == o.min_centroid_offset && two_scales() == o.two_scales() &&
+           (!two_scales() || (small_model_diameter == o.small_model_diameter &&
+                              small_support_radius == o.small_support_radius));
   }
 };
 

@@ -6,6 +6,7 @@
 
 #include "recognition/detail/library_data.hpp"
 #include "recognition/detail/scene_data.hpp"
+#include "recognition/detail/shot.hpp"
 #include "recognition/projected_matching.hpp"
 
 namespace modelseg {
@@ -25,6 +26,31 @@ void keep_nearest(const float* dist, int n, int k, float cutoff, int scene_keypo
     if (static_cast<int>(best.size()) > k) best.pop_back();
   }
   for (const auto& b : best) out.push_back({b.second, scene_keypoint, std::max(0.f, b.first)});
+}
+
+// The scene descriptors of one scale taking part in matching: their keypoint indices (into
+// SceneFeatures::keypoints()) and, for the matrix-product methods, as columns.
+struct SceneColumns {
+  const pcl::PointCloud<pcl::SHOT352>* descriptors = nullptr;
+  std::vector<int> active;
+  Eigen::MatrixXf matrix;
+  Eigen::VectorXf norms2;
+};
+
+SceneColumns scene_columns(const pcl::PointCloud<pcl::SHOT352>& descriptors,
+                           const std::vector<int>& active, bool as_matrix) {
+  SceneColumns c;
+  c.descriptors = &descriptors;
+  for (int k : active)  // the second scale has NaN where SHOT gave no descriptor at its radius
+    if (detail::finite_descriptor(descriptors[k])) c.active.push_back(k);
+  if (as_matrix) {
+    c.matrix.resize(kDescriptorLength, static_cast<Eigen::Index>(c.active.size()));
+    for (std::size_t a = 0; a < c.active.size(); ++a)
+      c.matrix.col(static_cast<Eigen::Index>(a)) =
+          Eigen::Map<const Eigen::VectorXf>(descriptors[c.active[a]].descriptor, kDescriptorLength);
+    c.norms2 = c.matrix.colwise().squaredNorm().transpose();
+  }
+  return c;
 }
 
 }  // namespace
@@ -52,25 +78,25 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
   SceneMatches out;
   out.scene_keypoints_used = static_cast<int>(active.size());
   out.per_model.resize(library.size());
-  const int n_active = static_cast<int>(active.size());
-  if (n_active == 0) return out;
+  if (active.empty()) return out;
   const float cutoff = static_cast<float>(config.max_squared_distance);
-
-  // Scene descriptors as columns, for the matrix product.
-  Eigen::MatrixXf scene_matrix;
-  Eigen::VectorXf scene_norms2;
-  if (config.method == "brute_force" || config.method == "projected") {
-    scene_matrix.resize(kDescriptorLength, n_active);
-    for (int a = 0; a < n_active; ++a)
-      scene_matrix.col(a) =
-          Eigen::Map<const Eigen::VectorXf>((*sd.descriptors)[active[a]].descriptor, kDescriptorLength);
-    scene_norms2 = scene_matrix.colwise().squaredNorm().transpose();
-  }
+  const bool as_matrix = config.method == "brute_force" || config.method == "projected";
+  // One set of scene columns per descriptor scale (DescriptorConfig::two_scales); each model is
+  // matched against the scale it was described at.
+  const SceneColumns main = scene_columns(*sd.descriptors, active, as_matrix);
+  SceneColumns small;
+  if (sd.small_descriptors) small = scene_columns(*sd.small_descriptors, active, as_matrix);
 
   constexpr int kBlock = 64;  // scene keypoints per block
-  const int n_blocks = (n_active + kBlock - 1) / kBlock;
   for (int m = 0; m < library.size(); ++m) {
     const auto& model = library.model(m);
+    const bool at_small = sd.small_descriptors && model.support_radius != sd.descriptor.support_radius;
+    if (at_small && model.support_radius != sd.descriptor.small_support_radius)
+      throw std::invalid_argument("match_scene: model \"" + model.info.name + "\" was described at " +
+                                  std::to_string(model.support_radius) + " m, the scene at neither of its radii");
+    const SceneColumns& cols = at_small ? small : main;
+    const int n_active = static_cast<int>(cols.active.size());
+    const int n_blocks = (n_active + kBlock - 1) / kBlock;
     const int n_model = static_cast<int>(model.descriptors->size());
     const int k = std::min(config.neighbours, n_model);
     const detail::DescriptorProjection* projection =
@@ -83,22 +109,22 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
     for (int b = 0; b < n_blocks; ++b) {
       const int a0 = b * kBlock, a1 = std::min(n_active, a0 + kBlock);
       if (projection) {
-        detail::match_projected(model, *projection, scene_matrix, active, k, cutoff, a0, a1, found);
+        detail::match_projected(model, *projection, cols.matrix, cols.active, k, cutoff, a0, a1, found);
       } else if (config.method == "brute_force") {
         // d(i, j) = |m_i|^2 + |s_j|^2 - 2 m_i . s_j, for the block's scene keypoints j.
-        Eigen::MatrixXf d = model.descriptor_matrix.transpose() * scene_matrix.middleCols(a0, a1 - a0);
+        Eigen::MatrixXf d = model.descriptor_matrix.transpose() * cols.matrix.middleCols(a0, a1 - a0);
         for (int a = a0; a < a1; ++a) {
           auto col = d.col(a - a0);
-          col = (-2.f * col).array() + model.descriptor_norms2.array() + scene_norms2(a);
-          keep_nearest(col.data(), n_model, k, cutoff, active[a], found[a]);
+          col = (-2.f * col).array() + model.descriptor_norms2.array() + cols.norms2(a);
+          keep_nearest(col.data(), n_model, k, cutoff, cols.active[a], found[a]);
         }
       } else {
         pcl::Indices idx(k);
         std::vector<float> dist(k);
         for (int a = a0; a < a1; ++a) {
-          if (model.flann_index().nearestKSearch((*sd.descriptors)[active[a]], k, idx, dist) <= 0) continue;
+          if (model.flann_index().nearestKSearch((*cols.descriptors)[cols.active[a]], k, idx, dist) <= 0) continue;
           for (std::size_t j = 0; j < idx.size(); ++j)
-            if (dist[j] < cutoff) found[a].push_back({static_cast<int>(idx[j]), active[a], dist[j]});
+            if (dist[j] < cutoff) found[a].push_back({static_cast<int>(idx[j]), cols.active[a], dist[j]});
         }
       }
     }

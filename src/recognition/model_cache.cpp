@@ -88,7 +88,7 @@ CacheEntry cache_entry(const ModelInfo& info, const ModelLibraryConfig& config) 
   k["sampling"] = to_json(config.sampling);
   k["keypoint_spacing"] = config.keypoint_spacing;
   k["sparse_spacing"] = config.sparse_spacing;
-  k["support_radius"] = config.descriptor.support_radius;
+  k["support_radius"] = config.descriptor.radius_for(info.diameter);
   if (config.descriptor.frame_radius > 0) k["frame_radius"] = config.descriptor.frame();  // absent: the old keys stay valid
   k["centroid_axis"] = config.descriptor.centroid_axis;
   k["min_centroid_offset"] = config.descriptor.min_centroid_offset;

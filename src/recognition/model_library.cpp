@@ -167,7 +167,13 @@ std::shared_ptr<LibraryModel> describe_model(ModelInfo info, ModelCloudPtr dense
   if (clean->size() < 10)
     throw InputError(source, "model \"" + info.name + "\" has " + std::to_string(clean->size()) +
                                  " usable points, too few for a descriptor");
+  // The scale follows the catalogue diameter (not one computed below), so the cache key
+  // (cache_entry) knows it before the model is read.
+  const double radius = config.descriptor.radius_for(info.diameter);
+  ModelLibraryConfig described = config;
+  described.descriptor = config.descriptor.at_radius(radius);
   auto m = std::make_shared<LibraryModel>();
+  m->support_radius = radius;
   m->info = std::move(info);
   m->cloud = clean;
   m->sparse = std::make_shared<ModelCloud>();
@@ -176,11 +182,11 @@ std::shared_ptr<LibraryModel> describe_model(ModelInfo info, ModelCloudPtr dense
 
   m->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
   if (mesh) {
-    describe_views(*mesh, config, m->keypoints, *m->descriptors);
+    describe_views(*mesh, described, m->keypoints, *m->descriptors);
   } else {
     const std::vector<int> candidates = uniform_sample(clean, config.keypoint_spacing);
     const std::vector<int> kept =
-        compute_shot<ModelPoint, ModelPoint>(clean, clean, candidates, config.descriptor, *m->descriptors);
+        compute_shot<ModelPoint, ModelPoint>(clean, clean, candidates, described.descriptor, *m->descriptors);
     for (int k : kept) m->keypoints.push_back((*clean)[candidates[k]].getVector3fMap());
   }
   if (m->keypoints.size() < 3)
@@ -188,7 +194,7 @@ std::shared_ptr<LibraryModel> describe_model(ModelInfo info, ModelCloudPtr dense
                                  std::to_string(m->keypoints.size()) +
                                  " keypoints with a valid SHOT descriptor (at least 3 needed): "
                                  "too few points, or too small for support radius " +
-                                 std::to_string(config.descriptor.support_radius) + " m");
+                                 std::to_string(radius) + " m");
   index_descriptors(*m);
   return m;
 }
@@ -240,6 +246,7 @@ ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
       if (config.use_cache) {
         entry = detail::cache_entry(info, config);
         if (auto cached = detail::read_cached_model(*entry, info)) {
+          cached->support_radius = config.descriptor.radius_for(info.diameter);
           out[i] = cached;
           continue;
         }

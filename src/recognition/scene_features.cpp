@@ -245,6 +245,7 @@ SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureCo
   d->keypoints.clear();
   d->keypoint_positions.clear();
   d->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
+  d->small_descriptors.reset();
   d->candidates = 0;
   StageTimer timer;
   const SceneCloudConstPtr& scene = d->cloud;
@@ -279,8 +280,9 @@ SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureCo
     // SHOT's neighbours from the pixel grid where the scene allows it (same sets as a kd-tree).
     pcl::search::Search<ScenePoint>::Ptr search;
     if (config.neighbour_search == "grid") search = detail::make_grid_search(*d, surface);
+    if (descriptor.two_scales()) d->small_descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
     const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(
-        surface, d->normals, candidates, descriptor, *d->descriptors, search);
+        surface, d->normals, candidates, descriptor, *d->descriptors, search, d->small_descriptors.get());
     for (int k : kept) {
       d->keypoints.push_back(candidates[k]);
       d->keypoint_positions.push_back((*scene)[candidates[k]].getVector3fMap());

@@ -23,6 +23,7 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
   d->keypoints.clear();
   d->keypoint_positions.clear();
   d->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
+  d->small_descriptors.reset();
   d->candidates = 0;
   d->timings.clear();
   d->warnings.clear();
@@ -95,8 +96,9 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
   d->timings.push_back(timer.lap("patch keypoints"));
 
   if (!candidates.empty()) {
+    if (descriptor.two_scales()) d->small_descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
     const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(
-        surface, normals, candidates, descriptor, *d->descriptors, tree);
+        surface, normals, candidates, descriptor, *d->descriptors, tree, d->small_descriptors.get());
     for (int k : kept) {
       d->keypoints.push_back(packed_to_organized[candidates[k]]);
       d->keypoint_positions.push_back((*surface)[candidates[k]].getVector3fMap());

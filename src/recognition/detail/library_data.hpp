@@ -24,6 +24,7 @@ struct LibraryModel {
   ModelCloudPtr sparse;  ///< voxel-downsampled copy
   std::vector<Eigen::Vector3f> keypoints;                 ///< model frame
   pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;         ///< one per keypoint, all finite
+  double support_radius = 0.0;  ///< m, the descriptors' (DescriptorConfig::radius_for its diameter)
   /// Kd-tree over `descriptors`, built on first use (only the "flann" matcher needs it).
   const pcl::KdTreeFLANN<pcl::SHOT352>& flann_index() const;
   Eigen::MatrixXf descriptor_matrix;  ///< 352 x keypoints, column i = descriptor i

@@ -32,6 +32,9 @@ struct SceneData {
   std::vector<int> keypoints;                      ///< organized indices, valid descriptors only
   std::vector<Eigen::Vector3f> keypoint_positions; ///< same order
   pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;  ///< same order, all finite
+  /// Same order, at descriptor.small_support_radius (DescriptorConfig::two_scales; null when
+  /// off); NaN where SHOT gives none at that radius.
+  pcl::PointCloud<pcl::SHOT352>::Ptr small_descriptors;
   DescriptorConfig descriptor;
   CameraIntrinsics camera;
   /// Largest reprojection error of `camera` on `cloud` (px; recognition/camera_fit.hpp), the
