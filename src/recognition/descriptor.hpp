@@ -26,10 +26,11 @@ struct DescriptorConfig {
   /// reaches across most of it, so what occludes or holds the part (a peg's collar in a
   /// separator's hole, the surface it stands on) fills the histogram; a smaller support
   /// describes the part's own visible surface. 0.1 m lies between the catalogue's small parts
-  /// (62-74 mm) and its plates (183-249 mm); the radius, 20 mm, was chosen on the validation
-  /// split from 15, 20 and 25 mm (docs/tuning-study.md).
+  /// (62-74 mm) and its plates (183-249 mm); the radius, 25 mm, was chosen on the validation
+  /// split from 15, 20 and 25 mm (20 mm found one instance more and lost precision;
+  /// docs/tuning-study.md).
   double small_model_diameter = 0.1;
-  double small_support_radius = 0.02;
+  double small_support_radius = 0.025;
 
   template <class V>
   void visit(V& v) {
