@@ -7,18 +7,14 @@
 //   float dense[6 * dense] (x y z nx ny nz), sparse[6 * sparse], keypoints[3 * keypoints],
 //   descriptors[352 * keypoints];
 //   the SHA-256 (64 hex digits) of everything before it.
-#include <cctype>
 #include <cstdint>
-#include <cstring>
-#include <fstream>
-#include <iostream>
-#include <sstream>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
 #include "core/config.hpp"
 #include "core/io.hpp"
+#include "recognition/detail/cache_file.hpp"
 #include "recognition/detail/library_data.hpp"
 
 namespace modelseg::detail {
@@ -28,47 +24,19 @@ namespace {
 
 const char kMagic[] = "MODELSEG-LIBRARY 1\n";
 
-template <class T>
-void put(std::string& out, const T& v) {
-  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
-}
-
 void put_cloud(std::string& out, const ModelCloud& c) {
   for (const auto& p : c) {
     const float v[6] = {p.x, p.y, p.z, p.normal_x, p.normal_y, p.normal_z};
-    out.append(reinterpret_cast<const char*>(v), sizeof(v));
+    put_array(out, v, 6);
   }
 }
 
-struct Reader {
-  const std::string& s;
-  std::size_t pos;
-  bool ok = true;
-  template <class T>
-  T get() {
-    T v{};
-    if (pos + sizeof(T) > s.size()) {
-      ok = false;
-      return v;
-    }
-    std::memcpy(&v, s.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  bool floats(float* dst, std::size_t n) {
-    if (!ok || n > (s.size() - pos) / sizeof(float)) return ok = false;
-    std::memcpy(dst, s.data() + pos, n * sizeof(float));
-    pos += n * sizeof(float);
-    return true;
-  }
-};
-
-ModelCloudPtr get_cloud(Reader& r, std::uint64_t n) {
+ModelCloudPtr get_cloud(ByteReader& r, std::uint64_t n) {
   auto c = std::make_shared<ModelCloud>();
   c->resize(n);
   std::vector<float> v(6);
   for (std::uint64_t i = 0; i < n && r.ok; ++i) {
-    if (!r.floats(v.data(), 6)) break;
+    if (!r.array(v.data(), 6)) break;
     auto& p = (*c)[i];
     p.x = v[0], p.y = v[1], p.z = v[2], p.normal_x = v[3], p.normal_y = v[4], p.normal_z = v[5];
     p.curvature = 0.f;
@@ -103,26 +71,16 @@ CacheEntry cache_entry(const ModelInfo& info, const ModelLibraryConfig& config) 
   CacheEntry e;
   e.key = sha256_text(k.dump());
   const std::string where = sha256_text(fs::absolute(info.file).lexically_normal().string()).substr(0, 12);
-  std::string stem = info.name;
-  for (char& c : stem)
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  e.file = model_cache_dir(config) / (stem + "-" + where + ".bin");
+  e.file = model_cache_dir(config) / (file_safe(info.name) + "-" + where + ".bin");
   return e;
 }
 
 std::shared_ptr<LibraryModel> read_cached_model(const CacheEntry& entry, const ModelInfo& info) {
-  std::error_code ec;
-  if (!fs::exists(entry.file, ec)) return nullptr;
-  std::string bytes;
-  {
-    std::ifstream in(entry.file, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    bytes = s.str();
-  }
+  const std::optional<std::string> file = read_cache_file(entry.file);
+  if (!file) return nullptr;
+  const std::string& bytes = *file;
   auto corrupt = [&](const std::string& why) -> std::shared_ptr<LibraryModel> {
-    std::cerr << "modelseg: warning: model cache file " << entry.file.string() << " is corrupt ("
-              << why << "); rebuilding it\n";
+    warn_rebuilding("model cache", entry.file, "is corrupt (" + why + ")");
     return nullptr;
   };
   const std::size_t head = sizeof(kMagic) - 1;
@@ -130,9 +88,9 @@ std::shared_ptr<LibraryModel> read_cached_model(const CacheEntry& entry, const M
     return corrupt("bad header");
   const std::string key = bytes.substr(head, 64);
   if (key != entry.key) return nullptr;  // stale: another file content or configuration
+  if (!sealed(bytes)) return corrupt("checksum mismatch");
   const std::string body = bytes.substr(0, bytes.size() - 64);
-  if (sha256_text(body) != bytes.substr(bytes.size() - 64)) return corrupt("checksum mismatch");
-  Reader r{body, head + 65};
+  ByteReader r{body, head + 65};
   const auto n_dense = r.get<std::uint64_t>(), n_sparse = r.get<std::uint64_t>(),
              n_kp = r.get<std::uint64_t>();
   const double diameter = r.get<double>();
@@ -145,11 +103,11 @@ std::shared_ptr<LibraryModel> read_cached_model(const CacheEntry& entry, const M
   m->cloud = get_cloud(r, n_dense);
   m->sparse = get_cloud(r, n_sparse);
   m->keypoints.resize(n_kp);
-  for (auto& k : m->keypoints) r.floats(k.data(), 3);
+  for (auto& k : m->keypoints) r.array(k.data(), 3);
   m->descriptors.reset(new pcl::PointCloud<pcl::SHOT352>);
   m->descriptors->resize(n_kp);
   for (auto& d : *m->descriptors) {
-    r.floats(d.descriptor, kDescriptorLength);
+    r.array(d.descriptor, kDescriptorLength);
     std::fill(std::begin(d.rf), std::end(d.rf), 0.f);
   }
   if (!r.ok) return corrupt("truncated");
@@ -167,15 +125,9 @@ void write_cached_model(const CacheEntry& entry, const LibraryModel& m) {
   put<double>(out, m.info.diameter);
   put_cloud(out, *m.cloud);
   put_cloud(out, *m.sparse);
-  for (const auto& k : m.keypoints) out.append(reinterpret_cast<const char*>(k.data()), 3 * sizeof(float));
-  for (const auto& d : *m.descriptors)
-    out.append(reinterpret_cast<const char*>(d.descriptor), kDescriptorLength * sizeof(float));
-  out += sha256_text(out);
-  try {
-    write_text_atomic(entry.file, out);
-  } catch (const std::exception& e) {
-    std::cerr << "modelseg: warning: cannot write the model cache (" << e.what() << ")\n";
-  }
+  for (const auto& k : m.keypoints) put_array(out, k.data(), 3);
+  for (const auto& d : *m.descriptors) put_array(out, d.descriptor, kDescriptorLength);
+  write_sealed_cache_file(entry.file, std::move(out), "model cache");
 }
 
 }  // namespace modelseg::detail
