@@ -9,6 +9,7 @@
 #include <pcl/point_types.h>
 
 #include "recognition/normal_aware_sampling.hpp"
+#include "recognition/point_pair_cache.hpp"
 
 namespace modelseg {
 
@@ -26,6 +27,24 @@ PointPairTable::PointPairTable(std::vector<std::pair<std::uint64_t, PointPairEnt
     entries_.push_back(items[i].second);
   }
   offsets_.push_back(static_cast<std::uint32_t>(entries_.size()));
+}
+
+PointPairTable PointPairTable::from_parts(std::vector<std::uint64_t> keys, std::vector<std::uint32_t> offsets,
+                                          std::vector<PointPairEntry> entries, std::size_t points) {
+  auto fail = [](const char* why) { throw std::invalid_argument(std::string("point pair table: ") + why); };
+  if (offsets.size() != keys.size() + 1 || offsets.front() != 0 || offsets.back() != entries.size())
+    fail("offsets do not span the entries");
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (k > 0 && keys[k] <= keys[k - 1]) fail("keys not strictly ascending");
+    if (offsets[k + 1] < offsets[k]) fail("offsets decrease");
+  }
+  for (const auto& e : entries)
+    if (e.reference < 0 || static_cast<std::size_t>(e.reference) >= points) fail("reference out of range");
+  PointPairTable t;
+  t.keys_ = std::move(keys);
+  t.offsets_ = std::move(offsets);
+  t.entries_ = std::move(entries);
+  return t;
 }
 
 std::pair<const PointPairEntry*, const PointPairEntry*> PointPairTable::find(std::uint64_t key) const {
@@ -99,7 +118,12 @@ PointPairModelsPtr train_point_pair_models(const ModelLibrary& library, const Po
     }
     // Parallel inside (over reference points); the table is sorted, so the thread count does not
     // change it.
-    out->models[k] = train_point_pair_model(library.name(k), points, normals, library.info(k).diameter, config);
+    const double diameter = library.info(k).diameter;
+    out->models[k] =
+        library.config().use_cache
+            ? cached_point_pair_model(model_cache_dir(library.config()), library.name(k), points, normals, diameter,
+                                      config)
+            : train_point_pair_model(library.name(k), points, normals, diameter, config);
   }
   return out;
 }

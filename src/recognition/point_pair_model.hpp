@@ -82,6 +82,16 @@ class PointPairTable {
   int distinct_keys() const { return static_cast<int>(keys_.size()); }
   std::size_t entries() const { return entries_.size(); }
 
+  /// The stored parts (for the on-disk cache, recognition/point_pair_cache.hpp).
+  const std::vector<std::uint64_t>& sorted_keys() const { return keys_; }
+  const std::vector<std::uint32_t>& run_offsets() const { return offsets_; }
+  const std::vector<PointPairEntry>& all_entries() const { return entries_; }
+  /// A table from its stored parts; std::invalid_argument unless they form one (keys strictly
+  /// ascending, offsets one more than keys, from 0 up to entries.size() without decreasing,
+  /// every reference below `points`).
+  static PointPairTable from_parts(std::vector<std::uint64_t> keys, std::vector<std::uint32_t> offsets,
+                                   std::vector<PointPairEntry> entries, std::size_t points);
+
  private:
   std::vector<std::uint64_t> keys_;      ///< distinct keys, ascending
   std::vector<std::uint32_t> offsets_;   ///< keys_.size() + 1 run starts into entries_
@@ -98,6 +108,7 @@ struct PointPairModel {
   std::vector<Eigen::Vector3f> points;
   std::vector<Eigen::Vector3f> normals;  ///< unit, outward
   PointPairTable table;
+  bool from_cache = false;  ///< read from the on-disk cache (false: trained in this run)
 };
 
 /// Trains on oriented points (model frame, m, unit outward normals) of a model of `diameter` m.
@@ -106,7 +117,9 @@ PointPairModel train_point_pair_model(const std::string& name, const std::vector
                                       const PointPairModelConfig& config);
 
 /// One trained model per library model (its dense cloud, its catalogue diameter), in library
-/// order; trained in parallel over models, the same whatever the thread count.
+/// order; trained in parallel over reference points, the same whatever the thread count. When
+/// the library uses its on-disk cache (ModelLibraryConfig::use_cache), the tables are cached
+/// in the same folder (recognition/point_pair_cache.hpp).
 struct PointPairModels {
   PointPairModelConfig config;
   std::vector<PointPairModel> models;
