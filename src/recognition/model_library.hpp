@@ -8,6 +8,7 @@
 // model file's bytes and of every setting that changes the result. A second run with the same
 // models and settings reads the cache instead of sampling and describing again; a stale entry
 // (different key) is rebuilt; a corrupt one is reported on stderr, naming the file, and rebuilt.
+// ppf's point pair tables are cached in the same folder (recognition/point_pair_cache.hpp).
 //
 // The library is opaque (the point clouds and descriptors are PCL types); this header is
 // PCL-free. Code of this area reads the internals through recognition/detail/library_data.hpp.
@@ -83,7 +84,7 @@ struct ModelLibraryConfig {
             "views: flat-keypoint test distance (as the scene's; 0 = keep all)", 0.0, 0.1);
     v.field("min_relief_fraction", min_relief_fraction, "",
             "views: flat-keypoint test share (as the scene's)", 0.0, 1.0);
-    v.field("use_cache", use_cache, "", "read and write the on-disk descriptor cache");
+    v.field("use_cache", use_cache, "", "read and write the on-disk caches (descriptors, ppf's point pair tables)");
     v.field("cache_dir", cache_dir, "",
             "cache folder; empty = $MODELSEG_CACHE_DIR, else <repo>/.cache/modelseg");
   }
