@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -63,13 +64,17 @@ inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t si
   return path;
 }
 
-/// Runs `read`; the project's input errors are the expected outcome for bad bytes.
+/// Runs `read`; the project's input errors are the expected outcome for bad bytes. With
+/// $MODELSEG_FUZZ_VERBOSE set they are printed, to see how far a seed gets (`fuzz_x seed`).
 template <class F>
 int expect_clean_errors(F&& read) {
+  static const bool verbose = std::getenv("MODELSEG_FUZZ_VERBOSE") != nullptr;
   try {
     read();
-  } catch (const InputError&) {
-  } catch (const ConfigError&) {
+  } catch (const InputError& e) {
+    if (verbose) std::fprintf(stderr, "input error: %s\n", e.what());
+  } catch (const ConfigError& e) {
+    if (verbose) std::fprintf(stderr, "config error: %s\n", e.what());
   }
   return 0;
 }

@@ -26,7 +26,7 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (MODELSEG_FUZZ_PACKAGES=1 scripts/setup.sh)" >&2; exit 2; }
 
 all_targets=(fuzz_pcd_scene fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_models_json fuzz_groundtruth
-             fuzz_config fuzz_results fuzz_label_png)
+             fuzz_config fuzz_results fuzz_label_png fuzz_bop_import)
 read -r -a targets <<< "${TARGETS:-${all_targets[*]}}"
 
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMODELSEG_FUZZ=ON \

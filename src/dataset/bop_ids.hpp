@@ -53,6 +53,11 @@ nlohmann::json bop_ids_to_json(const BopIds& ids);
 /// InputError naming `file` on a malformed mapping.
 BopIds bop_ids_from_json(const nlohmann::json& j, const std::filesystem::path& file);
 
+/// `name` when it is one plain path component (not empty, ".", "..", nor holding '/', '\\' or
+/// NUL): the scene, category and model names a BOP import makes files and folders of. InputError
+/// naming `file` and saying `what` otherwise.
+const std::string& bop_plain_name(const std::string& name, const std::filesystem::path& file, const std::string& what);
+
 /// BOP's zero-padded 6-digit id, e.g. 7 -> "000007".
 std::string bop_id(int id);
 /// "obj_000007"

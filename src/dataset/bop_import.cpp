@@ -16,6 +16,7 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "dataset/bop_ids.hpp"
+#include "dataset/bop_import_json.hpp"
 #include "dataset/bop_io.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/png_io.hpp"
@@ -33,39 +34,6 @@ fs::path required(const fs::path& file, const std::string& what) {
   return file;
 }
 
-double number_at(const json& j, const char* key, const fs::path& file, const std::string& where) {
-  auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) throw InputError(file, where + ": \"" + key + "\" must be a number");
-  return it->get<double>();
-}
-
-/// Entries of a BOP per-image file ({"<im_id>": ...}) as sorted (im_id, value) pairs.
-std::vector<std::pair<int, json>> by_image(const json& j, const fs::path& file) {
-  if (!j.is_object()) throw InputError(file, "must be an object keyed by image id");
-  std::vector<std::pair<int, json>> out;
-  for (const auto& [k, v] : j.items()) {
-    try {
-      std::size_t used = 0;
-      const int id = std::stoi(k, &used);
-      if (used != k.size() || id < 0) throw std::invalid_argument(k);
-      out.emplace_back(id, v);
-    } catch (const std::exception&) {
-      throw InputError(file, "key \"" + k + "\" is not an image id");
-    }
-  }
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  return out;
-}
-
-/// A depth_scale (mm per depth unit) that is a positive finite number.
-double depth_scale_at(const json& j, const fs::path& file, const std::string& where) {
-  const double scale = number_at(j, "depth_scale", file, where);
-  if (!(scale > 0) || !std::isfinite(scale))
-    throw InputError(file, where + ": depth_scale is " + (std::ostringstream() << scale).str() +
-                               ", expected a positive number (mm per depth unit)");
-  return scale;
-}
-
 void check_size(const fs::path& file, int w, int h, int width, int height) {
   if (w != width || h != height)
     throw InputError(file, "image is " + std::to_string(w) + " x " + std::to_string(h) + ", expected " +
@@ -77,40 +45,24 @@ void check_size(const fs::path& file, int w, int h, int width, int height) {
 json import_models(const fs::path& bop, const fs::path& out_models, const std::map<int, std::string>& names,
                    std::map<int, std::string>& model_of) {
   const fs::path info_file = required(bop / "models" / "models_info.json", "BOP model information");
-  const json info = read_json(info_file);
-  if (!info.is_object()) throw InputError(info_file, "must be an object keyed by obj_id");
+  const std::vector<BopModelInfo> infos = parse_bop_models_info(read_json(info_file), info_file);
   fs::create_directories(out_models);
   json models = json::array();
-  for (const auto& [obj, e] : by_image(info, info_file)) {
-    const std::string where = "object " + std::to_string(obj);
-    const fs::path ply = required(bop / "models" / (bop_object_name(obj) + ".ply"), "model of " + where + " in " +
-                                                                                         info_file.string());
-    auto n = names.find(obj);
-    const std::string name = n != names.end() ? n->second : bop_object_name(obj);
-    model_of[obj] = name;
+  for (const BopModelInfo& e : infos) {
+    const std::string where = "object " + std::to_string(e.obj_id);
+    const fs::path ply = required(bop / "models" / (bop_object_name(e.obj_id) + ".ply"),
+                                  "model of " + where + " in " + info_file.string());
+    auto n = names.find(e.obj_id);
+    const std::string name = n != names.end() ? n->second : bop_object_name(e.obj_id);
+    model_of[e.obj_id] = name;
     fs::copy_file(ply, out_models / (name + ".ply"), fs::copy_options::overwrite_existing);
-    json m{{"name", name}, {"file", name + ".ply"}, {"units", "mm"},
-           {"diameter", number_at(e, "diameter", info_file, where)}, {"closed", false}};
-    if (e.contains("symmetries_discrete")) {
-      json d = json::array();
-      for (const auto& s : e["symmetries_discrete"]) {
-        if (!s.is_array() || s.size() != 16) throw InputError(info_file, where + ": a discrete symmetry must have 16 numbers");
-        json R = json::array(), t = json::array();
-        for (int k = 0; k < 12; ++k) (k % 4 == 3 ? t : R).push_back(s[std::size_t(k)]);
-        pose_from_bop(R, t, info_file, where + " symmetries_discrete");  // checks R
-        d.push_back(s);
-      }
-      m["symmetries_discrete"] = d;
-    }
-    if (e.contains("symmetries_continuous")) m["symmetries_continuous"] = e["symmetries_continuous"];
+    json m{{"name", name}, {"file", name + ".ply"}, {"units", "mm"}, {"diameter", e.diameter}, {"closed", false}};
+    if (e.symmetries_discrete) m["symmetries_discrete"] = *e.symmetries_discrete;
+    if (e.symmetries_continuous) m["symmetries_continuous"] = *e.symmetries_continuous;
     models.push_back(m);
   }
   return json{{"models", models}};
 }
-
-struct ImageSize {
-  int width = 0, height = 0;
-};
 
 }  // namespace
 
@@ -136,34 +88,27 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
     if (o.name.empty()) ids.dataset = old.dataset;
   }
   std::map<int, std::string> categories;
-  if (!o.categories.empty()) {
-    const json c = read_json(o.categories);
-    for (const auto& [scene, cat] : by_image(c, o.categories)) {
-      if (!cat.is_string()) throw InputError(o.categories, "category of scene " + std::to_string(scene) + " must be a string");
-      categories[scene] = cat.get<std::string>();
-    }
-  }
+  if (!o.categories.empty()) categories = parse_bop_categories(read_json(o.categories), o.categories);
 
   // Scenes of the split.
   std::vector<int> scenes = o.scenes;
   if (scenes.empty()) {
     for (const auto& d : fs::directory_iterator(split_dir)) {
       const std::string n = d.path().filename().string();
-      if (d.is_directory() && !n.empty() && std::all_of(n.begin(), n.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; })) scenes.push_back(std::stoi(n));
+      if (!d.is_directory() || n.empty() || !std::all_of(n.begin(), n.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; }))
+        continue;
+      if (n.size() > 9) throw InputError(d.path(), "scene folder name is no scene id an int holds");
+      scenes.push_back(std::stoi(n));
     }
     std::sort(scenes.begin(), scenes.end());
   }
   if (scenes.empty()) throw InputError(split_dir, "no scene folders (000001, ...) in the split");
 
-  ImageSize size;
   const fs::path camera_file = o.bop / "camera.json";
-  std::optional<double> default_depth_scale;  // camera.json's; none: every image must give one
-  if (fs::exists(camera_file)) {
-    const json c = read_json(camera_file);
-    size.width = int(number_at(c, "width", camera_file, "camera"));
-    size.height = int(number_at(c, "height", camera_file, "camera"));
-    if (c.contains("depth_scale")) default_depth_scale = depth_scale_at(c, camera_file, "camera");
-  }
+  // camera.json's size and depth_scale; without it the first depth image's size, and every
+  // image must give its depth_scale.
+  BopCamera size;
+  if (fs::exists(camera_file)) size = parse_bop_camera(read_json(camera_file), camera_file);
 
   write_bop_folder(out, [&](const fs::path& tmp) {
     std::map<int, std::string> model_of;
@@ -175,30 +120,21 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
     for (int scene_id : scenes) {
       const fs::path dir = split_dir / bop_id(scene_id);
       if (!fs::is_directory(dir)) throw InputError(dir, "scene folder not found");
-      const fs::path camera_json = required(dir / "scene_camera.json", "per-image camera intrinsics");
-      const fs::path gt_json = required(dir / "scene_gt.json", "ground-truth poses");
-      const json cams = read_json(camera_json);
-      const json gts = read_json(gt_json);
-      json infos;
-      const fs::path info_json = dir / "scene_gt_info.json";
-      if (fs::exists(info_json)) infos = read_json(info_json);
-      else summary.warnings.push_back(info_json.string() + ": missing; visible fractions set to 1");
+      BopSceneJson files;
+      files.camera_file = required(dir / "scene_camera.json", "per-image camera intrinsics");
+      files.gt_file = required(dir / "scene_gt.json", "ground-truth poses");
+      files.gt_info_file = dir / "scene_gt_info.json";
+      files.camera = read_json(files.camera_file);
+      files.gt = read_json(files.gt_file);
+      if (fs::exists(files.gt_info_file)) files.gt_info = read_json(files.gt_info_file);
+      else summary.warnings.push_back(files.gt_info_file.string() + ": missing; visible fractions set to 1");
+      // Every JSON file of the scene is checked before its first image is read.
+      const std::vector<BopGtImage> images = parse_bop_scene(files, size, camera_file);
       ++summary.scenes;
       bool warned_colour = false;
-      for (const auto& [im_id, gt_list] : by_image(gts, gt_json)) {
+      for (const BopGtImage& image : images) {
+        const int im_id = image.im_id;
         const std::string where = "image " + std::to_string(im_id);
-        const std::string key = std::to_string(im_id);
-        if (!cams.contains(key)) throw InputError(camera_json, "has no entry for " + where);
-        const json& cam = cams[key];
-        if (!cam.contains("cam_K") || !cam["cam_K"].is_array() || cam["cam_K"].size() != 9)
-          throw InputError(camera_json, where + ": cam_K must be 9 numbers");
-        // No stated scale is refused: guessing 1 mm per unit puts a 0.1 mm depth 10 times too far.
-        if (!cam.contains("depth_scale") && !default_depth_scale)
-          throw InputError(camera_json, where + ": no depth_scale, and " + camera_file.string() +
-                                            (fs::exists(camera_file) ? " has none" : " is missing") +
-                                            " (BOP: depth in mm = depth value x depth_scale)");
-        const double depth_scale =
-            cam.contains("depth_scale") ? depth_scale_at(cam, camera_json, where) : *default_depth_scale;
         const std::string stem = bop_id(im_id);
         const fs::path depth_png = required(dir / "depth" / (stem + ".png"), "depth image of " + where);
         const Gray16Image depth = read_png_gray16(depth_png);
@@ -206,7 +142,7 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
           throw InputError(depth_png, "holds " + std::to_string(depth.bit_depth) +
                                           "-bit samples; a BOP depth image is 16-bit (depth in units of "
                                           "depth_scale mm)");
-        if (size.width == 0) size = {depth.width, depth.height};
+        if (size.width == 0) size.width = depth.width, size.height = depth.height;
         check_size(depth_png, depth.width, depth.height, size.width, size.height);
 
         GroundTruth gt;
@@ -221,11 +157,9 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
         }
         CameraIntrinsics& in = gt.camera;
         in.width = size.width, in.height = size.height;
-        const json& K = cam["cam_K"];
-        in.fx = K[0].get<double>(), in.cx = K[2].get<double>(), in.fy = K[4].get<double>(), in.cy = K[5].get<double>();
-        if (!(in.fx > 0) || !(in.fy > 0)) throw InputError(camera_json, where + ": cam_K has no positive focal lengths");
-        if (cam.contains("cam_R_w2c") && cam.contains("cam_t_w2c"))
-          gt.camera_to_world = pose_from_bop(cam["cam_R_w2c"], cam["cam_t_w2c"], camera_json, where).inverse();
+        in.fx = image.fx, in.fy = image.fy, in.cx = image.cx, in.cy = image.cy;
+        if (image.camera_to_world) gt.camera_to_world = *image.camera_to_world;
+        const double depth_scale = image.depth_scale;
 
         // Cloud.
         SceneCloud cloud;
@@ -254,40 +188,31 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
               continue;
             }
             const double z = depth.pixels[i] * depth_scale / 1000.0;
-            p.x = float((u - in.cx) * z / in.fx);
-            p.y = float((v - in.cy) * z / in.fy);
-            p.z = float(z);
+            const double x = (u - in.cx) * z / in.fx, y = (v - in.cy) * z / in.fy;
+            // A scene's points are finite floats (dataset check --deep refuses any other).
+            const double limit = std::numeric_limits<float>::max();
+            if (!(std::abs(x) <= limit && std::abs(y) <= limit && std::abs(z) <= limit))
+              throw InputError(files.camera_file, where + ": pixel (" + std::to_string(u) + ", " + std::to_string(v) +
+                                                      ") of depth " + std::to_string(depth.pixels[i]) +
+                                                      " lies beyond a float's range (cam_K, depth_scale)");
+            p.x = float(x), p.y = float(y), p.z = float(z);
           }
 
         // Ground truth and labels.
-        if (!gt_list.is_array()) throw InputError(gt_json, where + " must be a list of instances");
-        const json info_list = infos.is_object() && infos.contains(key) ? infos[key] : json();
-        // A scene_gt_info.json that is there must describe every instance of scene_gt.json.
-        if (!infos.is_null() && (!info_list.is_array() || info_list.size() != gt_list.size()))
-          throw InputError(info_json, where + ": has " +
-                                          (info_list.is_array() ? std::to_string(info_list.size()) : std::string("no")) +
-                                          " instance entries, " + gt_json.string() + " has " +
-                                          std::to_string(gt_list.size()) + " (the files must list the same instances)");
         LabelImage labels(cloud.points.size(), 0);
-        for (std::size_t k = 0; k < gt_list.size(); ++k) {
-          const json& g = gt_list[k];
+        for (std::size_t k = 0; k < image.instances.size(); ++k) {
+          const BopGtInstance& b = image.instances[k];
           const std::string w = where + ", instance " + std::to_string(k);
           GroundTruthInstance inst;
           inst.id = int(k) + 1;
-          const int obj = int(number_at(g, "obj_id", gt_json, w));
-          auto mo = model_of.find(obj);
+          auto mo = model_of.find(b.obj_id);
           if (mo == model_of.end())
-            throw InputError(gt_json, w + ": obj_id " + std::to_string(obj) + " is not in models_info.json");
+            throw InputError(files.gt_file, w + ": obj_id " + std::to_string(b.obj_id) + " is not in models_info.json");
           inst.model = mo->second;
-          if (!g.contains("cam_R_m2c") || !g.contains("cam_t_m2c")) throw InputError(gt_json, w + ": no cam_R_m2c / cam_t_m2c");
-          inst.pose = pose_from_bop(g["cam_R_m2c"], g["cam_t_m2c"], gt_json, w);
-          inst.visible_fraction = 1.0;
-          if (info_list.is_array() && k < info_list.size()) {
-            const json& e = info_list[k];
-            inst.visible_fraction = std::clamp(number_at(e, "visib_fract", info_json, w), 0.0, 1.0);
-            if (e.contains("px_count_visib")) inst.visible_pixels = e["px_count_visib"].get<int>();
-            if (e.contains("px_count_all")) inst.unoccluded_pixels = e["px_count_all"].get<int>();
-          }
+          inst.pose = b.pose;
+          inst.visible_fraction = b.visible_fraction;
+          inst.visible_pixels = b.visible_pixels;
+          inst.unoccluded_pixels = b.unoccluded_pixels;
           const fs::path mask_png =
               required(dir / "mask_visib" / (stem + "_" + bop_id(int(k)) + ".png"), "visible mask of " + w);
           const Gray16Image mask = read_png_gray16(mask_png);

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <functional>
+#include <map>
 
 #include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
@@ -16,7 +18,9 @@
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
 #include "dataset/bop_export.hpp"
+#include "dataset/bop_ids.hpp"
 #include "dataset/bop_import.hpp"
+#include "dataset/bop_import_json.hpp"
 #include "dataset/dataset.hpp"
 #include "dataset/png_io.hpp"
 #include "dataset/scene_cloud.hpp"
@@ -210,12 +214,18 @@ TEST(BopBadInput, EightBitDepthIsRefused) {
   expect_bad(d, "000001/depth/000001.png", "holds 8-bit samples; a BOP depth image is 16-bit");
 }
 
-TEST(BopBadInput, ZeroDepthScaleIsRefused) {
-  const fs::path d = copy_of_export("scale0");
+/// simple_01 as a BOP folder whose image gives `depth_scale` in scene_camera.json.
+fs::path export_with_depth_scale(const std::string& tag, double depth_scale) {
+  const fs::path d = copy_of_export(tag);
   const fs::path f = d / "test" / "000001" / "scene_camera.json";
   json cam = read_json(f);
-  cam["1"]["depth_scale"] = 0;
+  cam["1"]["depth_scale"] = depth_scale;
   write_json_atomic(f, cam);
+  return d;
+}
+
+TEST(BopBadInput, ZeroDepthScaleIsRefused) {
+  const fs::path d = export_with_depth_scale("scale0", 0);
   expect_bad(d, "000001/scene_camera.json", "image 1: depth_scale is 0, expected a positive number");
   json c = read_json(d / "camera.json");
   c["depth_scale"] = 0;
@@ -241,6 +251,139 @@ TEST(BopBadInput, GtInfoShorterThanGtIsRefused) {
   info["1"].erase(info["1"].size() - 1);
   write_json_atomic(f, info);
   expect_bad(d, "000001/scene_gt_info.json", "image 1: has " + std::to_string(info["1"].size()) + " instance entries");
+}
+
+// ---- the JSON files, parsed alone (what fuzz_bop_import runs) ---------------------------------
+
+/// The InputError of `f` ("no error" when there is none).
+std::string parse_error(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+/// A scene of one image with one instance, as export-bop writes it.
+BopSceneJson one_image_scene() {
+  BopSceneJson s;
+  s.camera = json::parse(R"({"1": {"cam_K": [525, 0, 319.5, 0, 525, 239.5, 0, 0, 1], "depth_scale": 0.1}})");
+  s.gt = json::parse(R"({"1": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [10, -20, 900], "obj_id": 3}]})");
+  s.gt_info = json::parse(R"({"1": [{"visib_fract": 0.75, "px_count_visib": 300, "px_count_all": 400}]})");
+  s.camera_file = "s/scene_camera.json", s.gt_file = "s/scene_gt.json", s.gt_info_file = "s/scene_gt_info.json";
+  return s;
+}
+
+TEST(BopJson, AValidSceneGivesItsIntrinsicsPosesAndCounts) {
+  const std::vector<BopGtImage> images = parse_bop_scene(one_image_scene(), {}, "camera.json");
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0].im_id, 1);
+  EXPECT_DOUBLE_EQ(images[0].fx, 525.0);
+  EXPECT_DOUBLE_EQ(images[0].cy, 239.5);
+  EXPECT_DOUBLE_EQ(images[0].depth_scale, 0.1);
+  ASSERT_EQ(images[0].instances.size(), 1u);
+  const BopGtInstance& i = images[0].instances[0];
+  EXPECT_EQ(i.obj_id, 3);
+  EXPECT_NEAR(i.pose.translation().z(), 0.9, 1e-12);  // mm -> m
+  EXPECT_DOUBLE_EQ(i.visible_fraction, 0.75);
+  EXPECT_EQ(i.visible_pixels, 300);
+  EXPECT_EQ(i.unoccluded_pixels, 400);
+}
+
+// A number an int cannot hold was cast to int (undefined behaviour: UBSan float-cast-overflow),
+// a value of another type escaped as the JSON library's type_error.
+TEST(BopJson, NumbersAnIntCannotHoldAndValuesOfTheWrongTypeAreInputErrors) {
+  EXPECT_EQ(parse_error([] { parse_bop_camera(json::parse(R"({"width": 1e300, "height": 480})"), "camera.json"); }),
+            "camera.json: camera: \"width\" is 1e+300, expected a whole number of at least 1");
+  EXPECT_EQ(parse_error([] { parse_bop_camera(json::parse(R"({"width": 640.5, "height": 480})"), "camera.json"); }),
+            "camera.json: camera: \"width\" is 640.5, expected a whole number of at least 1");
+  const BopCamera c = parse_bop_camera(json::parse(R"({"width": 640.0, "height": 480, "depth_scale": 0.1})"), "camera.json");
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_DOUBLE_EQ(c.depth_scale.value_or(0), 0.1);
+
+  BopSceneJson s = one_image_scene();
+  s.gt["1"][0]["obj_id"] = 3e12;
+  EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+            "s/scene_gt.json: image 1, instance 0: \"obj_id\" is 3000000000000.0, expected a whole number of at least 0");
+  s = one_image_scene();
+  s.camera["1"]["cam_K"][4] = "525";
+  EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+            "s/scene_camera.json: image 1: cam_K must be 9 finite numbers");
+  s = one_image_scene();
+  s.gt_info["1"][0]["px_count_visib"] = "many";
+  EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+            "s/scene_gt_info.json: image 1, instance 0: \"px_count_visib\" must be a number");
+  s = one_image_scene();
+  s.gt_info["1"][0]["px_count_all"] = -4;
+  EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+            "s/scene_gt_info.json: image 1, instance 0: \"px_count_all\" is -4, expected a whole number of at least 0");
+  EXPECT_EQ(parse_error([] { parse_bop_models_info(json::parse(R"({"1": {"diameter": 5, "symmetries_discrete": 7}})"), "mi.json"); }),
+            "mi.json: object 1: symmetries_discrete must be a list");
+}
+
+// "1" and "01" were both image 1: the image was converted twice, the second overwriting the first.
+TEST(BopJson, KeysThatAreNoIdOrTheSameIdAreRefused) {
+  BopSceneJson s = one_image_scene();
+  s.gt["01"] = s.gt["1"];
+  EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+            "s/scene_gt.json: keys \"01\" and \"1\" are the same id 1");
+  for (const char* key : {" 1", "+1", "1e2", "", "99999999999"}) {
+    s = one_image_scene();
+    s.gt[key] = s.gt["1"];
+    EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
+              "s/scene_gt.json: key \"" + std::string(key) + "\" is not an id (decimal digits)");
+  }
+  EXPECT_EQ(parse_bop_categories(json::parse(R"({"7": "clutter", "12": "simple"})"), "c.json"),
+            (std::map<int, std::string>{{7, "clutter"}, {12, "simple"}}));
+}
+
+// The names in bop.json and a category file become folders and files of the imported dataset:
+// "../x" wrote outside the output folder; a fractional or huge id was cast to int.
+TEST(BopJson, NamesThatAreNoPlainFileNameAndIdsThatAreNoIdsAreRefused) {
+  EXPECT_EQ(parse_error([] { parse_bop_categories(json::parse(R"({"1": "../../elsewhere"})"), "c.json"); }),
+            "c.json: category of scene 1 \"../../elsewhere\" is not a plain file name (it names files of the dataset)");
+  const auto mapping = [](const std::string& image, const std::string& objects) {
+    return json::parse(R"({"dataset": "d", "split": "test", "images": [)" + image + R"(], "objects": )" + objects + "}");
+  };
+  const std::string good = R"({"scene": "s1", "category": "c", "scene_id": 1, "im_id": 2})";
+  const BopIds ids = bop_ids_from_json(mapping(good, R"({"m": 4})"), "bop.json");
+  ASSERT_EQ(ids.images.size(), 1u);
+  EXPECT_EQ(ids.images[0].im_id, 2);
+  EXPECT_EQ(ids.objects.at("m"), 4);
+  EXPECT_EQ(parse_error([&] {
+              bop_ids_from_json(mapping(R"({"scene": "s1", "category": "..", "scene_id": 1, "im_id": 2})", "{}"), "bop.json");
+            }),
+            "bop.json: malformed BOP mapping: images[0].category \"..\" is not a plain file name (it names files of the dataset)");
+  EXPECT_EQ(parse_error([&] { bop_ids_from_json(mapping(good, R"({"a/b": 1})"), "bop.json"); }),
+            "bop.json: malformed BOP mapping: objects: model name \"a/b\" is not a plain file name (it names files of the "
+            "dataset)");
+  EXPECT_EQ(parse_error([&] {
+              bop_ids_from_json(mapping(R"({"scene": "s1", "category": "c", "scene_id": 1e300, "im_id": 2})", "{}"), "bop.json");
+            }),
+            "bop.json: malformed BOP mapping: images[0].scene_id is 1e+300, expected an id (a whole number from 0)");
+  EXPECT_EQ(parse_error([&] { bop_ids_from_json(mapping(good, R"({"m": "4"})"), "bop.json"); }),
+            "bop.json: malformed BOP mapping: objects.m is \"4\", expected an id (a whole number from 0)");
+  EXPECT_EQ(parse_error([&] { bop_ids_from_json(json::parse("[]"), "bop.json"); }),
+            "bop.json: malformed BOP mapping: must be a JSON object");
+}
+
+TEST(BopBadInput, ACategoryOutsideTheOutputFolderIsRefusedAndNothingIsWritten) {
+  const fs::path d = copy_of_export("escape");
+  json ids = read_json(d / "bop.json");
+  // The scene would go to OUT.tmp/scenes/<category>/, i.e. beside OUT.
+  const std::string escaped = "escaped_" + std::to_string(::getpid());
+  ids["images"][0]["category"] = "../../" + escaped;
+  write_json_atomic(d / "bop.json", ids);
+  expect_bad(d, "bop.json", "images[0].category \"../../" + escaped + "\" is not a plain file name");
+  EXPECT_FALSE(fs::exists(fs::temp_directory_path() / escaped));
+}
+
+TEST(BopBadInput, ADepthScaleThatPutsPointsBeyondAFloatIsRefused) {
+  const fs::path d = export_with_depth_scale("farpoints", 1e300);
+  expect_bad(d, "000001/scene_camera.json", "image 1: pixel (");
+  expect_bad(d, "000001/scene_camera.json", "lies beyond a float's range (cam_K, depth_scale)");
 }
 
 TEST(BopBadInput, OutputFolderInUse) {
