@@ -177,7 +177,7 @@ if(MODELSEG_FUZZ)
   set(MODELSEG_FUZZ_READER_SOURCES
       dataset/scene_cloud.cpp dataset/scene_io.cpp dataset/cloud_fields.cpp dataset/groundtruth.cpp dataset/png_io.cpp
       dataset/bop_import_json.cpp dataset/bop_io.cpp dataset/bop_ids.cpp dataset/dataset.cpp
-      models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp models/stl_ascii.cpp
+      models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp models/stl_ascii.cpp bench/sweep_grid.cpp
       report/compare.cpp report/comparability.cpp report/records.cpp report/csv.cpp
       evaluation/segmentation_metrics.cpp evaluation/contingency.cpp evaluation/boundary.cpp)
   list(TRANSFORM MODELSEG_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/)

@@ -26,7 +26,7 @@ export CCACHE_BASEDIR="${CCACHE_BASEDIR:-$here}"
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (MODELSEG_FUZZ_PACKAGES=1 scripts/setup.sh)" >&2; exit 2; }
 
 all_targets=(fuzz_pcd_scene fuzz_mesh_ply fuzz_mesh_stl fuzz_mesh_obj fuzz_models_json fuzz_groundtruth
-             fuzz_config fuzz_results fuzz_label_png fuzz_bop_import)
+             fuzz_config fuzz_results fuzz_label_png fuzz_bop_import fuzz_sweep_grid)
 read -r -a targets <<< "${TARGETS:-${all_targets[*]}}"
 
 CC=clang CXX=clang++ cmake -S "$here" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DMODELSEG_FUZZ=ON \
@@ -44,6 +44,7 @@ seeds() {
     fuzz_config) ls "$here"/benchmarks/*.json ;;
     fuzz_results) ls "$here"/results/reference-ci/results.json "$here"/results/reference-ci/scenes/*.json | head -8 ;;
     fuzz_label_png) ls "$here"/groundtruth/*.labels.png | head -6 ;;
+    fuzz_sweep_grid) ls "$here"/benchmarks/sweeps/*.json ;;
   esac
   [[ -d "$here/fuzz/seeds/$1" ]] && find "$here/fuzz/seeds/$1" -type f
   true

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "bench/stage_cache.hpp"
@@ -65,8 +66,11 @@ std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const fs::path& out
                                       std::ostream* progress) {
   check_bench_output_dir(out);
   std::vector<RunUnit> units;
-  const std::size_t n = grid.settings.size(), step = std::max<std::size_t>(1, n / 10);
-  for (const auto& s : grid.settings) {
+  const std::size_t n = grid.size(), step = std::max<std::size_t>(1, n / 10);
+  std::set<std::string> hashes;
+  for (std::size_t k = 0; k < n; ++k) {
+    const SweepSetting s = grid.setting(k);
+    check_sweep_setting_hash(grid, s, hashes);
     units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume));
     if (progress && n > 1 && (units.size() % step == 0 || units.size() == n))
       *progress << "sweep: planned " << units.size() << "/" << n << " settings\n" << std::flush;

@@ -38,8 +38,9 @@ struct RunUnit {
   BenchPlan plan;
 };
 
-/// The units of a sweep: plan_bench for every setting into out/<hash> (bad input throws before
-/// any work).
+/// The units of a sweep: plan_bench for every setting into out/<hash>, each setting made from the
+/// grid as it is planned (bad input throws before any work: a setting whose configuration is
+/// refused, a setting twice).
 /// `out` is checked once; a setting's folder is made when the setting starts (run_units).
 /// `progress` (if given) hears how far the planning is.
 std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const std::filesystem::path& out, bool resume,

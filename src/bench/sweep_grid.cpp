@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <set>
+#include <stdexcept>
 
 #include "core/config.hpp"
 #include "core/error.hpp"
@@ -20,20 +21,32 @@ const char* const kUnsweepable[] = {"dataset", "scenes", "categories", "methods"
   throw ConfigError(source + ": " + what);
 }
 
-/// "a.b.c" -> "/a/b/c"; ConfigError on an empty part.
-json::json_pointer pointer_of(const std::string& dotted, const std::string& source) {
+/// "a.b.c" -> {"a", "b", "c"}; ConfigError on an empty part.
+std::vector<std::string> path_of(const std::string& dotted, const std::string& source) {
   if (dotted.empty()) fail(source, "product has an empty parameter name");
-  std::string p;
+  std::vector<std::string> parts;
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = dotted.find('.', start);
-    const std::string part = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (part.empty()) fail(source, "product parameter \"" + dotted + "\" is not a dotted config path");
-    p += "/" + part;
+    parts.push_back(dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (parts.back().empty()) fail(source, "product parameter \"" + dotted + "\" is not a dotted config path");
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
-  return json::json_pointer(p);
+  return parts;
+}
+
+/// j[a][b][c] = value for the path {a, b, c}, making the objects on the way (the grid's checks
+/// leave no other value on a product key's path).
+void set_path(json& j, const std::vector<std::string>& path, const json& value) {
+  json* at = &j;
+  for (const auto& part : path) at = &(*at)[part];
+  *at = value;
+}
+
+/// Whether dotted path `a` is `b` or lies inside it ("x.y" inside "x").
+bool within(const std::string& a, const std::string& b) {
+  return a.size() >= b.size() && a.compare(0, b.size(), b) == 0 && (a.size() == b.size() || a[b.size()] == '.');
 }
 
 /// Dotted paths of the leaves of a nested partial config.
@@ -76,16 +89,46 @@ std::size_t sweep_grid_size(const json& grid, const std::string& source, std::st
   return n;
 }
 
+std::size_t SweepGrid::size() const {
+  std::size_t n = explicit_settings.size();
+  for (const Axis& a : product) n = (n > SIZE_MAX / a.values.size()) ? SIZE_MAX : n * a.values.size();
+  return n;
+}
+
+SweepSetting SweepGrid::setting(std::size_t k) const {
+  // k = i * P + point, the point's digits in mixed radix with the last key varying fastest.
+  std::vector<std::size_t> digit(product.size());
+  for (std::size_t a = product.size(); a-- > 0;) {
+    const std::size_t n = product[a].values.size();
+    digit[a] = k % n;
+    k /= n;
+  }
+  if (k >= explicit_settings.size()) throw std::out_of_range("sweep setting beyond the grid");
+  nlohmann::json point = nlohmann::json::object();
+  for (std::size_t a = 0; a < product.size(); ++a) set_path(point, product[a].path, product[a].values[digit[a]]);
+  SweepSetting s;
+  s.overrides = explicit_settings[k];
+  s.overrides.merge_patch(point);
+  s.config = checked(s.overrides, source, base);
+  s.hash = sha256_text(s.overrides.dump()).substr(0, 10);
+  return s;
+}
+
+void check_sweep_setting_hash(const SweepGrid& grid, const SweepSetting& s, std::set<std::string>& seen) {
+  if (!seen.insert(s.hash).second) fail(grid.source, "the setting " + s.overrides.dump() + " appears twice");
+}
+
 SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, const BenchConfig& base,
                                std::size_t max_settings) {
   SweepGrid g;
   g.source = source;
   g.json = grid;
+  g.base = base;
   if (!grid.is_object()) fail(source, "a grid must be a JSON object with \"product\" and/or \"settings\"");
   for (auto it = grid.begin(); it != grid.end(); ++it)
     if (it.key() != "product" && it.key() != "settings")
       fail(source, it.key() + " is not a known key (a grid has \"product\" and/or \"settings\")");
-  // The size first, from the lists' lengths: a huge grid is refused before it is expanded.
+  // The size first, from the lists' lengths: a huge grid is refused before anything else.
   std::string shape;
   const std::size_t size = sweep_grid_size(grid, source, &shape);
   if (size > max_settings)
@@ -97,73 +140,66 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
                      std::to_string(size) + " to run it");
 
   // The explicit settings ({} when there are none: the product alone).
-  std::vector<json> explicit_settings;
+  std::set<std::string> parameters;
+  std::vector<std::set<std::string>> setting_leaves;
   if (grid.contains("settings")) {
     const json& s = grid.at("settings");
     if (!s.is_array()) fail(source, "settings must be a list of partial configurations");
     if (s.empty()) fail(source, "settings is empty: the grid has no setting to run");
     for (std::size_t i = 0; i < s.size(); ++i) {
       checked(s[i], source + " settings[" + std::to_string(i) + "]", base);
-      explicit_settings.push_back(s[i]);
+      g.explicit_settings.push_back(s[i]);
     }
   } else {
-    explicit_settings.push_back(json::object());
+    g.explicit_settings.push_back(json::object());
+  }
+  for (const json& s : g.explicit_settings) {
+    setting_leaves.emplace_back();
+    leaves(s, "", setting_leaves.back());
+    parameters.insert(setting_leaves.back().begin(), setting_leaves.back().end());
   }
 
-  // The product's points, each a nested partial config.
-  std::vector<json> points{json::object()};
+  // The product's keys, each value checked once, named by its position and itself.
   if (grid.contains("product")) {
     const json& p = grid.at("product");
     if (!p.is_object()) fail(source, "product must map config paths to lists of values");
     if (p.empty()) fail(source, "product is empty: the grid has no parameter to sweep");
+    std::vector<std::string> keys;
     for (auto it = p.begin(); it != p.end(); ++it) {
       const std::string what = source + " product \"" + it.key() + "\"";
-      const json::json_pointer ptr = pointer_of(it.key(), source);
+      SweepGrid::Axis axis{path_of(it.key(), source), it.value()};
       if (!it.value().is_array()) fail(what, "must be a list of values");
       if (it.value().empty()) fail(what, "has no values: the grid would be empty");
+      for (const auto& other : keys)  // sorted: a key inside another comes after it
+        if (within(it.key(), other))
+          fail(what, "lies inside product parameter \"" + other + "\"; give it in one place only");
       const std::size_t n = it.value().size();
-      for (std::size_t v = 0; v < n; ++v) {  // each value once, named by its position and itself
+      for (std::size_t v = 0; v < n; ++v) {
         json single = json::object();
-        single[ptr] = it.value()[v];
+        set_path(single, axis.path, it.value()[v]);
         checked(single,
                 what + " position " + std::to_string(v + 1) + " of " + std::to_string(n) + " (value " +
                     quote_cut(it.value()[v].dump(), 80) + ")",
                 base);
+        // No explicit setting may set what the value sets, nor a part or a whole of it.
+        std::set<std::string> theirs;
+        leaves(single, "", theirs);
+        for (std::size_t i = 0; i < setting_leaves.size(); ++i)
+          for (const auto& mine : setting_leaves[i])
+            for (const auto& k : theirs)
+              if (within(mine, k) || within(k, mine))
+                fail(source + " settings[" + std::to_string(i) + "]",
+                     mine + (mine == k ? " is also a product parameter"
+                                       : " and product parameter " + k + " overlap (one lies inside the other)") +
+                         "; give it in one place only");
+        parameters.insert(theirs.begin(), theirs.end());
       }
-      std::vector<json> next;
-      for (const json& point : points)
-        for (std::size_t v = 0; v < it.value().size(); ++v) {
-          json q = point;
-          q[ptr] = it.value()[v];
-          next.push_back(q);
-        }
-      points = std::move(next);
+      keys.push_back(it.key());
+      g.product.push_back(std::move(axis));
     }
   }
   if (!grid.contains("product") && !grid.contains("settings"))
     fail(source, "the grid is empty (give \"product\" and/or \"settings\")");
-
-  std::set<std::string> parameters, hashes;
-  for (std::size_t i = 0; i < explicit_settings.size(); ++i)
-    for (const json& point : points) {
-      json overrides = explicit_settings[i];
-      std::set<std::string> mine, theirs;
-      leaves(overrides, "", mine);
-      leaves(point, "", theirs);
-      for (const auto& k : theirs)
-        if (mine.count(k))
-          fail(source + " settings[" + std::to_string(i) + "]",
-               k + " is also a product parameter; give it in one place only");
-      overrides.merge_patch(point);
-      SweepSetting s;
-      s.overrides = overrides;
-      s.config = checked(overrides, source, base);
-      s.hash = sha256_text(overrides.dump()).substr(0, 10);
-      if (!hashes.insert(s.hash).second)
-        fail(source, "the setting " + overrides.dump() + " appears twice");
-      leaves(overrides, "", parameters);
-      g.settings.push_back(std::move(s));
-    }
   g.parameters.assign(parameters.begin(), parameters.end());
   return g;
 }

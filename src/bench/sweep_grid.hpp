@@ -14,6 +14,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,11 +30,26 @@ struct SweepSetting {
   BenchConfig config;          ///< base + overrides
 };
 
+/// A grid, checked, whose settings are made one at a time: setting k is decoded from k (explicit
+/// setting k / P, then the product's point k % P in mixed radix, the last key varying fastest),
+/// so a grid's memory is its lists', whatever its size.
 struct SweepGrid {
   std::string source;                    ///< the grid file (for messages and sweep.json)
   nlohmann::json json;                   ///< the grid as read
   std::vector<std::string> parameters;   ///< dotted paths of every swept key, sorted
-  std::vector<SweepSetting> settings;    ///< in grid order
+  BenchConfig base;                      ///< the configuration the overrides apply to
+  std::vector<nlohmann::json> explicit_settings;  ///< "settings", or {} alone without it
+  struct Axis {
+    std::vector<std::string> path;       ///< the dotted key's parts
+    nlohmann::json values;               ///< the key's list of values
+  };
+  std::vector<Axis> product;             ///< "product"'s keys in sorted order
+
+  /// The number of settings (explicit settings x the product's points).
+  std::size_t size() const;
+  /// Setting k (0 <= k < size()), in grid order; ConfigError when the combination's
+  /// configuration is refused.
+  SweepSetting setting(std::size_t k) const;
 };
 
 /// How many settings a sweep runs unless `--max-settings` allows more: each setting is planned
@@ -47,12 +63,18 @@ inline constexpr std::size_t kDefaultMaxSettings = 1000;
 std::size_t sweep_grid_size(const nlohmann::json& grid, const std::string& source, std::string* shape = nullptr);
 
 /// Reads and checks a grid file; ConfigError / InputError naming the file and the problem. A
-/// grid of more than `max_settings` settings is refused before it is expanded (the message
-/// says its size and how to allow it: --max-settings).
+/// grid of more than `max_settings` settings is refused first (the message says its size and
+/// how to allow it: --max-settings). Every value and explicit setting is checked here, and that
+/// no setting and product key set the same part of the configuration; the settings themselves
+/// are made by SweepGrid::setting, and check_sweep_setting_hash finds two that are the same.
 SweepGrid load_sweep_grid(const std::filesystem::path& file, const BenchConfig& base,
                           std::size_t max_settings = kDefaultMaxSettings);
 SweepGrid sweep_grid_from_json(const nlohmann::json& grid, const std::string& source,
                                const BenchConfig& base, std::size_t max_settings = kDefaultMaxSettings);
+
+/// Records `s`'s hash among `seen`; ConfigError naming the grid when a setting had it already
+/// (the same setting twice, e.g. a value repeated in a list).
+void check_sweep_setting_hash(const SweepGrid& grid, const SweepSetting& s, std::set<std::string>& seen);
 
 /// Dotted paths of the leaves of partial configurations (the swept parameters), sorted.
 std::vector<std::string> swept_parameters(const std::vector<nlohmann::json>& overrides);

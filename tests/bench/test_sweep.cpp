@@ -133,22 +133,22 @@ std::string error_of(const std::function<void()>& f) {
 TEST(SweepGrid, ProductTimesSettingsWithStableHashesAndEffectiveValues) {
   const BenchConfig base;
   const SweepGrid g = sweep_grid_from_json(kGrid, "grid.json", base);
-  ASSERT_EQ(g.settings.size(), 4u);  // 2 settings x 2 product values
+  ASSERT_EQ(g.size(), 4u);  // 2 settings x 2 product values
   EXPECT_EQ(g.parameters, (std::vector<std::string>{"evaluation.matching.confusion_distance",
                                                     "evaluation.matching.metric"}));
-  EXPECT_DOUBLE_EQ(g.settings[1].config.evaluation.matching.confusion_distance, 2.0);
-  EXPECT_EQ(g.settings[1].config.evaluation.matching.metric, "mssd");
-  EXPECT_EQ(g.settings[3].config.evaluation.matching.metric, "te_re");
+  EXPECT_DOUBLE_EQ(g.setting(1).config.evaluation.matching.confusion_distance, 2.0);
+  EXPECT_EQ(g.setting(1).config.evaluation.matching.metric, "mssd");
+  EXPECT_EQ(g.setting(3).config.evaluation.matching.metric, "te_re");
   std::set<std::string> hashes;
-  for (const auto& s : g.settings) {
-    EXPECT_EQ(s.hash.size(), 10u);
-    hashes.insert(s.hash);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(g.setting(k).hash.size(), 10u);
+    hashes.insert(g.setting(k).hash);
   }
   EXPECT_EQ(hashes.size(), 4u);
   // Same grid, same hashes; the effective value of a key a setting leaves alone is the base's.
   const SweepGrid again = sweep_grid_from_json(kGrid, "other.json", base);
-  EXPECT_EQ(again.settings[2].hash, g.settings[2].hash);
-  EXPECT_EQ(setting_value(g.settings[0].overrides, to_json(g.settings[0].config),
+  EXPECT_EQ(again.setting(2).hash, g.setting(2).hash);
+  EXPECT_EQ(setting_value(g.setting(0).overrides, to_json(g.setting(0).config),
                           "evaluation.matching.metric"),
             json("mssd"));
 }
@@ -197,8 +197,109 @@ TEST(SweepGrid, AGridOverTheLimitIsRefusedBeforeItIsExpanded) {
       << e;
   EXPECT_NE(e.find("give --max-settings 1000000"), std::string::npos) << e;
   // Within a limit that allows it, a grid runs as before.
-  EXPECT_EQ(sweep_grid_from_json(kGrid, "g.json", {}, 4).settings.size(), 4u);
+  EXPECT_EQ(sweep_grid_from_json(kGrid, "g.json", {}, 4).size(), 4u);
   EXPECT_NE(error_of([&] { sweep_grid_from_json(kGrid, "g.json", {}, 3); }).find("has 4 settings"), std::string::npos);
+}
+
+// Setting k is decoded from k, the last product key varying fastest, the explicit settings
+// slowest: the order the grid was once expanded in.
+TEST(SweepGrid, SettingKIsDecodedInGridOrder) {
+  const json grid = json::parse(R"({
+    "product": {"point_based.labeling.k": [1, 2, 3], "evaluation.matching.confusion_distance": [0.5, 2.0]},
+    "settings": [{}, {"evaluation": {"matching": {"metric": "te_re"}}}]
+  })");
+  const SweepGrid g = sweep_grid_from_json(grid, "g.json", {});
+  ASSERT_EQ(g.size(), 12u);
+  std::vector<std::string> got;
+  for (std::size_t k = 0; k < g.size(); ++k) got.push_back(g.setting(k).overrides.dump());
+  std::vector<std::string> expected;
+  for (const char* metric : {"", R"("metric":"te_re")"})
+    for (const char* d : {"0.5", "2.0"})
+      for (const char* k : {"1", "2", "3"})
+        expected.push_back(std::string(R"({"evaluation":{"matching":{"confusion_distance":)") + d +
+                           (*metric ? std::string(",") + metric : std::string()) + R"(}},"point_based":{"labeling":{"k":)" +
+                           k + "}}}");
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(g.setting(7).config.point_based.labeling.k, 2);
+  EXPECT_EQ(g.setting(7).config.evaluation.matching.metric, "te_re");
+  EXPECT_DOUBLE_EQ(g.setting(7).config.evaluation.matching.confusion_distance, 0.5);
+}
+
+// A grid of 10^12 settings, allowed by --max-settings, is read, sized and decoded at any k
+// without its settings being made: a product made whole would not fit in memory.
+TEST(SweepGrid, AHugeAllowedGridIsSizedAndDecodedWithoutExpandingIt) {
+  json grid;
+  const std::pair<const char*, int> axes[] = {{"library.descriptor.threads", 0},
+                                              {"library.sampling.normal_neighbours", 3},
+                                              {"library.sampling.seed", 0},
+                                              {"library.views", 1},
+                                              {"point_based.generator.matching.projected_dimensions", 1},
+                                              {"point_based.scene.normal_neighbours", 3}};
+  for (const auto& [key, first] : axes)
+    for (int v = 0; v < 100; ++v) grid["product"][key].push_back(first + v);
+  const std::size_t size = 1000000000000u;  // 100^6
+  EXPECT_EQ(sweep_grid_size(grid, "g.json"), size);
+  const double t0 = wall_seconds();
+  const SweepGrid g = sweep_grid_from_json(grid, "g.json", {}, size);
+  EXPECT_EQ(g.size(), size);
+  // 123456789012 = digits 12 34 56 78 90 12 in base 100, the first key's digit first.
+  const SweepSetting s = g.setting(123456789012u);
+  EXPECT_EQ(s.config.library.descriptor.threads, 12);
+  EXPECT_EQ(s.config.library.sampling.normal_neighbours, 3 + 34);
+  EXPECT_EQ(s.config.library.sampling.seed, 56);
+  EXPECT_EQ(s.config.library.views, 1 + 78);
+  EXPECT_EQ(s.config.point_based.generator.matching.projected_dimensions, 1 + 90);
+  EXPECT_EQ(s.config.point_based.scene.normal_neighbours, 3 + 12);
+  const SweepSetting last = g.setting(size - 1);
+  EXPECT_EQ(last.config.library.views, 100);
+  EXPECT_EQ(last.config.point_based.scene.normal_neighbours, 102);
+  EXPECT_EQ(g.setting(0).overrides.dump(),
+            R"({"library":{"descriptor":{"threads":0},"sampling":{"normal_neighbours":3,"seed":0},"views":1},)"
+            R"("point_based":{"generator":{"matching":{"projected_dimensions":1}},"scene":{"normal_neighbours":3}}})");
+  EXPECT_EQ(g.parameters.size(), 6u);
+  EXPECT_LT(wall_seconds() - t0, 2.0) << "the grid was expanded";
+  // Without the limit raised it is refused by its size, as before.
+  EXPECT_NE(error_of([&] { sweep_grid_from_json(grid, "g.json", {}); }).find("the grid has 1000000000000 settings"),
+            std::string::npos);
+}
+
+// Keys that set the same part of the configuration twice (the later one overwrote the earlier):
+// a product key inside another one, a setting's key inside a product key's value; a key with
+// '~'; and the same setting twice (found as the settings are planned).
+TEST(SweepGrid, KeysSettingTheSamePartTwiceAndRepeatedSettingsAreRefused) {
+  EXPECT_EQ(error_of([] {
+              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{"k": 2}],
+                                                               "point_based.labeling.k": [3]}})"),
+                                   "g.json", {});
+            }),
+            "g.json product \"point_based.labeling.k\": lies inside product parameter \"point_based.labeling\"; give "
+            "it in one place only");
+  EXPECT_EQ(error_of([] {
+              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{"k": 2}]},
+                                                   "settings": [{}, {"point_based": {"labeling": {"k": 3}}}]})"),
+                                   "g.json", {});
+            }),
+            "g.json settings[1]: point_based.labeling.k is also a product parameter; give it in one place only");
+  EXPECT_EQ(error_of([] {
+              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{}]},
+                                                   "settings": [{"point_based": {"labeling": {"k": 3}}}]})"),
+                                   "g.json", {});
+            }),
+            "g.json settings[0]: point_based.labeling.k and product parameter point_based.labeling overlap (one lies "
+            "inside the other); give it in one place only");
+  // '~' was read as a JSON pointer escape: the JSON library's parse error escaped.
+  EXPECT_EQ(error_of([] {
+              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k~2": [1]}})"), "g.json", {});
+            }),
+            "g.json product \"point_based.labeling.k~2\" position 1 of 1 (value 1): point_based.labeling.k~2 is not a "
+            "known key");
+  const SweepGrid twice =
+      sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [1, 2, 1]}})"), "g.json", {});
+  std::set<std::string> seen;
+  check_sweep_setting_hash(twice, twice.setting(0), seen);
+  check_sweep_setting_hash(twice, twice.setting(1), seen);
+  EXPECT_EQ(error_of([&] { check_sweep_setting_hash(twice, twice.setting(2), seen); }),
+            "g.json: the setting {\"point_based\":{\"labeling\":{\"k\":1}}} appears twice");
 }
 
 TEST(SweepGrid, OutOfRangeValueIsAnError) {
