@@ -125,7 +125,7 @@ int merge_into(const std::vector<fs::path>& dirs, const fs::path& out, std::ostr
     const ShardUnit& info = first.units[j];
     RunUnit u;
     u.config = configs[j];
-    u.plan = plan_bench(u.config, info.folder.empty() ? out : out / info.folder, false);
+    u.plan = plan_bench(u.config, info.folder.empty() ? out : out / info.folder, false, true, false);
     if (u.plan.config_hash != info.config_hash)
       fail(manifest_file(dirs.front()),
            "the dataset changed since the shards ran (configuration hash differs); rerun them");

@@ -97,7 +97,8 @@ void check_segmentation_inputs(const SegmentationConfig& config, const std::vect
 
 }  // namespace
 
-BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume, bool create_out) {
+BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume, bool create_out,
+                     bool check_contents) {
   const std::string source = config_source(config);  // what config errors name
   check_methods(config, source);
   BenchPlan plan;
@@ -143,6 +144,9 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   }
   if (plan.scenes.empty())
     throw ConfigError(source + ": the scenes and categories filters select no scene");
+  // The scenes the run reads, read as `dataset check --deep` reads them: a labelled pixel
+  // without a finite point (NaN or infinite coordinates) is refused before any work.
+  if (check_contents) throw_dataset_problems(plan.dataset_root, check_scene_contents(plan.scenes));
   check_segmentation_inputs(config.segmentation, plan.scenes, source);
 
   plan.paper = find_paper_results(config.paper_results);

@@ -39,9 +39,11 @@ struct BenchPlan {
 /// Checks the inputs and prepares a run (see the file comment). InputError / ConfigError with
 /// a clear message for any problem; nothing is written except a probe file in `out`, removed.
 /// With `create_out` false, `out` is neither created nor probed (a sweep's setting folder, made
-/// when the setting starts; its parent is checked once with check_bench_output_dir).
+/// when the setting starts; its parent is checked once with check_bench_output_dir). With
+/// `check_contents` false the run's scenes are not read (check_scene_contents, the deep check):
+/// a sweep's settings after the first, which read the same scenes, and `merge`, which reads none.
 BenchPlan plan_bench(const BenchConfig& config, const std::filesystem::path& out, bool resume,
-                     bool create_out = true);
+                     bool create_out = true, bool check_contents = true);
 
 /// Creates `out` and checks it can be written; InputError naming it otherwise.
 void check_bench_output_dir(const std::filesystem::path& out);

@@ -22,11 +22,11 @@ using nlohmann::json;
 namespace {
 
 RunUnit make_unit(const BenchConfig& config, const fs::path& out, const std::string& folder,
-                  const std::string& hash, const json& overrides, bool resume) {
+                  const std::string& hash, const json& overrides, bool resume, bool check_contents = true) {
   RunUnit u;
   u.config = config;
   // A setting's folder is made when the setting starts (run_units); a bench's is its --out.
-  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume, folder.empty());
+  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume, folder.empty(), check_contents);
   u.info = {folder, hash, overrides, u.plan.config, u.plan.config_hash};
   return u;
 }
@@ -71,7 +71,8 @@ std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const fs::path& out
   for (std::size_t k = 0; k < n; ++k) {
     const SweepSetting s = grid.setting(k);
     check_sweep_setting_hash(grid, s, hashes);
-    units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume));
+    // Every setting reads the same scenes (a grid cannot sweep them): they are read once.
+    units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume, k == 0));
     if (progress && n > 1 && (units.size() % step == 0 || units.size() == n))
       *progress << "sweep: planned " << units.size() << "/" << n << " settings\n" << std::flush;
   }

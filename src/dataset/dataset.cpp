@@ -6,6 +6,7 @@
 #include <set>
 #include <sstream>
 
+#include <pcl/common/point_tests.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -134,7 +135,7 @@ void check_scene_files(const DatasetScene& s, const GroundTruth& gt, std::vector
     const LabelImage labels = read_labels(gt.labels_file, gt.camera);
     std::size_t nonfinite = 0;
     for (std::size_t k = 0; k < labels.size(); ++k)
-      if (labels[k] != 0 && !std::isfinite(cloud->points[k].z)) ++nonfinite;
+      if (labels[k] != 0 && !pcl::isFinite(cloud->points[k])) ++nonfinite;
     if (nonfinite)
       problems.push_back(gt.labels_file.string() + ": " + std::to_string(nonfinite) +
                          " labelled pixels have no finite point");
@@ -221,6 +222,18 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
   if (by_name.empty()) problem(scenes_dir, "holds no scene (no scenes/<category>/<scene>.pcd)");
   std::sort(ds.scenes.begin(), ds.scenes.end(), scene_less);
   if (listing) *listing = std::move(ds);
+  return problems;
+}
+
+std::vector<std::string> check_scene_contents(const std::vector<DatasetScene>& scenes) {
+  std::vector<std::string> problems;
+  for (const auto& s : scenes) {
+    try {
+      check_scene_files(s, read_groundtruth(s.groundtruth_file), problems);
+    } catch (const InputError& e) {
+      problems.push_back(e.what());
+    }
+  }
   return problems;
 }
 

@@ -44,10 +44,11 @@ struct Dataset {
 
 struct DatasetCheckOptions {
   /// Also read every scene file (load_scene_cloud) and check that labelled pixels hold finite
-  /// points, and an unorganized scene's per-point labels. Without it (`dataset check`, and
-  /// `bench` before any work) every scene's header is checked against its file's size (a
-  /// truncated file), an organized scene's size against the camera, and its label image read:
-  /// a grey PNG of the camera's size whose ids are the instances' (a few ms a scene).
+  /// points, and an unorganized scene's per-point labels (`bench` does this for the scenes it
+  /// runs: check_scene_contents). Without it (`dataset check`, and `bench` for every scene of
+  /// the dataset) every scene's header is checked against its file's size (a truncated file),
+  /// an organized scene's size against the camera, and its label image read: a grey PNG of the
+  /// camera's size whose ids are the instances' (a few ms a scene).
   bool deep = false;
 };
 
@@ -57,6 +58,13 @@ std::vector<std::string> check_dataset(const std::filesystem::path& root,
                                        const std::vector<std::string>& model_names,
                                        const DatasetCheckOptions& options = {},
                                        Dataset* listing = nullptr);
+
+/// The deep checks of `dataset check --deep` (DatasetCheckOptions::deep), the same code, for
+/// these scenes only, whose shallow checks passed: every scene readable with a finite point, and
+/// every labelled pixel a finite point (NaN or infinite coordinates), an unorganized scene's
+/// per-point labels. `bench` runs it on the scenes it will read, before any work. Every problem
+/// is listed, none thrown.
+std::vector<std::string> check_scene_contents(const std::vector<DatasetScene>& scenes);
 
 /// The one check `modelseg bench` and `modelseg dataset check` share: the folder exists, its
 /// catalogue (`catalog_file`, or <root>/models/models.json when empty) is present and valid,

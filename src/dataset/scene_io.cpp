@@ -197,6 +197,9 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const Eigen::Matrix3f to_sensor = out.orientation.toRotationMatrix().transpose();
   std::vector<double> range(cloud->size(), std::numeric_limits<double>::infinity());
+  // The plausibility limit holds for the distance from the sensor, also in an organized scene
+  // (whose range is the depth): x = 1e30 at a depth of 1 m is no point.
+  std::vector<double> distance(cloud->size(), std::numeric_limits<double>::infinity());
   std::vector<double> finite_range;
   finite_range.reserve(cloud->size());
   std::size_t in_front = 0;  // finite points with z > 0 in the sensor's frame
@@ -209,7 +212,8 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     const Eigen::Vector3d q = p.getVector3fMap().cast<double>() * scale;
     const Eigen::Vector3d s = (to_sensor.cast<double>() * (q - out.viewpoint.cast<double>()));
     in_front += s.z() > 0.0;
-    range[i] = out.organized ? std::abs(s.z()) : s.norm();
+    distance[i] = s.norm();
+    range[i] = out.organized ? std::abs(s.z()) : distance[i];
     if (!std::isfinite(range[i])) range[i] = std::numeric_limits<double>::infinity();
     finite_range.push_back(range[i]);
   }
@@ -232,7 +236,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     auto& p = (*cloud)[i];
     if (!std::isfinite(p.x)) continue;
-    if (!(range[i] <= limit)) {
+    if (!(range[i] <= limit && distance[i] <= limit)) {
       p.x = p.y = p.z = nan;
       ++out.implausible_points;
       continue;

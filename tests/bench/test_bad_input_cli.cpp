@@ -9,14 +9,18 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
+#include <pcl/io/pcd_io.h>
 
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/source_dir.hpp"
+#include "core/error.hpp"
 #include "dataset/png_io.hpp"
+#include "dataset/scene_cloud.hpp"
 #include "mini_dataset.hpp"
 
 namespace {
@@ -58,6 +62,19 @@ class BadInputCli : public ::testing::Test {
     if (!dir_.empty()) fs::remove_all(dir_);
   }
   bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
+  /// `dataset check CHECK_ARGS` and `bench` on `root` both exit 2 saying `expected`, and bench
+  /// writes no results. Returns bench's output.
+  Cli expect_check_and_bench_refuse(const fs::path& root, const std::string& check_args, const std::string& expected) {
+    const Cli check = run("dataset check " + check_args + "--dataset " + root.string());
+    EXPECT_EQ(check.code, 2);
+    EXPECT_TRUE(has(check.err, expected)) << check.err;
+    write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
+    const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+    EXPECT_EQ(bench.code, 2);
+    EXPECT_TRUE(has(bench.err, expected)) << bench.err;
+    EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
+    return bench;
+  }
   fs::path dir_;
 };
 
@@ -453,19 +470,57 @@ TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
   fs::remove_all(root);
 }
 
+/// The mini dataset with simple_b's labelled pixel (8, 10) NaN and (30, 10) at x = +inf: what
+/// `dataset check --deep` refuses ("labelled pixels have no finite point").
+fs::path mini_dataset_with_nonfinite_labelled_points(const std::string& tag) {
+  const fs::path root = test::make_mini_dataset(tag);
+  const fs::path pcd = root / "scenes" / "simple" / "simple_b.pcd";
+  SceneCloud cloud;
+  EXPECT_EQ(pcl::io::loadPCDFile(pcd.string(), cloud), 0);
+  cloud.points[10 * test::kW + 8].x = cloud.points[10 * test::kW + 8].y = cloud.points[10 * test::kW + 8].z =
+      std::numeric_limits<float>::quiet_NaN();
+  cloud.points[10 * test::kW + 30].x = std::numeric_limits<float>::infinity();
+  save_scene_cloud(pcd, cloud);
+  return root;
+}
+
+// `bench` reads its scenes as `dataset check --deep` does before any work (the same code):
+// a labelled pixel without a finite point once went unnoticed until the scene's turn came.
+TEST(BenchPlan, ALabelledPixelWithoutAFinitePointIsRefusedBeforeAnyWork) {
+  const fs::path root = mini_dataset_with_nonfinite_labelled_points("plan_nonfinite");
+  const std::string expected =
+      (root / "groundtruth" / "simple_b.labels.png").string() + ": 2 labelled pixels have no finite point";
+  BenchConfig c = test::mini_config(root);
+  try {
+    plan_bench(c, root / "out", false);
+    ADD_FAILURE() << "planned";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(root / "out"));
+  // A run of the other scenes alone does not read simple_b.
+  c.scenes = {"simple_a", "dense_a"};
+  EXPECT_EQ(plan_bench(c, root / "out", false).scenes.size(), 2u);
+  fs::remove_all(root);
+}
+
+TEST_F(BadInputCli, BenchRefusesWhatDatasetCheckDeepRefusesBeforeAnyWork) {
+  const fs::path root = mini_dataset_with_nonfinite_labelled_points("badcli_nonfinite");
+  const std::string expected =
+      (root / "groundtruth" / "simple_b.labels.png").string() + ": 2 labelled pixels have no finite point";
+  EXPECT_EQ(run("dataset check --dataset " + root.string()).code, 0);  // the headers are fine
+  const Cli bench = expect_check_and_bench_refuse(root, "--deep ", expected);
+  EXPECT_FALSE(has(bench.err, "bench: [")) << "a scene was run:\n" << bench.err;
+  fs::remove_all(root);
+}
+
 // Item 12: a symlink loop in a dataset folder is a problem naming the path, in check and bench
 // alike (bench's dataset checksum reads what the check reads).
 TEST_F(BadInputCli, ASymlinkLoopInADatasetIsNamedByCheckAndBench) {
   const fs::path root = test::make_mini_dataset("badcli_loop");
   fs::create_symlink("loop", root / "models" / "loop");
   const std::string expected = (root / "models" / "loop").string() + ": cannot be read: Too many levels of symbolic links";
-  const Cli check = run("dataset check --dataset " + root.string());
-  EXPECT_EQ(check.code, 2);
-  EXPECT_TRUE(has(check.err, expected)) << check.err;
-  write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
-  const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
-  EXPECT_EQ(bench.code, 2);
-  EXPECT_TRUE(has(bench.err, expected)) << bench.err;
+  const Cli bench = expect_check_and_bench_refuse(root, "", expected);
   EXPECT_FALSE(has(bench.err, "filesystem error")) << bench.err;
   fs::remove_all(root);
 }

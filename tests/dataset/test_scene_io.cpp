@@ -184,6 +184,24 @@ TEST_F(SceneIo, InfinitePointsAreCountedWithTheFarOnes) {
   EXPECT_NE(f.warnings[0].find("5 points of " + (dir_ / "inf.pcd").string()), std::string::npos) << f.warnings[0];
 }
 
+// An organized scene's range is its depth; the plausibility limit holds for the distance from
+// the sensor as well: x = inf (the largest float) or y = 1e30 at a depth of 0.9 m was kept as a
+// point, and every camera fit and bounding box met it.
+TEST_F(SceneIo, AnOrganizedScenesPointFarOffTheAxisIsOutOfRange) {
+  auto c = patch(0.9f);
+  c.width = 40, c.height = 40;
+  c[403].x = std::numeric_limits<float>::infinity();
+  c[804].y = -1e30f;
+  pcl::io::savePCDFileBinary((dir_ / "wide.pcd").string(), c);
+  const SceneFile f = read_scene(dir_ / "wide.pcd");
+  ASSERT_TRUE(f.organized);
+  EXPECT_EQ(f.implausible_points, 2);
+  EXPECT_EQ(f.finite_points, 1600 - 2);
+  EXPECT_TRUE(std::isnan((*f.cloud)[403].x) && std::isnan((*f.cloud)[403].z));
+  EXPECT_TRUE(std::isnan((*f.cloud)[804].y));
+  EXPECT_NEAR((*f.cloud)[805].y, (20 - 20) * 0.002f, 1e-6f);
+}
+
 TEST_F(SceneIo, ViewpointFromThePcdOrTheOption) {
   auto c = patch(0.9f);
   c.sensor_origin_ = Eigen::Vector4f(0.1f, 0.f, -0.2f, 0.f);
