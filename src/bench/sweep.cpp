@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "bench/stage_cache.hpp"
@@ -21,11 +22,11 @@ using nlohmann::json;
 namespace {
 
 RunUnit make_unit(const BenchConfig& config, const fs::path& out, const std::string& folder,
-                  const std::string& hash, const json& overrides, bool resume) {
+                  const std::string& hash, const json& overrides, bool resume, bool check_contents = true) {
   RunUnit u;
   u.config = config;
   // A setting's folder is made when the setting starts (run_units); a bench's is its --out.
-  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume, folder.empty());
+  u.plan = plan_bench(config, folder.empty() ? out : out / folder, resume, folder.empty(), check_contents);
   u.info = {folder, hash, overrides, u.plan.config, u.plan.config_hash};
   return u;
 }
@@ -65,9 +66,13 @@ std::vector<RunUnit> plan_sweep_units(const SweepGrid& grid, const fs::path& out
                                       std::ostream* progress) {
   check_bench_output_dir(out);
   std::vector<RunUnit> units;
-  const std::size_t n = grid.settings.size(), step = std::max<std::size_t>(1, n / 10);
-  for (const auto& s : grid.settings) {
-    units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume));
+  const std::size_t n = grid.size(), step = std::max<std::size_t>(1, n / 10);
+  std::set<std::string> hashes;
+  for (std::size_t k = 0; k < n; ++k) {
+    const SweepSetting s = grid.setting(k);
+    check_sweep_setting_hash(grid, s, hashes);
+    // Every setting reads the same scenes (a grid cannot sweep them): they are read once.
+    units.push_back(make_unit(s.config, out, s.hash, s.hash, s.overrides, resume, k == 0));
     if (progress && n > 1 && (units.size() % step == 0 || units.size() == n))
       *progress << "sweep: planned " << units.size() << "/" << n << " settings\n" << std::flush;
   }
