@@ -29,6 +29,7 @@ std::string described_key(const SceneFeatureConfig& c, const DescriptorConfig& d
   return plane_key(c, min_extent) + "described:" + exact(c.keypoint_spacing) +
          exact(c.max_keypoint_depth) + exact(c.relief_distance) + exact(c.min_relief_fraction) +
          exact(d.support_radius) + exact(d.frame()) + (d.centroid_axis ? "1;" : "0;") + exact(d.min_centroid_offset) +
+         (d.two_scales() ? "small:" + exact(d.small_model_diameter) + exact(d.small_support_radius) : "") +
          c.neighbour_search + ";";
 }
 

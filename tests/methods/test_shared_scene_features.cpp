@@ -157,6 +157,19 @@ TEST_F(SharedFeatures, LayersAreSharedExactlyWhenTheirKeysAreEqual) {
   EXPECT_EQ(e->descriptor_config().support_radius, wide.support_radius);
   expect_same_features(*e, *compute_scene_features(input_->cloud, base, wide, extent()));
   EXPECT_EQ(cache.reused().at("plane"), 2);
+
+  // The second scale (small models) on or off, or at another radius: descriptors of their own.
+  const int described = cache.computed().at("described");
+  for (double radius : {0.0, 0.02, 0.025}) {
+    DescriptorConfig scales = descriptor();
+    scales.small_model_diameter = radius > 0 ? 0.1 : 0.0;
+    scales.small_support_radius = radius > 0 ? radius : scales.small_support_radius;
+    const SceneFeaturesPtr f = cache.features(base, scales, extent());
+    EXPECT_TRUE(f->descriptor_config().compatible(scales));
+    EXPECT_EQ(f->data().small_descriptors != nullptr, scales.two_scales());
+  }
+  // One of the three is the library's own (25 mm by default), described above: two are new.
+  EXPECT_EQ(cache.computed().at("described"), described + 2);
 }
 
 TEST_F(SharedFeatures, MethodsWithOtherSceneKeysDoNotShare) {
