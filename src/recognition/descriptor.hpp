@@ -22,9 +22,10 @@ struct DescriptorConfig {
   /// Second descriptor scale for small models: a model whose catalogue diameter is at most
   /// small_model_diameter (m; 0 = one scale for all) is described with SHOT at
   /// small_support_radius (m) instead, and every scene keypoint gets a descriptor at that radius
-  /// too, matched against those models only. A 30 mm support around a keypoint on a 65 mm part
-  /// reaches across most of it, so what occludes or holds the part (a peg's collar in a
-  /// separator's hole, the surface it stands on) fills the histogram; a smaller support
+  /// too (when the library holds such a model), matched against those models only. A 30 mm
+  /// support around a keypoint on a 65 mm part reaches across most of it, so what occludes or
+  /// holds the part (a peg's collar in a separator's hole, the surface it stands on) fills the
+  /// histogram; a smaller support
   /// describes the part's own visible surface. 0.1 m lies between the catalogue's small parts
   /// (62-74 mm) and its plates (183-249 mm); the radius, 25 mm, was chosen on the validation
   /// split from 15, 20 and 25 mm (20 mm found one instance more and lost precision;
@@ -44,7 +45,7 @@ struct DescriptorConfig {
             "centroid offset (fraction of the support radius) that makes the x axis", 0.0, 1.0);
     v.field("small_model_diameter", small_model_diameter, "m",
             "models with a catalogue diameter up to this are described at small_support_radius, "
-            "and scene keypoints at both radii (0 = one scale)",
+            "and scene keypoints at both radii when the library holds such a model (0 = one scale)",
             0.0, 10.0);
     v.field("small_support_radius", small_support_radius, "m",
             "SHOT support radius of the small models (see small_model_diameter)", 0.002, 0.5);

@@ -26,7 +26,15 @@ namespace fs = std::filesystem;
 
 ModelLibrary::ModelLibrary(std::vector<std::shared_ptr<const detail::LibraryModel>> models,
                            const ModelLibraryConfig& config)
-    : models_(std::move(models)), config_(config) {}
+    : models_(std::move(models)), config_(config) {
+  // Scenes are described with the library's descriptor config: without a model at the second
+  // radius, their second descriptors would be computed and never matched.
+  DescriptorConfig& d = config_.descriptor;
+  if (d.two_scales() && std::none_of(models_.begin(), models_.end(), [&](const auto& m) {
+        return m->support_radius == d.small_support_radius;
+      }))
+    d.small_model_diameter = 0.0;
+}
 ModelLibrary::~ModelLibrary() = default;
 
 int ModelLibrary::size() const { return static_cast<int>(models_.size()); }

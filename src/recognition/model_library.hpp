@@ -114,6 +114,8 @@ class ModelLibrary {
   int keypoint_count(int i) const;
   /// Whether model i was read from the cache (false: computed in this run).
   bool from_cache(int i) const;
+  /// The configuration built with; its descriptor has one scale when no model is small
+  /// (DescriptorConfig::small_model_diameter), as scenes are described with it.
   const ModelLibraryConfig& config() const { return config_; }
   /// Internal data, for this area's code.
   const detail::LibraryModel& model(int i) const;
