@@ -23,6 +23,9 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
     throw std::invalid_argument("refine_pose_icp: the partner mask has " +
                                 std::to_string(partners->size()) + " flags for " +
                                 std::to_string(cloud.size()) + " scene points");
+  if (config.plane_normals != "scene" && config.plane_normals != "model")
+    throw std::invalid_argument("refine_pose_icp: plane_normals is \"" + config.plane_normals +
+                                "\" (known: scene, model)");
   const CameraIntrinsics& cam = scene.camera();
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   if (h <= 1) return pose;
@@ -30,6 +33,8 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
   const double max_d = config.max_correspondence_distance;
   const float max_d2 = float(max_d * max_d);
   const float cos_n = float(std::cos(config.max_normal_angle));
+  const float occlusion = float(config.occlusion_tolerance);
+  const bool model_normals = config.plane_normals == "model";
   Pose current = pose;
   for (int iter = 0; iter < config.max_iterations; ++iter) {
     const Eigen::Matrix3f r = current.linear().cast<float>();
@@ -44,6 +49,10 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
       const int u = static_cast<int>(std::lround(cam.fx * q.x() / q.z() + cam.cx));
       const int v = static_cast<int>(std::lround(cam.fy * q.y() / q.z() + cam.cy));
       if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      if (config.occlusion_tolerance > 0) {  // hidden behind the observed surface at its pixel
+        const float observed = cloud[v * w + u].z;
+        if (std::isfinite(observed) && q.z() > observed + occlusion) continue;
+      }
       const int rad = std::clamp(static_cast<int>(std::ceil(cam.fx * max_d / q.z())), 1, 12);
       const int step = std::max(1, rad / 4);
       int best = -1;
@@ -60,7 +69,8 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
       const Eigen::Vector3f sn = scene.normal(best);
       if (!sn.allFinite() || sn.dot(n.normalized()) < cos_n) continue;
       // Point-to-plane: residual (q - s).n_s, linearised in (rotation w, translation tau).
-      const Eigen::Vector3d qd = q.cast<double>(), nd = sn.cast<double>().normalized();
+      const Eigen::Vector3d qd = q.cast<double>();
+      const Eigen::Vector3d nd = (model_normals ? n : sn).cast<double>().normalized();
       const double res = (qd - cloud[best].getVector3fMap().cast<double>()).dot(nd);
       Eigen::Matrix<double, 6, 1> j;
       j << qd.cross(nd), nd;

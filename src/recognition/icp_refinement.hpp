@@ -13,6 +13,7 @@
 // constrain (e.g. sliding along a plane) are damped, not guessed.
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "core/pose.hpp"
@@ -26,6 +27,15 @@ struct IcpConfig {
   int max_iterations = 5;
   double max_correspondence_distance = 0.015;  ///< m
   double max_normal_angle = 1.0;  ///< rad; pairs whose normals differ more are not used
+  /// A model point more than this behind the observed depth at its pixel is hidden by the scene
+  /// surface in front of it and pairs with nothing (occlusion-aware association, as the global
+  /// hypothesis verification of Aldoma et al. 2012 treats occluded model points); 0 = off: only
+  /// points facing away from the camera are skipped.
+  double occlusion_tolerance = 0.0;  ///< m
+  /// The plane of the point-to-plane error: the scene point's normal ("scene", from the
+  /// integral images, smoothed over several pixels: on a part a dozen pixels wide it blends
+  /// its faces) or the placed model point's ("model", exact up to the pose's rotation error).
+  std::string plane_normals = "scene";
 
   template <class V>
   void visit(V& v) {
@@ -35,6 +45,12 @@ struct IcpConfig {
             "ICP: farthest model-scene pair used", 0.0005, 0.2);
     v.field("max_normal_angle", max_normal_angle, "rad",
             "ICP: largest angle between the normals of a model-scene pair", 0.0, 3.2);
+    v.field("occlusion_tolerance", occlusion_tolerance, "m",
+            "ICP: a model point this far behind the observed depth at its pixel is hidden and pairs "
+            "with nothing (0 = off)",
+            0.0, 1.0);
+    v.choice("plane_normals", plane_normals, {"scene", "model"},
+             "ICP: the normal of the point-to-plane error: the scene point's or the placed model point's");
   }
 };
 
