@@ -147,7 +147,7 @@ const bool registered = modelseg::register_command(
          std::shared_ptr<const void> trained;
          if (method.train) {
            trained = method.train(*library, config);
-           timings.push_back(timer.lap(method.train_stage));
+           if (trained) timings.push_back(timer.lap(method.train_stage));
          }
 
          SceneInput input;

@@ -45,15 +45,24 @@ MethodEntry point_based() {
   return e;
 }
 
-/// The paper's segment-based bottom-up method (section 4) on the model-free segmentation.
+/// The paper's segment-based bottom-up method (section 4) on the model-free segmentation. With
+/// its point pair fallback enabled it trains point pair tables once per library (the same tables,
+/// and on-disk cache, as ppf's at equal training keys).
 MethodEntry segment_based() {
   MethodEntry e;
   e.name = "segment-based";
   e.description = "the paper's method: recognition on surface patches of the model-free segmentation";
   e.needs_segments = true;
   e.reads = {"/library", "/models", "/segmentation", "/segment_based"};
+  e.train_stage = "point pair training";
+  e.train_reads = {"/library", "/models", "/segment_based/point_pairs/enabled", "/segment_based/point_pairs/model"};
+  e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
+    if (!config.segment_based.point_pairs.enabled) return nullptr;
+    return train_point_pair_models(library, config.segment_based.point_pairs.model);
+  };
   e.run = [](const MethodCall& call) {
-    return run_segment_based(call.input, call.library, call.config.segment_based);
+    return run_segment_based(call.input, call.library, call.config.segment_based, nullptr,
+                             static_cast<const PointPairModels*>(call.trained));
   };
   return e;
 }

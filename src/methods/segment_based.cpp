@@ -17,6 +17,7 @@
 #include "methods/segment_patches.hpp"
 #include "methods/support_split.hpp"
 #include "recognition/descriptor_matching.hpp"
+#include "recognition/detail/scene_data.hpp"
 #include "recognition/icp_refinement.hpp"
 #include "recognition/scene_feature_cache.hpp"
 #include "recognition/subset_features.hpp"
@@ -206,6 +207,59 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   return {};
 }
 
+// The point pair fallback of a small patch the adaptive grouping failed on (PatchPointPairsConfig,
+// the project's, not the paper's): the patch's described points with finite normals vote
+// against every model; each model's best clusters are refined by ICP (through the memo, with the
+// patch's partners) and verified as the grouping's hypotheses are.
+VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& described, const SceneFeatures& scene,
+                                                  const CameraIntrinsics& camera, const ModelLibrary& library,
+                                                  const PointPairModels& models, const std::vector<int>& subset,
+                                                  const SegmentBasedConfig& config, IcpMemo& memo,
+                                                  const std::vector<std::uint8_t>* taken, Timings& timings,
+                                                  PatchDiagnosticsRecorder& diagnostics) {
+  StageTimer timer;
+  const auto& sd = scene.data();
+  std::vector<Eigen::Vector3f> points, normals;
+  if (sd.normals)
+    for (int i : described) {
+      const Eigen::Vector3f n = (*sd.normals)[i].getNormalVector3fMap();
+      const Eigen::Vector3f p = (*sd.cloud)[i].getVector3fMap();
+      if (!n.allFinite() || !p.allFinite()) continue;
+      points.push_back(p);
+      normals.push_back(n);
+    }
+  const PatchPointPairsConfig& pp = config.point_pairs;
+  std::vector<Hypothesis> voted =
+      point_pair_hypotheses(points, normals, library, models, pp.voting, pp.clustering);
+  timings.add(timer.lap("patch point pairs"));
+  std::vector<int> model_index;
+  std::vector<Pose> before_icp;
+  for (const Hypothesis& h : voted) {
+    model_index.push_back(library.find(h.model));
+    before_icp.push_back(h.pose);
+  }
+  const std::vector<Pose> refined = memo.refine(scene, library, model_index, before_icp, config.generator.icp);
+  std::vector<Hypothesis> hyps;
+  std::vector<Pose> initial;
+  for (std::size_t i = 0; i < voted.size(); ++i) {
+    Hypothesis h = voted[i];
+    h.pose = refined[i];
+    bool duplicate = false;
+    for (const auto& o : hyps) duplicate = duplicate || same_pose(o, h, config.generator);
+    if (duplicate) continue;
+    hyps.push_back(h);
+    initial.push_back(before_icp[i]);
+  }
+  timings.add(timer.lap("icp"));
+  if (hyps.empty()) return {};
+  VerificationConfig verification = config.verification;
+  verification.min_inlier_fraction = pp.min_inlier_fraction;
+  VerificationResult v = verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken);
+  timings.add(timer.lap("verification"));
+  diagnostics.verified(hyps, initial, v);
+  return v;
+}
+
 // Section 4.2: the points of unexplained segments that the placed model covers (nearest model
 // point within `radius`). Only points within the model's bounding sphere are searched.
 std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
@@ -252,7 +306,8 @@ std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
 }  // namespace
 
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
-                               const SegmentBasedConfig& config, SegmentBasedTrace* trace) {
+                               const SegmentBasedConfig& config, SegmentBasedTrace* trace,
+                               const PointPairModels* point_pairs) {
   if (!input.cloud)
     throw std::invalid_argument("run_segment_based: scene \"" + input.name + "\" has no cloud");
   const SceneCloud& cloud = *input.cloud;
@@ -265,6 +320,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     throw std::invalid_argument("run_segment_based: scene \"" + input.name + "\" is not organized");
   if (config.min_grouping_threshold < 3)
     throw std::invalid_argument("run_segment_based: min_grouping_threshold must be at least 3");
+  if (config.point_pairs.enabled && !point_pairs)
+    throw std::invalid_argument("run_segment_based: point_pairs.enabled needs the trained point pair tables");
 
   MethodResult result;
   result.input_segments = input.segments;
@@ -408,9 +465,15 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       taken.assign(cloud.size(), 0);
       for (std::size_t i = 0; i < cloud.size(); ++i) taken[i] = result.labels[i] != 0;
     }
-    const VerificationResult verified =
+    VerificationResult verified =
         recognise_patch(matches, *patch_features, *features, input.camera, library, subset, config,
                         icp, taken.empty() ? nullptr : &taken, timings, diagnostics);
+    if (verified.accepted.empty() && config.point_pairs.enabled &&
+        std::int64_t(subset.size()) <= config.point_pairs.max_patch_points &&
+        (!config.point_pairs.remnants_only || remnants.count(seed)))
+      verified = recognise_patch_by_point_pairs(described, *features, input.camera, library, *point_pairs,
+                                                subset, config, icp, taken.empty() ? nullptr : &taken,
+                                                timings, diagnostics);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
     bool explained_any = false;

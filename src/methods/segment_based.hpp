@@ -33,10 +33,57 @@
 #include "recognition/hypothesis_generation.hpp"
 #include "recognition/hypothesis_verification.hpp"
 #include "recognition/model_library.hpp"
+#include "recognition/point_pair_generator.hpp"
 #include "recognition/scene_features.hpp"
 #include "segmentation/depth_continuity.hpp"
 
 namespace modelseg {
+
+/// The project's addition to section 4.1, not the paper's: a small patch on which the adaptive
+/// grouping found nothing is tried once more with point pair features (Drost et al. 2010, the
+/// project's recognition/point_pair_generator.hpp) voting on the patch's own points, then the same
+/// ICP (the patch's points as partners) and verification. SHOT describes a keypoint by its
+/// neighbourhood within the support radius; on a short part sticking out of another (a peg in
+/// its hole) that neighbourhood is mostly empty on the patch, so few descriptors match, while
+/// pairs of points with normals on the protrusion's faces still fix its pose.
+struct PatchPointPairsConfig {
+  bool enabled = false;
+  /// Only patches with at most this many points are tried (the small, clean remnants).
+  int max_patch_points = 1500;
+  /// Only patches seeded by a part split off a recognised patch (section 4.2's remnants).
+  bool remnants_only = false;
+  /// Verification as the patch's, but with this inlier fraction (a second chance with another
+  /// generator asks for more evidence).
+  double min_inlier_fraction = 0.75;
+  /// Training keys of the point pair tables (the ppf method's defaults: tables shared on disk).
+  PointPairModelConfig model;
+  /// Every subsampled patch point is a reference point (a patch has few).
+  PointPairVotingConfig voting = [] {
+    PointPairVotingConfig v;
+    v.reference_fraction = 1.0;
+    return v;
+  }();
+  /// Clusters kept per model for ICP and verification.
+  PoseClusteringConfig clustering = [] {
+    PoseClusteringConfig c;
+    c.max_clusters = 8;
+    return c;
+  }();
+
+  template <class V>
+  void visit(V& v) {
+    v.field("enabled", enabled, "", "a small patch the adaptive grouping failed on is tried with point pair features");
+    v.field("max_patch_points", max_patch_points, "points", "largest patch tried with point pair features", 1,
+            100000000);
+    v.field("remnants_only", remnants_only, "",
+            "only patches seeded by a part split off a recognised patch are tried");
+    v.field("min_inlier_fraction", min_inlier_fraction, "",
+            "verification of the point pair hypotheses: fewest supported / visible model points", 0.0, 1.0);
+    v.section("model", model, "point pair training: subsampling and quantisation");
+    v.section("voting", voting, "point pair voting on the patch");
+    v.section("clustering", clustering, "pose clustering");
+  }
+};
 
 struct SegmentBasedConfig {
   /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
@@ -143,6 +190,7 @@ struct SegmentBasedConfig {
   double take_whole_fraction = 0.9;
   int min_explained_points = 150;    ///< a hypothesis must explain this many new points
   int max_iterations = 500;          ///< safety bound on patch attempts
+  PatchPointPairsConfig point_pairs;
 
   template <class V>
   void visit(V& v) {
@@ -212,6 +260,8 @@ struct SegmentBasedConfig {
             "an accepted hypothesis must explain this many unexplained points", 1, 10000000);
     v.field("max_iterations", max_iterations, "", "safety bound on patch attempts per scene", 1,
             1000000);
+    v.section("point_pairs", point_pairs,
+              "small patches the adaptive grouping failed on, tried with point pair features (not the paper's)");
   }
 };
 
@@ -224,10 +274,13 @@ struct SegmentBasedTrace {
 
 /// Runs the method on one scene; input.segments must hold one id per point. Timings: "scene
 /// normals", "support split", "patches", "patch keypoints", "patch SHOT", "matching",
-/// "grouping", "icp", "verification", "coverage" (summed over patches). std::invalid_argument
-/// without a cloud or without a segmentation of the right size. `trace`, when given, is filled.
+/// "grouping", "icp", "verification", "coverage", with config.point_pairs enabled also "patch
+/// point pairs" (summed over patches). std::invalid_argument without a cloud, without a
+/// segmentation of the right size, or with config.point_pairs enabled and no `point_pairs`
+/// (train_point_pair_models(library, config.point_pairs.model)). `trace`, when given, is filled.
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
                                const SegmentBasedConfig& config,
-                               SegmentBasedTrace* trace = nullptr);
+                               SegmentBasedTrace* trace = nullptr,
+                               const PointPairModels* point_pairs = nullptr);
 
 }  // namespace modelseg

@@ -16,13 +16,6 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
                                               const PointPairVotingConfig& voting,
                                               const PoseClusteringConfig& clustering,
                                               PointPairStats* stats) {
-  const int n_models = static_cast<int>(models.models.size());
-  if (n_models != library.size())
-    throw std::invalid_argument("point_pair_hypotheses: models were trained on another model library");
-  for (int m = 0; m < n_models; ++m)
-    if (models.models[m].name != library.name(m))
-      throw std::invalid_argument("point_pair_hypotheses: trained model " + std::to_string(m) + " is \"" +
-                                  models.models[m].name + "\", the library's \"" + library.name(m) + "\"");
   const auto& sd = scene.data();
   std::vector<Eigen::Vector3f> points, normals;
   if (sd.usable && sd.normals && sd.normals->size() == sd.cloud->size())
@@ -33,6 +26,25 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
       points.push_back((*sd.cloud)[o].getVector3fMap());
       normals.push_back(nn);
     }
+  return point_pair_hypotheses(points, normals, library, models, voting, clustering, stats);
+}
+
+std::vector<Hypothesis> point_pair_hypotheses(const std::vector<Eigen::Vector3f>& points,
+                                              const std::vector<Eigen::Vector3f>& normals,
+                                              const ModelLibrary& library, const PointPairModels& models,
+                                              const PointPairVotingConfig& voting,
+                                              const PoseClusteringConfig& clustering,
+                                              PointPairStats* stats) {
+  const int n_models = static_cast<int>(models.models.size());
+  if (n_models != library.size())
+    throw std::invalid_argument("point_pair_hypotheses: models were trained on another model library");
+  for (int m = 0; m < n_models; ++m)
+    if (models.models[m].name != library.name(m))
+      throw std::invalid_argument("point_pair_hypotheses: trained model " + std::to_string(m) + " is \"" +
+                                  models.models[m].name + "\", the library's \"" + library.name(m) + "\"");
+  if (points.size() != normals.size())
+    throw std::invalid_argument("point_pair_hypotheses: " + std::to_string(points.size()) + " points but " +
+                                std::to_string(normals.size()) + " normals");
   if (stats) {
     *stats = PointPairStats{};
     stats->scene_points = static_cast<int>(points.size());

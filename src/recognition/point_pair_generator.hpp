@@ -41,4 +41,12 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
                                               const PoseClusteringConfig& clustering,
                                               PointPairStats* stats = nullptr);
 
+/// The same on given points and their outward normals (e.g. one surface patch's).
+std::vector<Hypothesis> point_pair_hypotheses(const std::vector<Eigen::Vector3f>& points,
+                                              const std::vector<Eigen::Vector3f>& normals,
+                                              const ModelLibrary& library, const PointPairModels& models,
+                                              const PointPairVotingConfig& voting,
+                                              const PoseClusteringConfig& clustering,
+                                              PointPairStats* stats = nullptr);
+
 }  // namespace modelseg
