@@ -163,6 +163,7 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   }
   // `initial`: the poses before ICP, kept for the failure attribution's diagnostics.
   GroupingMemo grouping;
+  VerificationMemo evaluations;  // the same hypotheses recur at the next threshold
   auto hypotheses_at = [&](int t, std::vector<Pose>& initial) {
     return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, grouping,
                             timings, initial);
@@ -170,7 +171,7 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   auto verify = [&](const std::vector<Hypothesis>& hyps, const std::vector<Pose>& initial) {
     StageTimer timer;
     VerificationResult v =
-        verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken);
+        verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken, &evaluations);
     timings.add(timer.lap("verification"));
     diagnostics.verified(hyps, initial, v);
     return v;

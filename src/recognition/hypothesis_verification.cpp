@@ -2,8 +2,11 @@
 #include "recognition/hypothesis_verification.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 #include <iterator>
+#include <map>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -29,6 +32,31 @@ struct Evaluation {
   bool candidate = false;
 };
 
+// Marks of scene points already listed by one evaluation: a point is listed when its mark is not
+// the current round, so each list holds each point once before it is sorted (the sorted unique
+// list that sorting every occurrence and dropping repeats gave). One per thread.
+class PointMarks {
+ public:
+  /// Starts a round over `n` points; every point is unmarked.
+  void start(std::size_t n) {
+    if (marks_.size() != n || round_ == ~0u) {
+      marks_.assign(n, 0u);
+      round_ = 0;
+    }
+    ++round_;
+  }
+  /// Marks point i; whether it was unmarked in this round.
+  bool first(int i) {
+    if (marks_[i] == round_) return false;
+    marks_[i] = round_;
+    return true;
+  }
+
+ private:
+  std::vector<unsigned> marks_;
+  unsigned round_ = 0;
+};
+
 Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, const ModelCloud& model,
                     const Pose& pose, const VerificationConfig& config, const std::vector<char>* mask,
                     const std::vector<std::uint8_t>* taken) {
@@ -47,6 +75,8 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     int u, v;
   };
   std::vector<Support> support;
+  thread_local PointMarks marks;
+  marks.start(cloud.size());
   for (const auto& p : model) {
     const Eigen::Vector3f q = r * p.getVector3fMap() + t;
     const Eigen::Vector3f n = r * p.getNormalVector3fMap();
@@ -85,7 +115,7 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
         const Eigen::Vector3f sn = scene.normal(idx);
         if (sn.allFinite() && sn.dot(nn) < cos_max) continue;  // surfaces do not agree
         found = true;
-        if (!mask || (*mask)[idx]) e.explained.push_back(idx);
+        if ((!mask || (*mask)[idx]) && marks.first(idx)) e.explained.push_back(idx);
       }
     if (found) {
       ++e.supported;
@@ -93,8 +123,8 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     }
   }
   std::sort(e.explained.begin(), e.explained.end());
-  e.explained.erase(std::unique(e.explained.begin(), e.explained.end()), e.explained.end());
   if (config.clutter_weight > 0 && config.clutter_radius > 0) {
+    marks.start(cloud.size());
     const float rc2 = float(config.clutter_radius * config.clutter_radius);
     const float plane = float(config.clutter_plane_distance);
     const float cos_c = float(std::cos(config.clutter_normal_angle));
@@ -112,11 +142,10 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
           const Eigen::Vector3f sn = scene.normal(idx);
           if (!sn.allFinite() || sn.dot(s.n) < cos_c) continue;
           if (mask && !(*mask)[idx]) continue;
-          e.clutter.push_back(idx);
+          if (marks.first(idx)) e.clutter.push_back(idx);
         }
     }
     std::sort(e.clutter.begin(), e.clutter.end());
-    e.clutter.erase(std::unique(e.clutter.begin(), e.clutter.end()), e.clutter.end());
     // Explained points are not clutter of their own hypothesis.
     std::vector<int> rest;
     std::set_difference(e.clutter.begin(), e.clutter.end(), e.explained.begin(), e.explained.end(),
@@ -261,13 +290,78 @@ class Selection {
   double clutter_cost_;
 };
 
+// A hypothesis's memo key: its model and the bit patterns of its pose's matrix.
+using EvaluationKey = std::array<std::uint64_t, 17>;
+
+EvaluationKey evaluation_key(int model, const Pose& pose) {
+  EvaluationKey k{};
+  k[0] = std::uint64_t(std::int64_t(model));
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) {
+      const double v = pose.matrix()(r, c);
+      std::memcpy(&k[1 + 4 * r + c], &v, sizeof v);
+    }
+  return k;
+}
+
+bool same_config(const VerificationConfig& a, const VerificationConfig& b) {
+  return a.inlier_distance == b.inlier_distance && a.occlusion_tolerance == b.occlusion_tolerance &&
+         a.max_normal_angle == b.max_normal_angle && a.min_supported == b.min_supported &&
+         a.min_inlier_fraction == b.min_inlier_fraction &&
+         a.unsupported_weight == b.unsupported_weight && a.conflict_weight == b.conflict_weight &&
+         a.max_conflict_fraction == b.max_conflict_fraction &&
+         a.clutter_radius == b.clutter_radius &&
+         a.clutter_plane_distance == b.clutter_plane_distance &&
+         a.clutter_normal_angle == b.clutter_normal_angle && a.clutter_weight == b.clutter_weight &&
+         a.explain_subset_only == b.explain_subset_only &&
+         a.free_space_tolerance == b.free_space_tolerance &&
+         a.max_free_space_fraction == b.max_free_space_fraction;
+}
+
 }  // namespace
+
+// What an evaluation depends on besides the hypothesis, and the evaluations made under it.
+struct VerificationMemo::State {
+  const SceneFeatures* scene = nullptr;
+  const ModelLibrary* library = nullptr;
+  CameraIntrinsics camera;
+  VerificationConfig config;
+  std::vector<char> mask;
+  bool has_taken = false;
+  std::vector<std::uint8_t> taken;
+  std::map<EvaluationKey, std::shared_ptr<const Evaluation>> evaluations;
+
+  bool same(const SceneFeatures& s, const ModelLibrary& l, const CameraIntrinsics& cam,
+            const VerificationConfig& c, const std::vector<char>& m,
+            const std::vector<std::uint8_t>* t) const {
+    return scene == &s && library == &l && camera.width == cam.width &&
+           camera.height == cam.height && camera.fx == cam.fx && camera.fy == cam.fy &&
+           camera.cx == cam.cx && camera.cy == cam.cy && same_config(config, c) && mask == m &&
+           has_taken == (t != nullptr) && (!t || taken == *t);
+  }
+  void reset(const SceneFeatures& s, const ModelLibrary& l, const CameraIntrinsics& cam,
+             const VerificationConfig& c, const std::vector<char>& m,
+             const std::vector<std::uint8_t>* t) {
+    scene = &s;
+    library = &l;
+    camera = cam;
+    config = c;
+    mask = m;
+    has_taken = t != nullptr;
+    taken = t ? *t : std::vector<std::uint8_t>();
+    evaluations.clear();
+  }
+};
+
+VerificationMemo::VerificationMemo() = default;
+VerificationMemo::~VerificationMemo() = default;
 
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset,
-                                     const std::vector<std::uint8_t>* taken) {
+                                     const std::vector<std::uint8_t>* taken,
+                                     VerificationMemo* memo) {
   const SceneCloud& cloud = *scene.cloud();
   const int n_points = static_cast<int>(cloud.size());
   if (cloud.height <= 1)
@@ -290,17 +384,43 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
                                   "\", which is not in the model library");
   }
   const int n = static_cast<int>(hypotheses.size());
-  std::vector<Evaluation> ev(n);
+  // Each distinct (model, pose) is evaluated once, in parallel (each into its own slot, so the
+  // thread count changes nothing); the memo's evaluations are reused while the context holds.
+  VerificationMemo local;
+  VerificationMemo& m = memo ? *memo : local;
+  if (!m.state) m.state = std::make_unique<VerificationMemo::State>();
+  if (!m.state->same(scene, library, camera, config, mask, taken))
+    m.state->reset(scene, library, camera, config, mask, taken);
+  auto& known = m.state->evaluations;
+  std::vector<EvaluationKey> keys(n);
+  std::vector<int> missing;  // the first hypothesis of each key not known yet
+  {
+    std::map<EvaluationKey, int> queued;
+    for (int i = 0; i < n; ++i) {
+      keys[i] = evaluation_key(model_of[i], hypotheses[i].pose);
+      if (known.count(keys[i]) == 0 && queued.emplace(keys[i], i).second) missing.push_back(i);
+    }
+  }
+  std::vector<std::shared_ptr<const Evaluation>> computed(missing.size());
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int i = 0; i < n; ++i)
-    ev[i] = evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose, config,
-                     mask.empty() ? nullptr : &mask, taken);
+  for (int k = 0; k < static_cast<int>(missing.size()); ++k) {
+    const int i = missing[k];
+    computed[k] = std::make_shared<const Evaluation>(
+        evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose, config,
+                 mask.empty() ? nullptr : &mask, taken));
+  }
+  for (std::size_t k = 0; k < missing.size(); ++k) known.emplace(keys[missing[k]], computed[k]);
+  m.computed += std::int64_t(missing.size());
+  m.reused += std::int64_t(n) - std::int64_t(missing.size());
+  std::vector<std::shared_ptr<const Evaluation>> evp(n);
+  for (int i = 0; i < n; ++i) evp[i] = known.at(keys[i]);
+  auto ev = [&](int i) -> const Evaluation& { return *evp[i]; };
 
   std::vector<const Evaluation*> cand;
   std::vector<int> cand_index;
   for (int i = 0; i < n; ++i)
-    if (ev[i].candidate) {
-      cand.push_back(&ev[i]);
+    if (ev(i).candidate) {
+      cand.push_back(evp[i].get());
       cand_index.push_back(i);
     }
   Selection sel(cand, n_points, config);
@@ -310,15 +430,15 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
   out.evaluated = hypotheses;
   for (int i = 0; i < n; ++i) {
     Hypothesis& h = out.evaluated[i];
-    h.visible = ev[i].visible;
-    h.supported = ev[i].supported;
-    h.unsupported = ev[i].visible - ev[i].supported;
-    h.explained = static_cast<int>(ev[i].explained.size());
-    h.clutter = static_cast<int>(kClutterWeight * double(ev[i].clutter.size()));
-    h.score = double(h.explained) - ev[i].penalty - config.clutter_weight * h.clutter;
+    const Evaluation& e = ev(i);
+    h.visible = e.visible;
+    h.supported = e.supported;
+    h.unsupported = e.visible - e.supported;
+    h.explained = static_cast<int>(e.explained.size());
+    h.clutter = static_cast<int>(kClutterWeight * double(e.clutter.size()));
+    h.score = double(h.explained) - e.penalty - config.clutter_weight * h.clutter;
     h.conflicts = 0;
     h.accepted = false;
-    const Evaluation& e = ev[i];
     const bool low_fraction =
         double(e.supported) < config.min_inlier_fraction * double(e.visible);
     const bool free_space =
@@ -345,7 +465,7 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
   });
   for (int i : accepted) {
     out.accepted.push_back(out.evaluated[i]);
-    out.explained.push_back(ev[i].explained);
+    out.explained.push_back(ev(i).explained);
   }
   return out;
 }

@@ -36,6 +36,7 @@
 // (remove / add / swap moves) until no move helps. Deterministic, no random numbers.
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "dataset/groundtruth.hpp"
@@ -114,13 +115,33 @@ struct VerificationResult {
   std::vector<std::vector<int>> explained;
 };
 
+/// Per-hypothesis evaluations (visible, supported, free-space, explained and clutter points)
+/// kept between calls of verify_hypotheses. A hypothesis's evaluation depends only on its model,
+/// its pose, the scene, the camera, the configuration, the explained-point mask (from the subset)
+/// and the taken mask; a hypothesis of the same model at a bit-identical pose, verified again
+/// with all of these equal, reuses it, so every result equals the one without the memo. A call
+/// with any of them different first empties the memo. The segment-based method keeps one per
+/// surface patch: its adaptive grouping verifies most hypotheses again at the next threshold.
+struct VerificationMemo {
+  VerificationMemo();
+  ~VerificationMemo();
+  VerificationMemo(const VerificationMemo&) = delete;
+  VerificationMemo& operator=(const VerificationMemo&) = delete;
+  struct State;                  ///< hypothesis_verification.cpp
+  std::unique_ptr<State> state;
+  std::int64_t computed = 0;     ///< evaluations computed through this memo
+  std::int64_t reused = 0;       ///< evaluations served from it
+};
+
 /// Verifies `hypotheses` against the scene; see the file comment. `scene_point_subset` (scene
 /// point indices, null = whole scene) restricts what counts as explained; `taken` (one flag per
-/// scene point, null = none) marks the points explained before, which support nothing.
+/// scene point, null = none) marks the points explained before, which support nothing; `memo`
+/// (null = none) reuses the evaluations of earlier calls (see VerificationMemo).
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset = nullptr,
-                                     const std::vector<std::uint8_t>* taken = nullptr);
+                                     const std::vector<std::uint8_t>* taken = nullptr,
+                                     VerificationMemo* memo = nullptr);
 
 }  // namespace modelseg

@@ -4,6 +4,8 @@
 
 #include <iostream>
 
+#include <omp.h>
+
 #include "recognition/camera_fit.hpp"
 #include "recognition/hypothesis_verification.hpp"
 #include "recognition/milk_fixture.hpp"
@@ -118,6 +120,87 @@ TEST_F(MilkVerification, SubsetRestrictsTheExplainedPoints) {
   EXPECT_LT(half.accepted[0].explained, 0.7 * all.accepted[0].explained);
   for (int i : half.explained[0]) EXPECT_TRUE(std::binary_search(subset.begin(), subset.end(), i));
   EXPECT_EQ(half.accepted[0].supported, all.accepted[0].supported);  // support sees the whole scene
+}
+
+// Two verification results are the same, field by field and bit for bit.
+void expect_same(const VerificationResult& a, const VerificationResult& b, const std::string& what) {
+  ASSERT_EQ(a.evaluated.size(), b.evaluated.size()) << what;
+  for (std::size_t i = 0; i < a.evaluated.size(); ++i) {
+    const Hypothesis &x = a.evaluated[i], &y = b.evaluated[i];
+    EXPECT_EQ(x.visible, y.visible) << what << " " << i;
+    EXPECT_EQ(x.supported, y.supported) << what << " " << i;
+    EXPECT_EQ(x.unsupported, y.unsupported) << what << " " << i;
+    EXPECT_EQ(x.explained, y.explained) << what << " " << i;
+    EXPECT_EQ(x.clutter, y.clutter) << what << " " << i;
+    EXPECT_EQ(x.score, y.score) << what << " " << i;
+    EXPECT_EQ(x.conflicts, y.conflicts) << what << " " << i;
+    EXPECT_EQ(x.accepted, y.accepted) << what << " " << i;
+  }
+  EXPECT_EQ(a.verdicts, b.verdicts) << what;
+  ASSERT_EQ(a.accepted.size(), b.accepted.size()) << what;
+  for (std::size_t i = 0; i < a.accepted.size(); ++i) {
+    EXPECT_EQ(a.accepted[i].model, b.accepted[i].model) << what;
+    EXPECT_TRUE(a.accepted[i].pose.isApprox(b.accepted[i].pose, 0.0)) << what;
+  }
+  EXPECT_EQ(a.explained, b.explained) << what;
+}
+
+// The evaluation memo (VerificationMemo): calls that share hypotheses reuse their evaluations,
+// the results equal those of calls without it (and with one thread); another subset or taken
+// mask empties it first.
+TEST_F(MilkVerification, MemoReusesEvaluationsAndChangesNoResult) {
+  std::vector<Hypothesis> h;
+  for (int k = 0; k < 10; ++k) {
+    Pose p = Pose::Identity();
+    p.linear() = Eigen::AngleAxisd(0.02 * k, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    p.translation() = centre_ - p.linear() * centre_ + Eigen::Vector3d(0.001 * (k % 3), 0, 0.004 * (k % 2));
+    h.push_back(at(p));
+  }
+  std::vector<int> left;  // the true points left of the carton's centre
+  for (std::size_t i = 0; i < data_->truth.size(); ++i)
+    if (data_->truth[i] && (*data_->scene)[i].x < centre_.x()) left.push_back(static_cast<int>(i));
+  std::vector<std::uint8_t> taken(data_->scene->size(), 0);
+  for (std::size_t i = 0; i < taken.size(); i += 3) taken[i] = data_->truth[i] != 0;
+  struct Call {
+    std::vector<Hypothesis> hyps;
+    const std::vector<int>* subset;
+    const std::vector<std::uint8_t>* taken;
+    std::int64_t computed, reused;  // the memo's counts after the call
+  };
+  const std::vector<Call> calls = {
+      {{h[0], h[1], h[2], h[3], h[4], h[5]}, nullptr, nullptr, 6, 0},
+      {{h[3], h[4], h[5], h[6], h[7], h[8], h[9], h[0]}, nullptr, nullptr, 10, 4},
+      {{h[2], h[2], h[7]}, nullptr, nullptr, 10, 7},  // a hypothesis twice in one call: once
+      {{h[0], h[1], h[2]}, &left, nullptr, 13, 7},    // another subset: evaluated anew
+      {{h[1], h[2], h[3]}, &left, nullptr, 14, 9},
+      {{h[1], h[2], h[3]}, &left, &taken, 17, 9},     // a taken mask: anew
+      {{h[3], h[1]}, &left, &taken, 17, 11},
+      {{h[3], h[1]}, nullptr, nullptr, 19, 11},
+  };
+  VerificationMemo memo;
+  const int threads = omp_get_max_threads();
+  for (std::size_t k = 0; k < calls.size(); ++k) {
+    const Call& c = calls[k];
+    const VerificationConfig config;
+    const VerificationResult plain =
+        verify_hypotheses(**features_, (*features_)->camera(), c.hyps, **library_, config, c.subset, c.taken);
+    const VerificationResult memoised = verify_hypotheses(**features_, (*features_)->camera(), c.hyps,
+                                                          **library_, config, c.subset, c.taken, &memo);
+    omp_set_num_threads(1);
+    const VerificationResult one =
+        verify_hypotheses(**features_, (*features_)->camera(), c.hyps, **library_, config, c.subset, c.taken);
+    omp_set_num_threads(threads);
+    expect_same(plain, memoised, "call " + std::to_string(k));
+    expect_same(plain, one, "one thread, call " + std::to_string(k));
+    EXPECT_EQ(memo.computed, c.computed) << "call " << k;
+    EXPECT_EQ(memo.reused, c.reused) << "call " << k;
+  }
+  // The calls did test something: the true pose was accepted, others rejected for a reason.
+  const VerificationResult first = verify_hypotheses(**features_, (*features_)->camera(), calls[0].hyps,
+                                                     **library_, VerificationConfig{});
+  EXPECT_EQ(first.accepted.size(), 1u);
+  EXPECT_GT(first.evaluated[0].explained, 10000);
+  EXPECT_GT(first.evaluated[0].clutter + first.evaluated[3].clutter + first.evaluated[5].clutter, 0);
 }
 
 TEST(RenderedVerification, FaceplateTrueAcceptedShiftedRejected) {
