@@ -30,6 +30,20 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
   const double max_d = config.max_correspondence_distance;
   const float max_d2 = float(max_d * max_d);
   const float cos_n = float(std::cos(config.max_normal_angle));
+  // Per image row, the first and last column holding a partner (first > last: none). Only that
+  // range of a window's row is scanned, on the window's own sampling lattice: the pixels left
+  // out hold no partner, so every pair found, and the order of the search, are those of
+  // scanning the whole window.
+  std::vector<int> first(h, 0), last(h, w - 1);
+  if (partners)
+    for (int v = 0; v < h; ++v) {
+      const std::uint8_t* row = partners->data() + std::size_t(v) * w;
+      int a = 0, b = w - 1;
+      while (a < w && !row[a]) ++a;
+      while (b > a && !row[b]) --b;
+      first[v] = a;
+      last[v] = a < w ? b : -1;
+    }
   Pose current = pose;
   for (int iter = 0; iter < config.max_iterations; ++iter) {
     const Eigen::Matrix3f r = current.linear().cast<float>();
@@ -48,14 +62,19 @@ Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, in
       const int step = std::max(1, rad / 4);
       int best = -1;
       float best_d2 = max_d2;
-      for (int vv = std::max(0, v - rad); vv <= std::min(h - 1, v + rad); vv += step)
-        for (int uu = std::max(0, u - rad); uu <= std::min(w - 1, u + rad); uu += step) {
+      const int u0 = std::max(0, u - rad), u1 = std::min(w - 1, u + rad);
+      for (int vv = std::max(0, v - rad); vv <= std::min(h - 1, v + rad); vv += step) {
+        const int ua = first[vv] > u0 ? u0 + (first[vv] - u0 + step - 1) / step * step : u0;
+        const int ub = std::min(u1, last[vv]);
+        for (int uu = ua; uu <= ub; uu += step) {
           const int idx = vv * w + uu;
+          if (partners && !(*partners)[idx]) continue;
           const auto& s = cloud[idx];
-          if (!std::isfinite(s.z) || (partners && !(*partners)[idx])) continue;
+          if (!std::isfinite(s.z)) continue;
           const float d2 = (s.getVector3fMap() - q).squaredNorm();
           if (d2 < best_d2) best_d2 = d2, best = idx;
         }
+      }
       if (best < 0) continue;
       const Eigen::Vector3f sn = scene.normal(best);
       if (!sn.allFinite() || sn.dot(n.normalized()) < cos_n) continue;

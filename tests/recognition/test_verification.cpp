@@ -7,7 +7,9 @@
 #include <omp.h>
 
 #include "recognition/camera_fit.hpp"
+#include "recognition/detail/library_data.hpp"
 #include "recognition/hypothesis_verification.hpp"
+#include "recognition/icp_refinement.hpp"
 #include "recognition/milk_fixture.hpp"
 #include "recognition/render_fixture.hpp"
 
@@ -201,6 +203,105 @@ TEST_F(MilkVerification, MemoReusesEvaluationsAndChangesNoResult) {
   EXPECT_EQ(first.accepted.size(), 1u);
   EXPECT_GT(first.evaluated[0].explained, 10000);
   EXPECT_GT(first.evaluated[0].clutter + first.evaluated[3].clutter + first.evaluated[5].clutter, 0);
+}
+
+// ICP as a search of every sampled pixel of each model point's window (no row ranges): the
+// oracle for refine_pose_icp's search restricted to the partner pixels' columns.
+Pose icp_whole_windows(const SceneFeatures& scene, const ModelLibrary& library, const Pose& pose,
+                       const IcpConfig& config, const std::vector<std::uint8_t>* partners) {
+  const SceneCloud& cloud = *scene.cloud();
+  const CameraIntrinsics& cam = scene.camera();
+  const int w = int(cloud.width), h = int(cloud.height);
+  const float max_d2 = float(config.max_correspondence_distance * config.max_correspondence_distance);
+  const float cos_n = float(std::cos(config.max_normal_angle));
+  Pose current = pose;
+  for (int iter = 0; iter < config.max_iterations; ++iter) {
+    const Eigen::Matrix3f r = current.linear().cast<float>();
+    const Eigen::Vector3f t = current.translation().cast<float>();
+    Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
+    int pairs = 0;
+    for (const auto& p : *library.model(0).sparse) {
+      const Eigen::Vector3f q = r * p.getVector3fMap() + t, n = r * p.getNormalVector3fMap();
+      if (!(q.z() > 0.f) || n.dot(q) >= 0.f) continue;
+      const int u = int(std::lround(cam.fx * q.x() / q.z() + cam.cx));
+      const int v = int(std::lround(cam.fy * q.y() / q.z() + cam.cy));
+      if (u < 0 || v < 0 || u >= w || v >= h) continue;
+      const int rad = std::clamp(int(std::ceil(cam.fx * config.max_correspondence_distance / q.z())), 1, 12);
+      const int step = std::max(1, rad / 4);
+      int best = -1;
+      float best_d2 = max_d2;
+      for (int vv = std::max(0, v - rad); vv <= std::min(h - 1, v + rad); vv += step)
+        for (int uu = std::max(0, u - rad); uu <= std::min(w - 1, u + rad); uu += step) {
+          const int idx = vv * w + uu;
+          const auto& s = cloud[idx];
+          if (!std::isfinite(s.z) || (partners && !(*partners)[idx])) continue;
+          const float d2 = (s.getVector3fMap() - q).squaredNorm();
+          if (d2 < best_d2) best_d2 = d2, best = idx;
+        }
+      if (best < 0) continue;
+      const Eigen::Vector3f sn = scene.normal(best);
+      if (!sn.allFinite() || sn.dot(n.normalized()) < cos_n) continue;
+      const Eigen::Vector3d qd = q.cast<double>(), nd = sn.cast<double>().normalized();
+      const double res = (qd - cloud[best].getVector3fMap().cast<double>()).dot(nd);
+      Eigen::Matrix<double, 6, 1> j;
+      j << qd.cross(nd), nd;
+      a += j * j.transpose();
+      b += j * res;
+      ++pairs;
+    }
+    if (pairs < 10) break;
+    const double damping = 1e-6 * std::max(1.0, a.trace());
+    const Eigen::Matrix<double, 6, 1> x = (a + damping * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(-b);
+    if (!x.allFinite()) break;
+    const Eigen::Vector3d wv = x.head<3>();
+    Pose delta = Pose::Identity();
+    if (wv.norm() > 0) delta.linear() = Eigen::AngleAxisd(wv.norm(), wv.normalized()).toRotationMatrix();
+    delta.translation() = x.tail<3>();
+    current = delta * current;
+    if (x.head<3>().norm() < 1e-6 && x.tail<3>().norm() < 1e-6) break;
+  }
+  return current;
+}
+
+// refine_pose_icp scans only the columns of a window's row between the row's first and last
+// partner, on the window's sampling lattice: the poses equal those of scanning whole windows,
+// bit for bit, for partner masks of every shape (the carton, odd columns, every third row, one
+// pixel, none, all) and window steps 1 to 3.
+TEST_F(MilkVerification, IcpPartnerRowRangesChangeNoPose) {
+  const SceneCloud& cloud = *data_->scene;
+  const std::size_t n = cloud.size();
+  std::vector<std::vector<std::uint8_t>> masks(6, std::vector<std::uint8_t>(n, 0));
+  for (std::size_t i = 0; i < n; ++i) {
+    masks[0][i] = data_->truth[i] != 0;
+    masks[1][i] = (i % cloud.width) % 2 == 1;
+    masks[2][i] = (i / cloud.width) % 3 == 0 && data_->truth[i];
+    masks[5][i] = 1;
+  }
+  for (std::size_t i = 0; i < n && !masks[3][0]; ++i)
+    if (data_->truth[i]) masks[3][i] = 1, masks[3][0] = 1;  // one carton pixel (and the corner)
+  std::vector<Pose> starts;
+  for (int k = 0; k < 4; ++k) {
+    Pose p = Pose::Identity();
+    p.linear() = Eigen::AngleAxisd(0.05 * k, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    p.translation() = centre_ - p.linear() * centre_ + Eigen::Vector3d(0.004 * k, -0.003 * k, 0.002);
+    starts.push_back(p);
+  }
+  int moved = 0;
+  for (double distance : {0.01, 0.015, 0.04}) {  // windows of step 1, 1 to 2, 2 to 3 pixels
+    IcpConfig config;
+    config.max_correspondence_distance = distance;
+    for (std::size_t m = 0; m <= masks.size(); ++m) {
+      const std::vector<std::uint8_t>* partners = m < masks.size() ? &masks[m] : nullptr;
+      for (const Pose& start : starts) {
+        const Pose fast = refine_pose_icp(**features_, **library_, 0, start, config, partners);
+        const Pose plain = icp_whole_windows(**features_, **library_, start, config, partners);
+        EXPECT_TRUE(fast.matrix() == plain.matrix()) << "mask " << m << ", distance " << distance;
+        moved += !fast.isApprox(start, 1e-9);
+      }
+    }
+  }
+  EXPECT_EQ(moved, 60);  // of 84 runs: all but those with masks 3 and 4 (too few pairs) moved
 }
 
 TEST(RenderedVerification, FaceplateTrueAcceptedShiftedRejected) {
