@@ -118,6 +118,10 @@ class CorrespondenceGrouper {
   GroupingConfig config_;
   std::vector<Correspondence> c_;  ///< valid, best match first, no duplicates
   std::vector<std::vector<SeedGroup>> memo_;  ///< per seed
+  /// Per seed (method "pose"): the correspondences that agree with it (equation 1), ascending,
+  /// whatever is taken; listed at the seed's first formation, filtered by the taken set at each.
+  std::vector<std::vector<int>> agree_;
+  std::vector<char> agree_listed_;
 };
 
 /// Least-squares rigid motion taking `from` onto `to` (Umeyama, no scale). False when fewer than
