@@ -123,7 +123,13 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     }
   }
   std::sort(e.explained.begin(), e.explained.end());
-  if (config.clutter_weight > 0 && config.clutter_radius > 0) {
+  const int unsupported = e.visible - e.supported;
+  e.candidate = e.supported >= config.min_supported && e.visible > 0 &&
+                double(e.supported) >= config.min_inlier_fraction * double(e.visible) &&
+                double(e.free_space) <= config.max_free_space_fraction * double(e.visible) &&
+                !e.explained.empty();
+  // Clutter counts only in the selection among candidates: it is not counted for the others.
+  if (e.candidate && config.clutter_weight > 0 && config.clutter_radius > 0) {
     marks.start(cloud.size());
     const float rc2 = float(config.clutter_radius * config.clutter_radius);
     const float plane = float(config.clutter_plane_distance);
@@ -152,11 +158,6 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
                         std::back_inserter(rest));
     e.clutter.swap(rest);
   }
-  const int unsupported = e.visible - e.supported;
-  e.candidate = e.supported >= config.min_supported && e.visible > 0 &&
-                double(e.supported) >= config.min_inlier_fraction * double(e.visible) &&
-                double(e.free_space) <= config.max_free_space_fraction * double(e.visible) &&
-                !e.explained.empty();
   if (e.supported > 0)
     e.penalty = config.unsupported_weight * unsupported * double(e.explained.size()) / e.supported;
   return e;

@@ -22,6 +22,8 @@
 //               are not explained: the hypothesis explains only part of a smooth surface, as a
 //               partial-view model laid on the table does (Aldoma et al.'s clutter term).
 //               Sampled on every other pixel and row, each sample counting four points.
+//               Counted for candidates only (below; no verdict of another depends on it): 0
+//               for the others, whose score then has no clutter term.
 // Scene points flagged in `taken` (explained by hypotheses accepted before, e.g. for earlier
 // surface patches; null = none) support no model point and are neither explained nor clutter: a
 // model point lying on them is an unsupported one, a conflict with the earlier hypothesis.

@@ -3,11 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <iostream>
+#include <limits>
 
 #include <omp.h>
 
 #include "recognition/camera_fit.hpp"
-#include "recognition/detail/library_data.hpp"
+#include "recognition/detail/scene_data.hpp"
 #include "recognition/hypothesis_verification.hpp"
 #include "recognition/icp_refinement.hpp"
 #include "recognition/milk_fixture.hpp"
@@ -198,76 +199,48 @@ TEST_F(MilkVerification, MemoReusesEvaluationsAndChangesNoResult) {
     EXPECT_EQ(memo.reused, c.reused) << "call " << k;
   }
   // The calls did test something: the true pose was accepted, others rejected for a reason.
-  const VerificationResult first = verify_hypotheses(**features_, (*features_)->camera(), calls[0].hyps,
-                                                     **library_, VerificationConfig{});
+  std::vector<Hypothesis> more = calls[0].hyps;
+  Pose shifted = Pose::Identity(), turned = Pose::Identity();
+  shifted.translation() = Eigen::Vector3d(0.03, 0, 0);
+  turned.linear() = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  turned.translation() = centre_ - turned.linear() * centre_;
+  more.push_back(at(shifted));
+  more.push_back(at(turned));
+  const VerificationResult first =
+      verify_hypotheses(**features_, (*features_)->camera(), more, **library_, VerificationConfig{});
   EXPECT_EQ(first.accepted.size(), 1u);
   EXPECT_GT(first.evaluated[0].explained, 10000);
-  EXPECT_GT(first.evaluated[0].clutter + first.evaluated[3].clutter + first.evaluated[5].clutter, 0);
+  // Clutter is counted for candidates only (accepted, or lost on score or conflict).
+  int candidates = 0, clutter = 0;
+  for (std::size_t k = 0; k < first.evaluated.size(); ++k) {
+    const VerificationVerdict v = first.verdicts[k];
+    const bool candidate = v == VerificationVerdict::accepted || v == VerificationVerdict::score ||
+                           v == VerificationVerdict::conflict;
+    if (!candidate) {
+      EXPECT_EQ(first.evaluated[k].clutter, 0) << k;
+    }
+    candidates += candidate;
+    if (candidate) clutter += first.evaluated[k].clutter;
+  }
+  EXPECT_EQ(candidates, 6);  // the two others: too few supported (12 of 2649), inlier fraction (710 of 2300)
+  EXPECT_EQ(clutter, 7112);
 }
 
-// ICP as a search of every sampled pixel of each model point's window (no row ranges): the
-// oracle for refine_pose_icp's search restricted to the partner pixels' columns.
-Pose icp_whole_windows(const SceneFeatures& scene, const ModelLibrary& library, const Pose& pose,
-                       const IcpConfig& config, const std::vector<std::uint8_t>* partners) {
-  const SceneCloud& cloud = *scene.cloud();
-  const CameraIntrinsics& cam = scene.camera();
-  const int w = int(cloud.width), h = int(cloud.height);
-  const float max_d2 = float(config.max_correspondence_distance * config.max_correspondence_distance);
-  const float cos_n = float(std::cos(config.max_normal_angle));
-  Pose current = pose;
-  for (int iter = 0; iter < config.max_iterations; ++iter) {
-    const Eigen::Matrix3f r = current.linear().cast<float>();
-    const Eigen::Vector3f t = current.translation().cast<float>();
-    Eigen::Matrix<double, 6, 6> a = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> b = Eigen::Matrix<double, 6, 1>::Zero();
-    int pairs = 0;
-    for (const auto& p : *library.model(0).sparse) {
-      const Eigen::Vector3f q = r * p.getVector3fMap() + t, n = r * p.getNormalVector3fMap();
-      if (!(q.z() > 0.f) || n.dot(q) >= 0.f) continue;
-      const int u = int(std::lround(cam.fx * q.x() / q.z() + cam.cx));
-      const int v = int(std::lround(cam.fy * q.y() / q.z() + cam.cy));
-      if (u < 0 || v < 0 || u >= w || v >= h) continue;
-      const int rad = std::clamp(int(std::ceil(cam.fx * config.max_correspondence_distance / q.z())), 1, 12);
-      const int step = std::max(1, rad / 4);
-      int best = -1;
-      float best_d2 = max_d2;
-      for (int vv = std::max(0, v - rad); vv <= std::min(h - 1, v + rad); vv += step)
-        for (int uu = std::max(0, u - rad); uu <= std::min(w - 1, u + rad); uu += step) {
-          const int idx = vv * w + uu;
-          const auto& s = cloud[idx];
-          if (!std::isfinite(s.z) || (partners && !(*partners)[idx])) continue;
-          const float d2 = (s.getVector3fMap() - q).squaredNorm();
-          if (d2 < best_d2) best_d2 = d2, best = idx;
-        }
-      if (best < 0) continue;
-      const Eigen::Vector3f sn = scene.normal(best);
-      if (!sn.allFinite() || sn.dot(n.normalized()) < cos_n) continue;
-      const Eigen::Vector3d qd = q.cast<double>(), nd = sn.cast<double>().normalized();
-      const double res = (qd - cloud[best].getVector3fMap().cast<double>()).dot(nd);
-      Eigen::Matrix<double, 6, 1> j;
-      j << qd.cross(nd), nd;
-      a += j * j.transpose();
-      b += j * res;
-      ++pairs;
-    }
-    if (pairs < 10) break;
-    const double damping = 1e-6 * std::max(1.0, a.trace());
-    const Eigen::Matrix<double, 6, 1> x = (a + damping * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(-b);
-    if (!x.allFinite()) break;
-    const Eigen::Vector3d wv = x.head<3>();
-    Pose delta = Pose::Identity();
-    if (wv.norm() > 0) delta.linear() = Eigen::AngleAxisd(wv.norm(), wv.normalized()).toRotationMatrix();
-    delta.translation() = x.tail<3>();
-    current = delta * current;
-    if (x.head<3>().norm() < 1e-6 && x.tail<3>().norm() < 1e-6) break;
-  }
-  return current;
+// The scene with every point outside `mask` made NaN, the normals kept: ICP on it without a
+// partner mask searches whole windows for the same pairs that `mask` allows on the scene.
+SceneFeaturesPtr masked_scene(const SceneFeatures& scene, const std::vector<std::uint8_t>& mask) {
+  auto d = std::make_shared<detail::SceneData>(scene.data());
+  auto cloud = std::make_shared<SceneCloud>(*scene.cloud());
+  for (std::size_t i = 0; i < cloud->size(); ++i)
+    if (!mask[i]) (*cloud)[i].x = (*cloud)[i].y = (*cloud)[i].z = std::numeric_limits<float>::quiet_NaN();
+  d->cloud = cloud;
+  return std::make_shared<SceneFeatures>(d);
 }
 
 // refine_pose_icp scans only the columns of a window's row between the row's first and last
-// partner, on the window's sampling lattice: the poses equal those of scanning whole windows,
-// bit for bit, for partner masks of every shape (the carton, odd columns, every third row, one
-// pixel, none, all) and window steps 1 to 3.
+// partner, on the window's sampling lattice: the poses equal those of scanning whole windows
+// (on the scene with the non-partners NaN), bit for bit, for partner masks of every shape (the
+// carton, odd columns, every third row, one pixel, none, all) and window steps 1 to 3.
 TEST_F(MilkVerification, IcpPartnerRowRangesChangeNoPose) {
   const SceneCloud& cloud = *data_->scene;
   const std::size_t n = cloud.size();
@@ -291,17 +264,17 @@ TEST_F(MilkVerification, IcpPartnerRowRangesChangeNoPose) {
   for (double distance : {0.01, 0.015, 0.04}) {  // windows of step 1, 1 to 2, 2 to 3 pixels
     IcpConfig config;
     config.max_correspondence_distance = distance;
-    for (std::size_t m = 0; m <= masks.size(); ++m) {
-      const std::vector<std::uint8_t>* partners = m < masks.size() ? &masks[m] : nullptr;
+    for (std::size_t m = 0; m < masks.size(); ++m) {
+      const SceneFeaturesPtr only = masked_scene(**features_, masks[m]);
       for (const Pose& start : starts) {
-        const Pose fast = refine_pose_icp(**features_, **library_, 0, start, config, partners);
-        const Pose plain = icp_whole_windows(**features_, **library_, start, config, partners);
+        const Pose fast = refine_pose_icp(**features_, **library_, 0, start, config, &masks[m]);
+        const Pose plain = refine_pose_icp(*only, **library_, 0, start, config);
         EXPECT_TRUE(fast.matrix() == plain.matrix()) << "mask " << m << ", distance " << distance;
         moved += !fast.isApprox(start, 1e-9);
       }
     }
   }
-  EXPECT_EQ(moved, 60);  // of 84 runs: all but those with masks 3 and 4 (too few pairs) moved
+  EXPECT_EQ(moved, 48);  // of 72 runs: all but those with masks 3 and 4 (too few pairs) moved
 }
 
 TEST(RenderedVerification, FaceplateTrueAcceptedShiftedRejected) {
