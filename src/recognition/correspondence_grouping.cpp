@@ -140,7 +140,8 @@ bool consistent(const Correspondence& a, const Correspondence& b, const std::vec
 }
 
 /// Grouping method "pose" for the seed c[seed]: the candidates are the correspondences not taken
-/// that agree with the seed (equation 1; `agree`: all that agree, ascending); each pair of candidates at the first `pose_candidates`
+/// that agree with the seed (equation 1; `agree`: all that agree, ascending, or null: test every
+/// correspondence); each pair of candidates at the first `pose_candidates`
 /// scene keypoints (best matches first, or nearest to the seed in the scene) that agree with
 /// each other gives, with the seed, a pose by absolute orientation; the pose with the most
 /// candidates within inlier_threshold wins (ties: the earlier pair). It is then refined by least
@@ -150,15 +151,20 @@ bool consistent(const Correspondence& a, const Correspondence& b, const std::vec
 /// kept, the least of the candidates', the best pose's and the group's sizes; the work stops
 /// where one is below min_size, and `size` is then only an upper bound (`exact` false).
 std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vector<char>& taken, int seed,
-                            const std::vector<int>& agree,
+                            const std::vector<int>* agree,
                             const std::vector<Eigen::Vector3f>& model_points,
                             const std::vector<Eigen::Vector3f>& scene_points, int min_size,
                             const GroupingConfig& config, Pose& pose, int& size, bool& exact) {
   exact = false;
   const float eps = static_cast<float>(config.consensus_size);
   std::vector<int> cand{seed};
-  for (int j : agree)
-    if (!taken[j]) cand.push_back(j);
+  if (agree) {
+    for (int j : *agree)
+      if (!taken[j]) cand.push_back(j);
+  } else {
+    for (int j = 0; j < static_cast<int>(c.size()); ++j)
+      if (j != seed && !taken[j] && consistent(c[seed], c[j], model_points, scene_points, eps)) cand.push_back(j);
+  }
   size = static_cast<int>(cand.size());
   if (size < min_size) return {};
   if (config.pose_order == "near") {
@@ -308,7 +314,7 @@ CorrespondenceGrouper::CorrespondenceGrouper(const std::vector<Eigen::Vector3f>&
   // after sorting by (distance, scene, model), and unequal distances cannot be exact copies.
   memo_.resize(c.size());
   agree_.resize(c.size());
-  agree_listed_.assign(c.size(), 0);
+  formations_.assign(c.size(), 0);
 }
 
 const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(int i, int min_size,
@@ -335,13 +341,16 @@ const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(int i,
   s.group = CorrespondenceGroup{};
   CorrespondenceGroup& g = s.group;
   if (config_.method == "pose") {
-    if (!agree_listed_[i]) {
+    // A seed formed once (a single threshold, as the baseline groups) tests every correspondence;
+    // from its second formation on, the list made then serves.
+    if (formations_[i] == 1) {
       const float eps = static_cast<float>(config_.consensus_size);
       for (int j = 0; j < n; ++j)
         if (j != i && consistent(c[i], c[j], model_points, scene_points, eps)) agree_[i].push_back(j);
-      agree_listed_[i] = 1;
     }
-    s.members = pose_group(c, taken, i, agree_[i], model_points, scene_points, min_size, config_, g.pose,
+    const std::vector<int>* agree = formations_[i] > 0 ? &agree_[i] : nullptr;
+    formations_[i] = char(std::min(2, formations_[i] + 1));
+    s.members = pose_group(c, taken, i, agree, model_points, scene_points, min_size, config_, g.pose,
                            s.size, s.exact);
     if (s.exact) {
       std::vector<Eigen::Vector3f> from, to;

@@ -119,9 +119,10 @@ class CorrespondenceGrouper {
   std::vector<Correspondence> c_;  ///< valid, best match first, no duplicates
   std::vector<std::vector<SeedGroup>> memo_;  ///< per seed
   /// Per seed (method "pose"): the correspondences that agree with it (equation 1), ascending,
-  /// whatever is taken; listed at the seed's first formation, filtered by the taken set at each.
+  /// whatever is taken; listed at the seed's second formation and filtered by the taken set at
+  /// that and every later one (a seed formed once, as at a single threshold, lists nothing).
   std::vector<std::vector<int>> agree_;
-  std::vector<char> agree_listed_;
+  std::vector<char> formations_;  ///< per seed: formations so far (0, 1, 2 = two or more)
 };
 
 /// Least-squares rigid motion taking `from` onto `to` (Umeyama, no scale). False when fewer than
