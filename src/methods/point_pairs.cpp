@@ -26,9 +26,24 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
   MethodResult result;
   const SceneFeaturesPtr features = voting_scene_features(input, library, config.scene, result);
 
+  // Re-scoring (PoseClusteringConfig::rescore): cluster up to `rescore` per model, keep the
+  // max_clusters best supported.
+  PoseClusteringConfig clustering = config.clustering;
+  const bool rescore = clustering.max_clusters > 0 && clustering.rescore > clustering.max_clusters;
+  if (rescore) clustering.max_clusters = clustering.rescore;
   PointPairStats stats;
   std::vector<Hypothesis> hypotheses =
-      point_pair_hypotheses(*features, library, models, config.voting, config.clustering, &stats);
+      point_pair_hypotheses(*features, library, models, config.voting, clustering, &stats);
+  if (rescore) {
+    StageTimer timer;
+    VerificationConfig support = config.verification;
+    support.inlier_distance = config.clustering.rescore_distance;
+    hypotheses = keep_best_supported(*features, input.camera, library, hypotheses, support,
+                                     config.clustering.max_clusters, config.clustering.rescore_score == "fit");
+    const StageTiming t = timer.lap("pose clustering");
+    stats.clustering_time.wall_s += t.wall_s;
+    stats.clustering_time.cpu_s += t.cpu_s;
+  }
   result.timings.push_back(stats.voting_time);
   result.timings.push_back(stats.clustering_time);
 

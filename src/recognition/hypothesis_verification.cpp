@@ -29,9 +29,11 @@ struct Evaluation {
   bool candidate = false;
 };
 
+// counts_only: visible, supported and free space only (no explained points, no clutter, no
+// candidate test), stopping at a point's first supporting scene point.
 Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, const ModelCloud& model,
                     const Pose& pose, const VerificationConfig& config, const std::vector<char>* mask,
-                    const std::vector<std::uint8_t>* taken) {
+                    const std::vector<std::uint8_t>* taken, bool counts_only = false) {
   const SceneCloud& cloud = *scene.cloud();
   const int w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height);
   const Eigen::Matrix3f r = pose.linear().cast<float>();
@@ -74,8 +76,8 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     if (q.z() < observed - free_tol) ++e.free_space;  // the sensor saw through it
     bool found = false;
     const Eigen::Vector3f nn = n.normalized();
-    for (int dv = -rad; dv <= rad; ++dv)
-      for (int du = -rad; du <= rad; ++du) {
+    for (int dv = -rad; dv <= rad && !(counts_only && found); ++dv)
+      for (int du = -rad; du <= rad && !(counts_only && found); ++du) {
         const int uu = u + du, vv = v + dv;
         if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
         const int idx = vv * w + uu;
@@ -89,9 +91,10 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
       }
     if (found) {
       ++e.supported;
-      support.push_back({q, nn, u, v});
+      if (!counts_only) support.push_back({q, nn, u, v});
     }
   }
+  if (counts_only) return e;
   std::sort(e.explained.begin(), e.explained.end());
   e.explained.erase(std::unique(e.explained.begin(), e.explained.end()), e.explained.end());
   if (config.clutter_weight > 0 && config.clutter_radius > 0) {
@@ -262,6 +265,29 @@ class Selection {
 };
 
 }  // namespace
+
+std::vector<SurfaceSupport> surface_support(const SceneFeatures& scene, const CameraIntrinsics& camera,
+                                            const std::vector<Hypothesis>& hypotheses,
+                                            const ModelLibrary& library, const VerificationConfig& config) {
+  if (scene.cloud()->height <= 1)
+    throw std::invalid_argument("surface support needs an organized scene (height > 1)");
+  const int n = static_cast<int>(hypotheses.size());
+  std::vector<int> model_of(n);
+  for (int i = 0; i < n; ++i) {
+    model_of[i] = library.find(hypotheses[i].model);
+    if (model_of[i] < 0)
+      throw std::invalid_argument("hypothesis of model \"" + hypotheses[i].model +
+                                  "\", which is not in the model library");
+  }
+  std::vector<SurfaceSupport> out(n);
+#pragma omp parallel for schedule(dynamic, 4)
+  for (int i = 0; i < n; ++i) {
+    const Evaluation e = evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose, config,
+                                  nullptr, nullptr, true);
+    out[i] = {e.visible, e.supported};
+  }
+  return out;
+}
 
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,

@@ -114,6 +114,19 @@ struct VerificationResult {
   std::vector<std::vector<int>> explained;
 };
 
+/// A pose's visible and supported model points (sparse copy), as verification counts them.
+struct SurfaceSupport {
+  int visible = 0;
+  int supported = 0;
+};
+
+/// Per hypothesis, in input order: its visible and supported model points under `config`'s
+/// inlier distance, normal angle and occlusion tolerance, as verify_hypotheses counts them (whole
+/// scene, nothing taken), without the explained points, clutter or selection.
+std::vector<SurfaceSupport> surface_support(const SceneFeatures& scene, const CameraIntrinsics& camera,
+                                            const std::vector<Hypothesis>& hypotheses,
+                                            const ModelLibrary& library, const VerificationConfig& config);
+
 /// Verifies `hypotheses` against the scene; see the file comment. `scene_point_subset` (scene
 /// point indices, null = whole scene) restricts what counts as explained; `taken` (one flag per
 /// scene point, null = none) marks the points explained before, which support nothing.

@@ -1,7 +1,9 @@
 // Hypotheses from point pair voting and pose clustering: see point_pair_generator.hpp.
 #include "recognition/point_pair_generator.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <stdexcept>
 
 #include <pcl/point_cloud.h>
@@ -72,6 +74,33 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
       stats->clustering_time.wall_s += clustering_time.wall_s;
       stats->clustering_time.cpu_s += clustering_time.cpu_s;
     }
+  }
+  return out;
+}
+
+std::vector<Hypothesis> keep_best_supported(const SceneFeatures& scene, const CameraIntrinsics& camera,
+                                            const ModelLibrary& library, const std::vector<Hypothesis>& hypotheses,
+                                            const VerificationConfig& support, int keep, bool fit) {
+  const std::vector<SurfaceSupport> counts = surface_support(scene, camera, hypotheses, library, support);
+  std::vector<int> score(counts.size());
+  for (std::size_t i = 0; i < counts.size(); ++i)
+    score[i] = fit ? 2 * counts[i].supported - counts[i].visible : counts[i].supported;
+  std::vector<Hypothesis> out;
+  const int n = static_cast<int>(hypotheses.size());
+  for (int begin = 0; begin < n;) {
+    int end = begin;
+    while (end < n && hypotheses[end].model == hypotheses[begin].model) ++end;
+    std::vector<int> order(end - begin);
+    std::iota(order.begin(), order.end(), begin);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return score[a] > score[b]; });
+    if (keep > 0 && static_cast<int>(order.size()) > keep) order.resize(keep);
+    for (int i : order) {
+      out.push_back(hypotheses[i]);
+      out.back().visible = counts[i].visible;
+      out.back().supported = counts[i].supported;
+    }
+    begin = end;
   }
   return out;
 }

@@ -15,6 +15,7 @@
 
 #include "core/timer.hpp"
 #include "recognition/hypothesis.hpp"
+#include "recognition/hypothesis_verification.hpp"
 #include "recognition/model_library.hpp"
 #include "recognition/point_pair_model.hpp"
 #include "recognition/point_pair_voting.hpp"
@@ -40,5 +41,15 @@ std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const 
                                               const PointPairVotingConfig& voting,
                                               const PoseClusteringConfig& clustering,
                                               PointPairStats* stats = nullptr);
+
+/// The re-scoring before the cut (PoseClusteringConfig::rescore): `hypotheses` in model order,
+/// each model's most votes first (as point_pair_hypotheses returns them); per model, the `keep`
+/// with most supported visible model points (surface_support under `support`; ties: input
+/// order), in that order; all of them when keep is 0. With `fit`, the score is supported minus
+/// unsupported visible points. `correspondences` (votes) unchanged; `visible` and `supported`
+/// hold the counts.
+std::vector<Hypothesis> keep_best_supported(const SceneFeatures& scene, const CameraIntrinsics& camera,
+                                            const ModelLibrary& library, const std::vector<Hypothesis>& hypotheses,
+                                            const VerificationConfig& support, int keep, bool fit = false);
 
 }  // namespace modelseg

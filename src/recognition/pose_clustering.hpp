@@ -15,6 +15,7 @@
 //     (ties: creation order), all of them or the first max_clusters.
 // PCL-free.
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -38,6 +39,19 @@ struct PoseClusteringConfig {
   /// Compare poses modulo the model's symmetries (catalogue; continuous ones in steps of one
   /// angle bin).
   bool symmetric = true;
+  /// Re-scoring before the cut (Vidal et al. 2018 re-score poses by the visible model surface;
+  /// here before ICP, to choose which clusters ICP and verification see): the `rescore`
+  /// clusters of a model with most votes are ranked by their supported visible model points
+  /// (verification's count at rescore_distance, methods/point_pairs.hpp) and the first
+  /// max_clusters kept. Votes favour poses on large flat surfaces (their reference points hit
+  /// every model's crowded keys); a small part's true pose collects fewer votes than such
+  /// false ones but more support. 0 = off (most votes; also when not above max_clusters).
+  int rescore = 0;
+  /// Re-scoring: a visible model point is supported by a scene point this close (m).
+  double rescore_distance = 0.005;
+  /// Re-scoring: "supported" ranks by the supported visible model points, "fit" by supported
+  /// minus unsupported visible ones (a pose whose visible surface the scene lacks loses).
+  std::string rescore_score = "fit";
 
   template <class V>
   void visit(V& v) {
@@ -48,6 +62,14 @@ struct PoseClusteringConfig {
     v.field("max_clusters", max_clusters, "", "clusters kept per model, most votes first (0 = all)", 0,
             1000000);
     v.field("symmetric", symmetric, "", "compare poses modulo the model's symmetries");
+    v.field("rescore", rescore, "",
+            "clusters per model, most votes first, re-ranked by how their visible model surface fits the "
+            "scene (rescore_score) before the cut to max_clusters (0 = off: most votes)",
+            0, 1000000);
+    v.field("rescore_distance", rescore_distance, "m",
+            "re-scoring: a visible model point is supported by a scene point this close", 0.0005, 0.1);
+    v.choice("rescore_score", rescore_score, {"supported", "fit"},
+             "re-scoring: rank by supported visible model points, or by supported minus unsupported ones");
   }
 };
 

@@ -96,6 +96,27 @@ TEST(PointPairs, DeterministicAcrossRunsAndThreadCounts) {
   EXPECT_EQ(fingerprint(a), fingerprint(c)) << "1 and 2 threads differ";
 }
 
+// With the re-scoring before the cut (ppf.clustering.rescore), results still repeat across runs
+// and thread counts, and the pendulum is still found at its pose.
+TEST(PointPairs, RescoredClustersDeterministicAcrossThreadCounts) {
+  const Rendered r = render_part();
+  PointPairConfig c;
+  c.clustering.max_clusters = 10;
+  c.clustering.rescore = 60;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  const MethodResult a = run_point_pairs(r.input, *r.library, *r.models, c);
+  omp_set_num_threads(1);
+  const MethodResult b = run_point_pairs(r.input, *r.library, *r.models, c);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(a.hypotheses.size(), 1u);
+  EXPECT_EQ(fingerprint(a), fingerprint(b)) << "1 and 2 threads differ";
+  const auto syms = symmetry_transformations(r.catalog.at(kPart));
+  EXPECT_LT(translation_error_sym(a.hypotheses[0].pose, r.scene.model_to_camera[0], syms), 0.005);
+  EXPECT_LT(rotation_error_sym(a.hypotheses[0].pose, r.scene.model_to_camera[0], syms) * 180.0 / M_PI, 3.0);
+  EXPECT_EQ(a.diagnostics.hypotheses.size(), 10u) << "ICP and verification see max_clusters poses";
+}
+
 TEST(PointPairs, RefusesModelsTrainedWithOtherKeys) {
   const Rendered r = render_part();
   PointPairConfig c;
