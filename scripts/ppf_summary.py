@@ -17,21 +17,19 @@ if not args:
     sys.exit(__doc__)
 rows = []
 for d in args:
-    sweep = json.load(open(os.path.join(d, "sweep.json")))
-    cpu = {}
-    for r in csv.DictReader(open(os.path.join(d, "sweep_timings.csv"))):
-        if r["stage"] == "total" and r["metric"] == "cpu_s":
-            cpu.setdefault((r["setting"], r["method"]), []).append(float(r["value"]))
-    for s in sweep["settings"]:
+    for s in json.load(open(os.path.join(d, "sweep.json")))["settings"]:
         sd = os.path.join(d, s["hash"])
         if not os.path.exists(os.path.join(sd, "results.json")):
             continue
         res = json.load(open(os.path.join(sd, "results.json")))
-        visible = {}
+        visible, cpu = {}, {}
         for r in csv.DictReader(open(os.path.join(sd, "instances.csv"))):
             if r["metric"] == "visible_fraction" and float(r["value"]) >= 0.9:
                 f, t = visible.get(r["method"], (0, 0))
                 visible[r["method"]] = (f + (r["stage"] == "found"), t + 1)
+        for r in csv.DictReader(open(os.path.join(sd, "timings.csv"))):  # per scene
+            if r["stage"] == "total" and r["metric"] == "cpu_s":
+                cpu.setdefault(r["method"], []).append(float(r["value"]))
         for m in res["methods"]:
             if m == "model-free":
                 continue
@@ -40,7 +38,7 @@ for d in args:
                          "recognition_rate": round(res["recognition_rate"][m]["average"]["all"], 2),
                          "visible_0.9_found": found, "visible_0.9_total": total,
                          "precision": round(res["detection"][m]["all"]["precision"], 3),
-                         "median_cpu_s_per_scene": round(statistics.median(cpu[(s["hash"], m)]), 2)})
+                         "median_cpu_s_per_scene": round(statistics.median(cpu[m]), 2)})
 print("| sweep | setting | method | found % | >= 0.9 visible found | precision | median CPU s / scene |")
 print("|---|---|---|---:|---:|---:|---:|")
 for r in rows:

@@ -16,9 +16,11 @@
 // Here: recognition/point_pair_features.hpp (feature, quantisation, alpha in [-pi, pi) with
 // wrap-around, bin centres), point_pair_model.hpp (exact table), point_pair_voting.hpp
 // (normal-aware subsampling, pairs within the diameter, neighbour voting), pose_clustering.hpp
-// (full rotation distance, symmetry-aware, sign-aligned quaternion means, summed votes, all
-// clusters kept by default). The final re-scoring by the visible model surface is the project's
-// verification (recognition/hypothesis_verification.hpp).
+// (full rotation distance, symmetry-aware, sign-aligned quaternion means, summed votes). Vidal
+// et al.'s re-scoring by the visible model surface is done twice: before the cut to
+// max_clusters, on the unrefined poses (PoseClusteringConfig::rescore, keep_best_supported in
+// point_pair_generator.hpp), and finally by the project's verification
+// (recognition/hypothesis_verification.hpp).
 
 #include "methods/method.hpp"
 #include "recognition/hypothesis_verification.hpp"

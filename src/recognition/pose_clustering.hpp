@@ -45,12 +45,16 @@ struct PoseClusteringConfig {
   /// (verification's count at rescore_distance, methods/point_pairs.hpp) and the first
   /// max_clusters kept. Votes favour poses on large flat surfaces (their reference points hit
   /// every model's crowded keys); a small part's true pose collects fewer votes than such
-  /// false ones but more support. 0 = off (most votes; also when not above max_clusters).
-  int rescore = 0;
+  /// false ones but more support. 0 = off (most votes; also when not above max_clusters). 360
+  /// (whole validation split): 186 of the 203 instances at least 0.9 visible found instead of 175,
+  /// 0.4 s more CPU per scene; 180 and 720 found fewer.
+  int rescore = 360;
   /// Re-scoring: a visible model point is supported by a scene point this close (m).
   double rescore_distance = 0.005;
   /// Re-scoring: "supported" ranks by the supported visible model points, "fit" by supported
-  /// minus unsupported visible ones (a pose whose visible surface the scene lacks loses).
+  /// minus unsupported visible ones (a pose whose visible surface the scene lacks loses). "fit"
+  /// (validation, at rescore 360): 67.56 % found and 186 of 203 at least 0.9 visible, precision
+  /// 0.811; "supported" 66.96 %, 185, precision 0.840.
   std::string rescore_score = "fit";
 
   template <class V>
