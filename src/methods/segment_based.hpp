@@ -46,15 +46,20 @@ namespace modelseg {
 /// neighbourhood within the support radius; on a short part sticking out of another (a peg in
 /// its hole) that neighbourhood is mostly empty on the patch, so few descriptors match, while
 /// pairs of points with normals on the protrusion's faces still fix its pose.
+//
+// Defaults chosen on the validation split (docs/tuning-study.md, round 9): remnants only, with an
+// inlier fraction of 0.9, found 5 instances more than without the fallback, at 8 more false
+// positives; every small patch instead found the same number at 17 more, and 0.75 instead of 0.9
+// (remnants only) the same number at 4 more than 0.9.
 struct PatchPointPairsConfig {
-  bool enabled = false;
+  bool enabled = true;
   /// Only patches with at most this many points are tried (the small, clean remnants).
   int max_patch_points = 1500;
   /// Only patches seeded by a part split off a recognised patch (section 4.2's remnants).
-  bool remnants_only = false;
+  bool remnants_only = true;
   /// Verification as the patch's, but with this inlier fraction (a second chance with another
   /// generator asks for more evidence).
-  double min_inlier_fraction = 0.75;
+  double min_inlier_fraction = 0.9;
   /// Training keys of the point pair tables (the ppf method's defaults: tables shared on disk).
   PointPairModelConfig model;
   /// Every subsampled patch point is a reference point (a patch has few).

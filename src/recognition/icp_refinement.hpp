@@ -30,11 +30,14 @@ struct IcpConfig {
   /// A model point more than this behind the observed depth at its pixel is hidden by the scene
   /// surface in front of it and pairs with nothing (occlusion-aware association, as the global
   /// hypothesis verification of Aldoma et al. 2012 treats occluded model points); 0 = off: only
-  /// points facing away from the camera are skipped.
-  double occlusion_tolerance = 0.0;  ///< m
+  /// points facing away from the camera are skipped. 10 mm, verification's occlusion tolerance,
+  /// for every method: chosen on the validation split against 5 mm and off
+  /// (docs/tuning-study.md, round 9).
+  double occlusion_tolerance = 0.01;  ///< m
   /// The plane of the point-to-plane error: the scene point's normal ("scene", from the
   /// integral images, smoothed over several pixels: on a part a dozen pixels wide it blends
   /// its faces) or the placed model point's ("model", exact up to the pose's rotation error).
+  /// "scene": "model" lost 4-9 validation instances per SHOT method (docs/tuning-study.md, round 9).
   std::string plane_normals = "scene";
 
   template <class V>
