@@ -321,8 +321,12 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     throw std::invalid_argument("run_segment_based: scene \"" + input.name + "\" is not organized");
   if (config.min_grouping_threshold < 3)
     throw std::invalid_argument("run_segment_based: min_grouping_threshold must be at least 3");
-  if (config.point_pairs.enabled && !point_pairs)
-    throw std::invalid_argument("run_segment_based: point_pairs.enabled needs the trained point pair tables");
+  // Tables not given: trained here (from the on-disk cache when the library has one).
+  PointPairModelsPtr own_tables;
+  if (config.point_pairs.enabled && !point_pairs) {
+    own_tables = train_point_pair_models(library, config.point_pairs.model);
+    point_pairs = own_tables.get();
+  }
 
   MethodResult result;
   result.input_segments = input.segments;

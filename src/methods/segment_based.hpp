@@ -280,9 +280,10 @@ struct SegmentBasedTrace {
 /// Runs the method on one scene; input.segments must hold one id per point. Timings: "scene
 /// normals", "support split", "patches", "patch keypoints", "patch SHOT", "matching",
 /// "grouping", "icp", "verification", "coverage", with config.point_pairs enabled also "patch
-/// point pairs" (summed over patches). std::invalid_argument without a cloud, without a
-/// segmentation of the right size, or with config.point_pairs enabled and no `point_pairs`
-/// (train_point_pair_models(library, config.point_pairs.model)). `trace`, when given, is filled.
+/// point pairs" (summed over patches). std::invalid_argument without a cloud or without a
+/// segmentation of the right size. With config.point_pairs enabled, `point_pairs` are the tables
+/// trained on `library` with config.point_pairs.model (train_point_pair_models); null: trained
+/// here, per call. `trace`, when given, is filled.
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
                                const SegmentBasedConfig& config,
                                SegmentBasedTrace* trace = nullptr,
