@@ -32,7 +32,16 @@ struct PointBasedConfig {
   /// Correspondences a geometrically consistent group needs (>= 3, the minimum for a pose);
   /// 7, chosen on the validation split (docs/tuning-study.md).
   int grouping_threshold = 7;
-  VerificationConfig verification;
+  /// The recognition defaults, with the segment-based method's free-space test (more than 10 %
+  /// of the visible model points over 10 mm in front of the observed surface rejects): with ICP's
+  /// occlusion test the baseline otherwise accepts a second, false carton in the real milk frame
+  /// (RecognizeCli.MilkSceneWithAPointFileModel); on the validation split the test keeps the
+  /// found instances (233) at a precision of 0.955 (docs/tuning-study.md, round 9).
+  VerificationConfig verification = [] {
+    VerificationConfig v;
+    v.max_free_space_fraction = 0.1;
+    return v;
+  }();
   LabelingConfig labeling;
 
   template <class V>

@@ -264,6 +264,9 @@ TEST_F(MilkVerification, IcpPartnerRowRangesChangeNoPose) {
   for (double distance : {0.01, 0.015, 0.04}) {  // windows of step 1, 1 to 2, 2 to 3 pixels
     IcpConfig config;
     config.max_correspondence_distance = distance;
+    // The occlusion test reads the observed depth at a model point's pixel, which the masked copy
+    // replaces by NaN: off here, the partner search alone is compared.
+    config.occlusion_tolerance = 0.0;
     for (std::size_t m = 0; m < masks.size(); ++m) {
       const SceneFeaturesPtr only = masked_scene(**features_, masks[m]);
       for (const Pose& start : starts) {
