@@ -131,11 +131,11 @@ TEST(Ppf, FindsTheMilkCartonAtItsPose) {
   EXPECT_GT(hit, 0.8 * data.truth_count);
 }
 
-// KNOWN FALSE POSITIVE since the round-2 defaults (16 poses per model instead of 8), kept
-// visible as a disabled test: a second carton is accepted elsewhere in the scene (958 of 1216
-// visible model points supported, score 5.1 against the true carton's 13694). The model is one
-// face of a box. The segment-based method has the same fault (test_segment_based_milk.cpp).
-TEST(Ppf, DISABLED_FindsTheMilkCartonAlone) {
+// OpenCV's detector with the project's ICP and verification: from the round-2 defaults (16 poses
+// per model instead of 8) a second carton was accepted elsewhere in the scene (958 of 1216 visible
+// model points supported, score 5.1 against the true carton's 13694; the model is one face of a
+// box); with ICP's occlusion test (icp.occlusion_tolerance) it is not.
+TEST(Ppf, FindsTheMilkCartonAlone) {
   const test::MilkData data = test::load_milk();
   if (!data.scene) GTEST_SKIP() << "MODELSEG_REALDATA not set: skipping the milk scene";
   EXPECT_EQ(run_ppf_on_milk(data).hypotheses.size(), 1u);
