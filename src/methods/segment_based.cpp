@@ -104,22 +104,12 @@ bool same_pose(const Hypothesis& a, const Hypothesis& b, const HypothesisGenerat
          rotation_angle(a.pose.linear(), b.pose.linear()) < config.duplicate_rotation;
 }
 
-// Hypotheses of one grouping threshold: hypotheses_from_matches without its ICP, then ICP
-// through the memo and the same merge of near-identical poses of one model after ICP. Grouping
-// uses the patch's keypoints (`patch`), ICP the scene (`scene`, the memo's partners only);
-// `initial` receives the kept hypotheses' poses before ICP (for the failure attribution).
-std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& patch,
-                                         const SceneFeatures& scene, const ModelLibrary& library,
-                                         int threshold, const HypothesisGeneratorConfig& config,
-                                         IcpMemo& memo, GroupingMemo& grouping, Timings& timings,
-                                         std::vector<Pose>& initial) {
-  HypothesisGeneratorConfig raw = config;
-  raw.icp.enabled = false;
-  GenerationStats stats;
-  std::vector<Hypothesis> hyps =
-      hypotheses_from_matches(matches, patch, library, threshold, raw, &stats, &grouping);
-  for (const auto& s : stats.timings)
-    if (s.stage != "icp") timings.add(s);
+// ICP of `hyps` through the memo (timed as "icp"), then the merge of near-identical poses of one
+// model after ICP; `initial` receives the kept hypotheses' poses before ICP (for the failure
+// attribution).
+std::vector<Hypothesis> refine_and_merge(std::vector<Hypothesis> hyps, const SceneFeatures& scene,
+                                         const ModelLibrary& library, const HypothesisGeneratorConfig& config,
+                                         IcpMemo& memo, Timings& timings, std::vector<Pose>& initial) {
   StageTimer timer;
   std::vector<int> models;
   std::vector<Pose> before_icp;
@@ -141,6 +131,25 @@ std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const Scen
   }
   timings.add(timer.lap("icp"));
   return out;
+}
+
+// Hypotheses of one grouping threshold: hypotheses_from_matches without its ICP, then ICP
+// through the memo and the same merge of near-identical poses of one model after ICP. Grouping
+// uses the patch's keypoints (`patch`), ICP the scene (`scene`, the memo's partners only);
+// `initial` receives the kept hypotheses' poses before ICP (for the failure attribution).
+std::vector<Hypothesis> patch_hypotheses(const SceneMatches& matches, const SceneFeatures& patch,
+                                         const SceneFeatures& scene, const ModelLibrary& library,
+                                         int threshold, const HypothesisGeneratorConfig& config,
+                                         IcpMemo& memo, GroupingMemo& grouping, Timings& timings,
+                                         std::vector<Pose>& initial) {
+  HypothesisGeneratorConfig raw = config;
+  raw.icp.enabled = false;
+  GenerationStats stats;
+  std::vector<Hypothesis> hyps =
+      hypotheses_from_matches(matches, patch, library, threshold, raw, &stats, &grouping);
+  for (const auto& s : stats.timings)
+    if (s.stage != "icp") timings.add(s);
+  return refine_and_merge(std::move(hyps), scene, library, config, memo, timings, initial);
 }
 
 // Section 4.1: adaptive correspondence grouping. The threshold starts at the largest useful
@@ -233,26 +242,11 @@ VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& descri
   std::vector<Hypothesis> voted =
       point_pair_hypotheses(points, normals, library, models, pp.voting, pp.clustering);
   timings.add(timer.lap("patch point pairs"));
-  std::vector<int> model_index;
-  std::vector<Pose> before_icp;
-  for (const Hypothesis& h : voted) {
-    model_index.push_back(library.find(h.model));
-    before_icp.push_back(h.pose);
-  }
-  const std::vector<Pose> refined = memo.refine(scene, library, model_index, before_icp, config.generator.icp);
-  std::vector<Hypothesis> hyps;
   std::vector<Pose> initial;
-  for (std::size_t i = 0; i < voted.size(); ++i) {
-    Hypothesis h = voted[i];
-    h.pose = refined[i];
-    bool duplicate = false;
-    for (const auto& o : hyps) duplicate = duplicate || same_pose(o, h, config.generator);
-    if (duplicate) continue;
-    hyps.push_back(h);
-    initial.push_back(before_icp[i]);
-  }
-  timings.add(timer.lap("icp"));
+  const std::vector<Hypothesis> hyps =
+      refine_and_merge(std::move(voted), scene, library, config.generator, memo, timings, initial);
   if (hyps.empty()) return {};
+  timer.lap("icp");  // timed by refine_and_merge
   VerificationConfig verification = config.verification;
   verification.min_inlier_fraction = pp.min_inlier_fraction;
   VerificationResult v = verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken);
