@@ -36,9 +36,12 @@ struct PointBasedConfig {
   /// of the visible model points over 10 mm in front of the observed surface rejects): with ICP's
   /// occlusion test the baseline otherwise accepts a second, false carton in the real milk frame
   /// (RecognizeCli.MilkSceneWithAPointFileModel); on the validation split the test keeps the
-  /// found instances (233) at a precision of 0.955 (docs/tuning-study.md, round 9).
+  /// found instances (233) at a precision of 0.955. A model point is supported by a scene point
+  /// within 3 mm (the recognition default: 5 mm). Both chosen on the validation split
+  /// (docs/tuning-study.md).
   VerificationConfig verification = [] {
     VerificationConfig v;
+    v.inlier_distance = 0.003;
     v.max_free_space_fraction = 0.1;
     return v;
   }();

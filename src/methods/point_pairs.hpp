@@ -43,7 +43,13 @@ struct PointPairConfig {
   PoseClusteringConfig clustering;
   IcpConfig icp;
   /// Near-duplicate clusters are left to verification, whose conflict test accepts at most one.
-  VerificationConfig verification;
+  /// A model point is supported by a scene point within 3.5 mm (the recognition default: 5 mm),
+  /// chosen on the validation split (docs/tuning-study.md).
+  VerificationConfig verification = [] {
+    VerificationConfig v;
+    v.inlier_distance = 0.0035;
+    return v;
+  }();
   LabelingConfig labeling;
 
   template <class V>

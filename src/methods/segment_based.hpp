@@ -119,10 +119,13 @@ struct SegmentBasedConfig {
   /// rejects a hypothesis with more than 10 % of its visible model points over 10 mm in front of
   /// the observed surface (large patches too): it costs 2 validation instances, raises precision
   /// and removes false poses, the real milk scene's extra cartons among them
-  /// (MilkSegmentBased.FindsTheCartonAlone). Both chosen on the validation split
+  /// (MilkSegmentBased.FindsTheCartonAlone). A model point is supported by a scene point within
+  /// 3.5 mm (the recognition default: 5 mm), which refuses most nearly-right poses of small parts
+  /// (a peg's axis tilted 10 degrees keeps 5 mm support). All chosen on the validation split
   /// (docs/tuning-study.md).
   VerificationConfig verification = [] {
     VerificationConfig v;
+    v.inlier_distance = 0.0035;
     v.min_inlier_fraction = 0.75;
     v.max_free_space_fraction = 0.1;
     return v;
