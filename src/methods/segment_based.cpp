@@ -475,17 +475,32 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
                                                 timings, diagnostics);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
-    bool explained_any = false;
-    for (const Hypothesis& h : verified.accepted) {
+    // The points each accepted model covers, listed once: pieces only lose points, so a later
+    // model's cover is its list minus what earlier models took.
+    std::vector<std::vector<int>> cover(verified.accepted.size());
+    std::vector<std::size_t> last_cover(cloud.size(), 0);  // 1 + the last model covering a point
+    for (std::size_t k = 0; k < verified.accepted.size(); ++k) {
+      const Hypothesis& h = verified.accepted[k];
       const int m = library.find(h.model);
       if (m < 0) continue;
       const double radius =
           config.min_coverage_radius + config.coverage_radius_fraction * library.info(m).diameter;
-      std::vector<int> covered;
       for (int i : covered_points(cloud, pieces, *library.cloud(m), h.pose, radius))
-        if (!support(pieces.piece[i])) covered.push_back(i);
+        if (!support(pieces.piece[i])) {
+          cover[k].push_back(i);
+          last_cover[i] = k + 1;
+        }
+    }
+    bool explained_any = false;
+    for (std::size_t k = 0; k < verified.accepted.size(); ++k) {
+      const Hypothesis& h = verified.accepted[k];
+      if (library.find(h.model) < 0) continue;
+      std::vector<int> covered;
+      for (int i : cover[k])
+        if (pieces.piece[i]) covered.push_back(i);
       // A segment covered almost whole is taken whole: the model-free segment's edges are kept
-      // (the paper's "recycling" of segments).
+      // (the paper's "recycling" of segments), but not the points another model accepted for
+      // this patch covers (a part lying in its host's segment keeps its own points).
       std::map<std::uint32_t, std::int64_t> covered_per_piece;
       for (int i : covered) ++covered_per_piece[pieces.piece[i]];
       const auto now_sizes = piece_sizes(pieces);  // earlier hypotheses may have split pieces
@@ -496,7 +511,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
         if (double(n) >= config.take_whole_fraction * double(now_sizes.at(id))) whole.insert(id);
       std::int64_t count = 0;
       for (std::size_t i = 0; i < cloud.size(); ++i) {
-        if (pieces.piece[i] && whole.count(pieces.piece[i])) take[i] = 1;
+        if (pieces.piece[i] && whole.count(pieces.piece[i]) && last_cover[i] <= k + 1) take[i] = 1;
         count += take[i];
       }
       if (count < config.min_explained_points) {
