@@ -57,7 +57,8 @@ std::string rejection_criterion(const RecognitionDiagnostics& d, const GroundTru
                                 const ScoringModel& model, const MatchingConfig& config) {
   static const std::vector<std::string> order{
       "max_hypotheses", "icp",      "duplicate", "supported",        "inlier_fraction",
-      "free_space",     "explained", "conflict", "score", "explained_points", "matched_elsewhere"};
+      "free_space",     "interpenetration", "explained", "conflict", "score", "explained_points",
+      "matched_elsewhere"};
   auto rank = [&](const std::string& c) {
     return int(std::find(order.begin(), order.end(), c) - order.begin());
   };

@@ -162,8 +162,8 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
                                    const SceneFeatures& scene, const CameraIntrinsics& camera,
                                    const ModelLibrary& library, const std::vector<int>& subset,
                                    const SegmentBasedConfig& config, IcpMemo& memo,
-                                   const std::vector<std::uint8_t>* taken, Timings& timings,
-                                   PatchDiagnosticsRecorder& diagnostics) {
+                                   const std::vector<std::uint8_t>* taken, const PlacedSolids* solids,
+                                   Timings& timings, PatchDiagnosticsRecorder& diagnostics) {
   std::size_t most = 0;
   for (const auto& m : matches.per_model) most = std::max(most, m.size());
   VerificationConfig verification = config.verification;
@@ -181,7 +181,7 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   auto verify = [&](const std::vector<Hypothesis>& hyps, const std::vector<Pose>& initial) {
     StageTimer timer;
     VerificationResult v =
-        verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken, &evaluations);
+        verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken, &evaluations, solids);
     timings.add(timer.lap("verification"));
     diagnostics.verified(hyps, initial, v);
     return v;
@@ -225,7 +225,8 @@ VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& descri
                                                   const CameraIntrinsics& camera, const ModelLibrary& library,
                                                   const PointPairModels& models, const std::vector<int>& subset,
                                                   const SegmentBasedConfig& config, IcpMemo& memo,
-                                                  const std::vector<std::uint8_t>* taken, Timings& timings,
+                                                  const std::vector<std::uint8_t>* taken,
+                                                  const PlacedSolids* solids, Timings& timings,
                                                   PatchDiagnosticsRecorder& diagnostics) {
   StageTimer timer;
   const auto& sd = scene.data();
@@ -249,7 +250,8 @@ VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& descri
   timer.lap("icp");  // timed by refine_and_merge
   VerificationConfig verification = config.verification;
   verification.min_inlier_fraction = pp.min_inlier_fraction;
-  VerificationResult v = verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken);
+  VerificationResult v =
+      verify_hypotheses(scene, camera, hyps, library, verification, &subset, taken, nullptr, solids);
   timings.add(timer.lap("verification"));
   diagnostics.verified(hyps, initial, v);
   return v;
@@ -464,15 +466,21 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
       taken.assign(cloud.size(), 0);
       for (std::size_t i = 0; i < cloud.size(); ++i) taken[i] = result.labels[i] != 0;
     }
+    // The parts accepted for earlier patches, which this patch's hypotheses may not lie inside.
+    PlacedSolids solids;
+    solids.depth = config.interpenetration.depth;
+    solids.max_fraction = config.interpenetration.max_fraction;
+    if (solids.max_fraction < 1.0)
+      for (const Hypothesis& h : result.hypotheses) solids.parts.push_back({library.find(h.model), h.pose});
     VerificationResult verified =
         recognise_patch(matches, *patch_features, *features, input.camera, library, subset, config,
-                        icp, taken.empty() ? nullptr : &taken, timings, diagnostics);
+                        icp, taken.empty() ? nullptr : &taken, &solids, timings, diagnostics);
     if (verified.accepted.empty() && config.point_pairs.enabled &&
         std::int64_t(subset.size()) <= config.point_pairs.max_patch_points &&
         (!config.point_pairs.remnants_only || remnants.count(seed)))
       verified = recognise_patch_by_point_pairs(described, *features, input.camera, library, *point_pairs,
                                                 subset, config, icp, taken.empty() ? nullptr : &taken,
-                                                timings, diagnostics);
+                                                &solids, timings, diagnostics);
     timer.lap("idle");
     // Section 4.2: each accepted model (best first) explains the unexplained points it covers.
     // The points each accepted model covers, listed once: pieces only lose points, so a later

@@ -90,6 +90,28 @@ struct PatchPointPairsConfig {
   }
 };
 
+// Interpenetration (the project's, not the paper's; recognition/solid_interior.hpp): a patch's
+// hypothesis may not lie inside the solid parts accepted for earlier patches. Two parts cannot
+// occupy the same space; a peg turned across its hole or a pendulum head laid through the
+// faceplate fits the visible surface and is refused only by this test. Parts that touch or sit in
+// each other's holes keep below 2 % of their points 3 mm inside each other at their true poses
+// (tests/recognition/test_solid_interior.cpp); 5 % chosen on the validation split
+// (docs/tuning-study.md).
+struct InterpenetrationConfig {
+  double depth = 0.003;        ///< m; deeper inside a part placed before penetrates it
+  double max_fraction = 0.05;  ///< of the hypothesis's (sparse) model points; 1 = no test
+
+  template <class V>
+  void visit(V& v) {
+    v.field("depth", depth, "m", "a model point this deep inside a part accepted before penetrates it",
+            0.0005, 0.1);
+    v.field("max_fraction", max_fraction, "",
+            "largest share of a hypothesis's model points that may penetrate parts accepted for earlier "
+            "patches (1 = no test)",
+            0.0, 1.0);
+  }
+};
+
 struct SegmentBasedConfig {
   /// Keypoint settings of the patches' features, and (remove_plane, plane_distance) which points
   /// near the table plane stay out of them. The flat-keypoint test's relief is 6 mm: 9 mm scores
@@ -199,6 +221,7 @@ struct SegmentBasedConfig {
   int min_explained_points = 150;    ///< a hypothesis must explain this many new points
   int max_iterations = 500;          ///< safety bound on patch attempts
   PatchPointPairsConfig point_pairs;
+  InterpenetrationConfig interpenetration;
 
   template <class V>
   void visit(V& v) {
@@ -270,6 +293,8 @@ struct SegmentBasedConfig {
             1000000);
     v.section("point_pairs", point_pairs,
               "small patches the adaptive grouping failed on, tried with point pair features (not the paper's)");
+    v.section("interpenetration", interpenetration,
+              "hypotheses may not lie inside the parts accepted for earlier patches (not the paper's)");
   }
 };
 

@@ -384,12 +384,53 @@ std::vector<SurfaceSupport> surface_support(const SceneFeatures& scene, const Ca
   return out;
 }
 
+std::vector<int> penetrating_points(const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                    const std::vector<PlacedSolid>& solids, double depth) {
+  // Each placed solid: its interior, its inverse pose, and its bounding sphere (camera frame).
+  struct Obstacle {
+    const SolidInterior* interior;
+    Eigen::Isometry3f to_model;
+    Eigen::Vector3f centre;
+    float radius;
+  };
+  std::vector<Obstacle> obstacles;
+  for (const PlacedSolid& s : solids) {
+    if (s.model < 0 || s.model >= library.size()) continue;
+    const SolidInterior* interior = library.model(s.model).interior(depth);
+    if (!interior || interior->deep.empty()) continue;
+    const Eigen::Vector3f lo = interior->origin;
+    const Eigen::Vector3f hi =
+        lo + interior->voxel * Eigen::Vector3f(float(interior->nx), float(interior->ny), float(interior->nz));
+    const Eigen::Isometry3f pose = s.pose.cast<float>();
+    obstacles.push_back({interior, pose.inverse(), pose * (0.5f * (lo + hi)), 0.5f * (hi - lo).norm()});
+  }
+  std::vector<int> out(hypotheses.size(), 0);
+  if (obstacles.empty()) return out;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int i = 0; i < int(hypotheses.size()); ++i) {
+    const int m = library.find(hypotheses[i].model);
+    if (m < 0) continue;
+    const Eigen::Isometry3f pose = hypotheses[i].pose.cast<float>();
+    int count = 0;
+    for (const auto& p : *library.sparse_cloud(m)) {
+      const Eigen::Vector3f q = pose * p.getVector3fMap();
+      for (const Obstacle& o : obstacles)
+        if ((q - o.centre).norm() <= o.radius && o.interior->contains(o.to_model * q)) {
+          ++count;
+          break;
+        }
+    }
+    out[i] = count;
+  }
+  return out;
+}
+
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset,
                                      const std::vector<std::uint8_t>* taken,
-                                     VerificationMemo* memo) {
+                                     VerificationMemo* memo, const PlacedSolids* solids) {
   const SceneCloud& cloud = *scene.cloud();
   const int n_points = static_cast<int>(cloud.size());
   if (cloud.height <= 1)
@@ -444,10 +485,18 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
   for (int i = 0; i < n; ++i) evp[i] = known.at(keys[i]);
   auto ev = [&](int i) -> const Evaluation& { return *evp[i]; };
 
+  // Interpenetration with the parts placed before: not part of the memoized evaluation (the
+  // solids change between calls that share a memo's context).
+  std::vector<char> penetrates(n, 0);
+  if (solids && !solids->parts.empty() && solids->max_fraction < 1.0) {
+    const std::vector<int> inside = penetrating_points(hypotheses, library, solids->parts, solids->depth);
+    for (int i = 0; i < n; ++i)
+      penetrates[i] = double(inside[i]) > solids->max_fraction * double(library.sparse_cloud(model_of[i])->size());
+  }
   std::vector<const Evaluation*> cand;
   std::vector<int> cand_index;
   for (int i = 0; i < n; ++i)
-    if (ev(i).candidate) {
+    if (ev(i).candidate && !penetrates[i]) {
       cand.push_back(evp[i].get());
       cand_index.push_back(i);
     }
@@ -474,6 +523,7 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
     out.verdicts.push_back(e.supported < config.min_supported ? VerificationVerdict::supported
                            : low_fraction                     ? VerificationVerdict::inlier_fraction
                            : free_space                       ? VerificationVerdict::free_space
+                           : penetrates[i]                    ? VerificationVerdict::interpenetration
                            : !e.candidate                     ? VerificationVerdict::explained
                                                               : VerificationVerdict::score);
   }

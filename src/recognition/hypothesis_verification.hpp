@@ -67,7 +67,6 @@ struct VerificationConfig {
   double free_space_tolerance = 0.01;   ///< m
   double max_free_space_fraction = 1.0; ///< of the visible points; 1 = no free-space test
 
-
   template <class V>
   void visit(V& v) {
     v.field("inlier_distance", inlier_distance, "m",
@@ -148,15 +147,39 @@ std::vector<SurfaceSupport> surface_support(const SceneFeatures& scene, const Ca
                                             const std::vector<Hypothesis>& hypotheses,
                                             const ModelLibrary& library, const VerificationConfig& config);
 
+/// A solid model placed in the scene (an earlier accepted hypothesis), for the interpenetration
+/// test: a model index of the library and its pose (model to camera).
+struct PlacedSolid {
+  int model = -1;
+  Pose pose = Pose::Identity();
+};
+
+/// The parts placed before a verification and how far a hypothesis may enter them: a model
+/// point deeper than `depth` inside one of `parts` penetrates it; a hypothesis with more than
+/// `max_fraction` of its (sparse) model points penetrating is no candidate.
+struct PlacedSolids {
+  std::vector<PlacedSolid> parts;
+  double depth = 0.003;       ///< m
+  double max_fraction = 1.0;  ///< 1 = no test
+};
+
+/// Per hypothesis, in input order: how many of its sparse model points lie deeper than `depth`
+/// inside one of `solids` (models that are not solids are skipped).
+std::vector<int> penetrating_points(const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                    const std::vector<PlacedSolid>& solids, double depth);
+
 /// Verifies `hypotheses` against the scene; see the file comment. `scene_point_subset` (scene
 /// point indices, null = whole scene) restricts what counts as explained; `taken` (one flag per
 /// scene point, null = none) marks the points explained before, which support nothing; `memo`
-/// (null = none) reuses the evaluations of earlier calls (see VerificationMemo).
+/// (null = none) reuses the evaluations of earlier calls (see VerificationMemo); `solids` (null
+/// = none) are the parts placed before, which a candidate may not penetrate (PlacedSolids;
+/// verdict interpenetration).
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
                                      const std::vector<Hypothesis>& hypotheses,
                                      const ModelLibrary& library, const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset = nullptr,
                                      const std::vector<std::uint8_t>* taken = nullptr,
-                                     VerificationMemo* memo = nullptr);
+                                     VerificationMemo* memo = nullptr,
+                                     const PlacedSolids* solids = nullptr);
 
 }  // namespace modelseg

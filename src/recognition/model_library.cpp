@@ -53,6 +53,7 @@ int ModelLibrary::find(const std::string& name) const {
 }
 ModelCloudConstPtr ModelLibrary::cloud(int i) const { return models_.at(i)->cloud; }
 ModelCloudConstPtr ModelLibrary::sparse_cloud(int i) const { return models_.at(i)->sparse; }
+bool ModelLibrary::solid(int i) const { return models_.at(i)->solid; }
 int ModelLibrary::keypoint_count(int i) const {
   return static_cast<int>(models_.at(i)->keypoints.size());
 }
@@ -152,6 +153,14 @@ const pcl::KdTreeFLANN<pcl::SHOT352>& LibraryModel::flann_index() const {
     index_->setInputCloud(descriptors);
   });
   return *index_;
+}
+
+const SolidInterior* LibraryModel::interior(double depth) const {
+  if (!solid) return nullptr;
+  std::lock_guard<std::mutex> lock(interior_mutex_);
+  auto& slot = interiors_[depth];
+  if (!slot) slot = std::make_shared<const SolidInterior>(solid_interior(*cloud, depth));
+  return slot.get();
 }
 
 void index_descriptors(LibraryModel& model) {
@@ -255,6 +264,7 @@ ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
         entry = detail::cache_entry(info, config);
         if (auto cached = detail::read_cached_model(*entry, info)) {
           cached->support_radius = config.descriptor.radius_for(info.diameter);
+          cached->solid = info.closed && model_file_kind(info.file) == ModelFileKind::mesh;
           out[i] = cached;
           continue;
         }
@@ -264,6 +274,7 @@ ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
         const Mesh mesh = load_mesh(info.file, info.units, info.closed);
         built = detail::describe_model(info, sample_mesh(mesh, config.sampling), &mesh, config,
                                        info.file.string());
+        built->solid = info.closed;
       } else {
         built = detail::describe_model(info, load_model_cloud(info, config.sampling), nullptr, config,
                                        info.file.string());

@@ -112,6 +112,8 @@ class ModelLibrary {
   ModelCloudConstPtr sparse_cloud(int i) const;
   /// Keypoints with a valid descriptor.
   int keypoint_count(int i) const;
+  /// Whether model i is a solid (read from a closed mesh; recognition/solid_interior.hpp).
+  bool solid(int i) const;
   /// Whether model i was read from the cache (false: computed in this run).
   bool from_cache(int i) const;
   /// The configuration built with; its descriptor has one scale when no model is small

@@ -13,6 +13,7 @@
 
 #include "models/catalog.hpp"
 #include "recognition/model_library.hpp"
+#include "recognition/solid_interior.hpp"
 
 namespace modelseg::detail {
 
@@ -30,6 +31,11 @@ struct LibraryModel {
   Eigen::MatrixXf descriptor_matrix;  ///< 352 x keypoints, column i = descriptor i
   Eigen::VectorXf descriptor_norms2;  ///< squared norms of the columns
   bool from_cache = false;
+  /// Read from a closed mesh: a solid, whose interior other parts cannot occupy.
+  bool solid = false;
+  /// The solid's interior deeper than `depth` (m), computed on first use per depth from `cloud`;
+  /// null for a model that is not a solid.
+  const SolidInterior* interior(double depth) const;
   /// Principal-axis projections of `descriptors` ("projected" matcher), by number of axes,
   /// computed on first use (recognition/projected_matching.cpp).
   const DescriptorProjection& projection(int dimensions) const;
@@ -37,6 +43,8 @@ struct LibraryModel {
  private:
   mutable std::mutex projection_mutex_;
   mutable std::map<int, std::shared_ptr<const DescriptorProjection>> projections_;
+  mutable std::mutex interior_mutex_;
+  mutable std::map<double, std::shared_ptr<const SolidInterior>> interiors_;
   mutable std::once_flag index_once_;
   mutable std::shared_ptr<pcl::KdTreeFLANN<pcl::SHOT352>> index_;
 };
