@@ -116,11 +116,13 @@ modelseg_area(methods DEPS modelseg_recognition modelseg_segmentation modelseg_d
 modelseg_area(evaluation DEPS modelseg_dataset ${PCL_KDTREE_LIBRARIES} OpenMP::OpenMP_CXX)
 modelseg_area(report DEPS modelseg_evaluation PNG::PNG)
 modelseg_area(bench DEPS modelseg_methods modelseg_evaluation modelseg_report modelseg_synthesis)
+# Scale: parameter sweeps, shards and their merge, composed of whole benchmark runs.
+modelseg_area(scale DEPS modelseg_bench)
 
 # The command-line program.
 file(GLOB app_sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/apps/*.cpp)
 add_executable(modelseg ${app_sources})
-target_link_libraries(modelseg PRIVATE modelseg_bench CLI11::CLI11)
+target_link_libraries(modelseg PRIVATE modelseg_scale CLI11::CLI11)
 
 if(MODELSEG_BUILD_TESTS)
   enable_testing()
@@ -134,7 +136,7 @@ if(MODELSEG_BUILD_TESTS)
   set(MODELSEG_TEST_DEPS_segmentation modelseg_methods modelseg_evaluation ${PCL_IO_LIBRARIES})
   set(MODELSEG_TEST_DEPS_synthesis "")
   set(MODELSEG_TEST_DEPS_report "")
-  set(MODELSEG_TEST_DEPS_bench "")
+  set(MODELSEG_TEST_DEPS_bench modelseg_scale)
   file(GLOB test_areas LIST_DIRECTORIES true RELATIVE ${CMAKE_SOURCE_DIR}/tests ${CMAKE_SOURCE_DIR}/tests/*)
   foreach(area ${test_areas})
     if(IS_DIRECTORY ${CMAKE_SOURCE_DIR}/tests/${area} AND NOT area STREQUAL "data")
@@ -177,7 +179,7 @@ if(MODELSEG_FUZZ)
   set(MODELSEG_FUZZ_READER_SOURCES
       dataset/scene_cloud.cpp dataset/scene_io.cpp dataset/cloud_fields.cpp dataset/groundtruth.cpp dataset/png_io.cpp
       dataset/bop_import_json.cpp dataset/bop_io.cpp dataset/bop_ids.cpp dataset/dataset.cpp
-      models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp models/stl_ascii.cpp bench/sweep_grid.cpp
+      models/catalog.cpp models/mesh_io.cpp models/mesh_check.cpp models/stl_ascii.cpp scale/sweep_grid.cpp
       report/compare.cpp report/comparability.cpp report/records.cpp report/csv.cpp
       evaluation/segmentation_metrics.cpp evaluation/contingency.cpp evaluation/boundary.cpp)
   list(TRANSFORM MODELSEG_FUZZ_READER_SOURCES PREPEND ${CMAKE_SOURCE_DIR}/src/)

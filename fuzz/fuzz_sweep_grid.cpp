@@ -1,11 +1,11 @@
-// libFuzzer target: a sweep grid file (bench/sweep_grid.hpp) as `modelseg sweep` reads it, with
+// libFuzzer target: a sweep grid file (scale/sweep_grid.hpp) as `modelseg sweep` reads it, with
 // every setting of a grid of at most 64 made and checked as the planning does (its
 // configuration, its hash among the others'), and the values the sweep's tables print.
 #include <set>
 
 #include <nlohmann/json.hpp>
 
-#include "bench/sweep_grid.hpp"
+#include "scale/sweep_grid.hpp"
 #include "core/config.hpp"
 #include "fuzz_common.hpp"
 

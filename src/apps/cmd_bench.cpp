@@ -3,7 +3,7 @@
 
 #include "apps/command.hpp"
 #include "bench/runner.hpp"
-#include "bench/sweep.hpp"
+#include "scale/sweep.hpp"
 
 namespace {
 struct BenchOptions {

@@ -1,8 +1,8 @@
-// `modelseg merge`: combines shard outputs (see bench/merge.hpp).
+// `modelseg merge`: combines shard outputs (see scale/merge.hpp).
 #include <iostream>
 
 #include "apps/command.hpp"
-#include "bench/merge.hpp"
+#include "scale/merge.hpp"
 
 namespace {
 struct MergeOptions {

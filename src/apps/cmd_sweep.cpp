@@ -1,9 +1,9 @@
-// `modelseg sweep`: a parameter sweep of the benchmark (see bench/sweep.hpp).
+// `modelseg sweep`: a parameter sweep of the benchmark (see scale/sweep.hpp).
 #include <iostream>
 #include <optional>
 
 #include "apps/command.hpp"
-#include "bench/sweep.hpp"
+#include "scale/sweep.hpp"
 
 namespace {
 struct SweepOptions {

@@ -10,9 +10,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "bench/merge.hpp"
+#include "scale/merge.hpp"
 #include "bench/stage_cache.hpp"
-#include "bench/sweep.hpp"
+#include "scale/sweep.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"

@@ -1,5 +1,5 @@
 // Sharding: see shard.hpp.
-#include "bench/shard.hpp"
+#include "scale/shard.hpp"
 
 #include <cctype>
 

@@ -3,7 +3,7 @@
 // fixed order: setting by setting (a plain bench has one setting), scenes in dataset order, item
 // i = setting * scenes + scene. `--shard K/N` runs the items i with i % N == K - 1 (items K,
 // K+N, K+2N, ... counted from 1) and writes their records plus DIR/shard.json, the manifest
-// `modelseg merge` checks and combines (bench/merge.hpp).
+// `modelseg merge` checks and combines (scale/merge.hpp).
 
 #include <cstddef>
 #include <filesystem>

@@ -1,6 +1,6 @@
 #pragma once
 // `modelseg sweep` and sharded `modelseg bench` (docs/scale.md): runs the (setting, scene) items of a
-// run (bench/shard.hpp) through one StageCache (bench/stage_cache.hpp), scene by scene with every
+// run (scale/shard.hpp) through one StageCache (bench/stage_cache.hpp), scene by scene with every
 // setting of a scene in a row, so the stages a setting shares with the previous one are reused.
 //
 // Output of a whole run (no --shard) in DIR:
@@ -26,8 +26,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/runner.hpp"
-#include "bench/shard.hpp"
-#include "bench/sweep_grid.hpp"
+#include "scale/shard.hpp"
+#include "scale/sweep_grid.hpp"
 
 namespace modelseg {
 

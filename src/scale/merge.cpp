@@ -1,10 +1,10 @@
 // `modelseg merge`: see merge.hpp.
-#include "bench/merge.hpp"
+#include "scale/merge.hpp"
 
 #include <map>
 #include <set>
 
-#include "bench/sweep.hpp"
+#include "scale/sweep.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"

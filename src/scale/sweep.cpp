@@ -1,5 +1,5 @@
 // `modelseg sweep` and sharded `modelseg bench`: see sweep.hpp.
-#include "bench/sweep.hpp"
+#include "scale/sweep.hpp"
 
 #include <omp.h>
 

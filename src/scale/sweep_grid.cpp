@@ -1,5 +1,5 @@
 // The grid of a parameter sweep: see sweep_grid.hpp.
-#include "bench/sweep_grid.hpp"
+#include "scale/sweep_grid.hpp"
 
 #include <cstdint>
 #include <set>
