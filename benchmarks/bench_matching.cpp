@@ -45,8 +45,8 @@ int main() {
   for (int m = 0; m < library->size(); ++m) library_descriptors += library->keypoint_count(m);
   const Dataset dataset = load_dataset(root, catalog);
   std::printf("library: %d models, %d descriptors\n", library->size(), library_descriptors);
-  std::printf("%-20s %6s %5s %9s %9s %7s %9s %9s\n", "scene", "kps", "dims", "exact s", "proj s",
-              "ratio", "recall", "nn recall");
+  std::printf("%-20s %6s %5s %9s %9s %7s %9s %9s\n", "scene", "kps", "dims", "exact s", "proj s", "ratio",
+              "recall", "nn recall");
   const DescriptorMatchingConfig exact = config.point_based.generator.matching;
   for (const auto& scene : dataset.scenes) {
     if (!config.scenes.empty() &&

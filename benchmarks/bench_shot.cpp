@@ -81,7 +81,8 @@ int main() {
       pcl::Indices nn;
       std::vector<float> d2;
       neighbours = 0;
-      for (int k : keypoints) neighbours += s.radiusSearch((*d.surface)[k], descriptor.support_radius, nn, d2);
+      for (int k : keypoints)
+        neighbours += s.radiusSearch((*d.surface)[k], descriptor.support_radius, nn, d2);
     };
     const double tree_search = cpu_seconds([&] { searches(*tree); });
     const double grid_search = cpu_seconds([&] { searches(*grid); });
@@ -90,16 +91,18 @@ int main() {
     double shot_tree = 1e300, shot_grid = 1e300;
     for (int rep = 0; rep < 2; ++rep) {
       shot_grid = std::min(shot_grid, cpu_seconds([&] {
-        detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, descriptor, out,
-                                                      detail::make_grid_search(d, d.surface));
-      }));
+                             detail::compute_shot<ScenePoint, pcl::Normal>(
+                                 d.surface, d.normals, keypoints, descriptor, out,
+                                 detail::make_grid_search(d, d.surface));
+                           }));
       shot_tree = std::min(shot_tree, cpu_seconds([&] {
-        detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, descriptor, out);
-      }));
+                             detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints,
+                                                                           descriptor, out);
+                           }));
     }
     std::printf("%-14s %9zu %10.0f %14.3f %14.3f %12.3f %12.3f %13.3f %10.2f\n", name.c_str(),
-                keypoints.size(), double(neighbours) / double(std::max<std::size_t>(1, keypoints.size())), build,
-                tree_search, grid_search, shot_tree, shot_grid, shot_tree / shot_grid);
+                keypoints.size(), double(neighbours) / double(std::max<std::size_t>(1, keypoints.size())),
+                build, tree_search, grid_search, shot_tree, shot_grid, shot_tree / shot_grid);
     std::fflush(stdout);
   }
   return 0;

@@ -20,7 +20,7 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace modelseg;
   using nlohmann::json;
-  constexpr std::array<const char*, 7> names{"camera.json",       "scene_camera.json", "scene_gt.json",
+  constexpr std::array<const char*, 7> names{"camera.json",        "scene_camera.json", "scene_gt.json",
                                              "scene_gt_info.json", "models_info.json",  "bop.json",
                                              "categories.json"};
   std::array<std::string_view, names.size()> parts{};
@@ -34,7 +34,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   std::array<std::filesystem::path, names.size()> files;
   for (std::size_t k = 0; k < parts.size(); ++k)
     if (parts[k].find_first_not_of(" \t\r\n") != std::string_view::npos)
-      files[k] = fuzz::input_file(reinterpret_cast<const std::uint8_t*>(parts[k].data()), parts[k].size(), names[k]);
+      files[k] =
+          fuzz::input_file(reinterpret_cast<const std::uint8_t*>(parts[k].data()), parts[k].size(), names[k]);
   const auto read = [&](std::size_t k) { return files[k].empty() ? json() : read_json(files[k]); };
 
   fuzz::expect_clean_errors([&] {
@@ -42,7 +43,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (!files[0].empty()) camera = parse_bop_camera(read(0), files[0]);
     if (files[1].empty() || files[2].empty()) return;
     BopSceneJson scene{read(1), read(2), read(3), files[1], files[2], files[3]};
-    (void)parse_bop_scene(scene, camera, files[0].empty() ? fuzz::scratch_dir() / "absent" / names[0] : files[0]);
+    (void)parse_bop_scene(scene, camera,
+                          files[0].empty() ? fuzz::scratch_dir() / "absent" / names[0] : files[0]);
   });
   fuzz::expect_clean_errors([&] {
     if (!files[4].empty()) (void)parse_bop_models_info(read(4), files[4]);

@@ -28,7 +28,8 @@ inline const std::filesystem::path& scratch_dir() {
       std::filesystem::create_directories(env);
       return std::filesystem::path(env);
     }
-    const std::filesystem::path base = std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
+    const std::filesystem::path base =
+        std::filesystem::exists("/dev/shm") ? "/dev/shm" : std::filesystem::temp_directory_path();
     const auto d = base / ("modelseg-fuzz-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d;
@@ -43,8 +44,8 @@ inline const std::filesystem::path& scratch_dir() {
 /// then replay (README "Reliability").
 inline std::filesystem::path input_file(const std::uint8_t* data, std::size_t size, const std::string& name) {
   const auto write = [&](const std::filesystem::path& p) {
-    std::ofstream(p, std::ios::binary | std::ios::trunc).write(reinterpret_cast<const char*>(data),
-                                                               static_cast<std::streamsize>(size));
+    std::ofstream(p, std::ios::binary | std::ios::trunc)
+        .write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
   };
   const auto path = scratch_dir() / name;
   write(path);

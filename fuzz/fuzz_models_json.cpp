@@ -12,7 +12,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const bool linked = [] {
     std::error_code ec;
     for (const auto& e : fs::directory_iterator(fs::path(source_dir()) / "models"))
-      if (e.path().extension() != ".json") fs::create_symlink(e.path(), fuzz::scratch_dir() / e.path().filename(), ec);
+      if (e.path().extension() != ".json")
+        fs::create_symlink(e.path(), fuzz::scratch_dir() / e.path().filename(), ec);
     return true;
   }();
   (void)linked;

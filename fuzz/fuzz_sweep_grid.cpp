@@ -5,9 +5,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scale/sweep_grid.hpp"
 #include "core/config.hpp"
 #include "fuzz_common.hpp"
+#include "scale/sweep_grid.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace modelseg;

@@ -23,7 +23,8 @@ const bool registered = modelseg::register_command(
        sub.add_option("--config", opt->config,
                       "JSON file overriding any subset of the configuration (modelseg config "
                       "--reference lists the keys); e.g. benchmarks/ci.json");
-       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")->capture_default_str();
+       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")
+           ->capture_default_str();
        sub.add_option("--dataset", opt->dataset,
                       "dataset folder, e.g. build/validation (overrides the config key `dataset`)");
        sub.add_flag("--resume", opt->resume,
@@ -39,11 +40,11 @@ const bool registered = modelseg::register_command(
              opt->shard.empty()
                  ? modelseg::bench_command(config, opt->out, opt->resume, std::cout, std::cerr, terminal)
                  : modelseg::bench_shard_command(config, opt->out, opt->resume,
-                                                 modelseg::parse_shard(opt->shard), std::cout,
-                                                 std::cerr, terminal);
+                                                 modelseg::parse_shard(opt->shard), std::cout, std::cerr,
+                                                 terminal);
          if (code != 0)
-           throw modelseg::ExitCode(code, "some scenes failed; their errors are in " + opt->out +
-                                              "/results.json");
+           throw modelseg::ExitCode(code,
+                                    "some scenes failed; their errors are in " + opt->out + "/results.json");
        });
      }});
 }  // namespace

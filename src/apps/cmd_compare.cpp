@@ -21,8 +21,7 @@ const bool registered = modelseg::register_command(
      "configuration)",
      [](CLI::App& sub) {
        auto opt = std::make_shared<CompareOptions>();
-       sub.add_option("BASELINE_DIR", opt->baseline, "baseline results folder (or results.json)")
-           ->required();
+       sub.add_option("BASELINE_DIR", opt->baseline, "baseline results folder (or results.json)")->required();
        sub.add_option("NEW_DIR", opt->current, "new results folder (or results.json)")->required();
        modelseg::add_comparison_options(sub, opt->reports);
        sub.callback([opt] {

@@ -24,12 +24,14 @@ struct DatasetArgs {
 };
 
 const bool registered = register_command(
-    {"dataset", "List or check a dataset folder (scenes/<category>/*.pcd + groundtruth/*.json)", [](CLI::App& sub) {
+    {"dataset", "List or check a dataset folder (scenes/<category>/*.pcd + groundtruth/*.json)",
+     [](CLI::App& sub) {
        auto a = std::make_shared<DatasetArgs>();
        sub.require_subcommand(1);
        auto common = [a](CLI::App* c) {
          c->add_option("--dataset", a->dataset, "Dataset root folder")->capture_default_str();
-         c->add_option("--models", a->models, "Model catalogue (default: DATASET/models/models.json, as bench reads it)");
+         c->add_option("--models", a->models,
+                       "Model catalogue (default: DATASET/models/models.json, as bench reads it)");
        };
        auto* list = sub.add_subcommand("list", "List the scenes by category");
        common(list);
@@ -43,9 +45,11 @@ const bool registered = register_command(
              const GroundTruth gt = read_groundtruth(s.groundtruth_file);
              double vis = 0;
              for (const auto& i : gt.instances) vis += i.visible_fraction;
-             std::cout << "  " << std::left << std::setw(16) << s.name << std::right << std::setw(3) << gt.instances.size()
-                       << " instances, mean visible fraction " << std::fixed << std::setprecision(2)
-                       << (gt.instances.empty() ? 0.0 : vis / static_cast<double>(gt.instances.size())) << "\n";
+             std::cout << "  " << std::left << std::setw(16) << s.name << std::right << std::setw(3)
+                       << gt.instances.size() << " instances, mean visible fraction " << std::fixed
+                       << std::setprecision(2)
+                       << (gt.instances.empty() ? 0.0 : vis / static_cast<double>(gt.instances.size()))
+                       << "\n";
            }
          }
        });

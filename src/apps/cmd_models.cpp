@@ -21,7 +21,8 @@ void print_catalog(const modelseg::Catalog& cat) {
   std::cout << cat.file.string() << ": " << cat.models.size() << " models\n";
   std::cout << std::left << std::setw(16) << "name" << std::setw(22) << "file" << std::setw(6) << "units"
             << std::right << std::setw(14) << "diameter [m]" << std::setw(10) << "discrete" << std::setw(12)
-            << "continuous" << "  color\n";
+            << "continuous"
+            << "  color\n";
   for (const auto& m : cat.models) {
     std::cout << std::left << std::setw(16) << m.name << std::setw(22) << m.file.filename().string()
               << std::setw(6) << m.units << std::right << std::setw(14) << std::fixed << std::setprecision(4)
@@ -35,7 +36,8 @@ const bool registered = modelseg::register_command(
     {"models", "Build or list the object models", [](CLI::App& sub) {
        auto args = std::make_shared<ModelsArgs>();
        sub.require_subcommand(1);
-       auto* build = sub.add_subcommand("build", "Regenerate the seven Cranfield part meshes and models.json");
+       auto* build =
+           sub.add_subcommand("build", "Regenerate the seven Cranfield part meshes and models.json");
        build->add_option("--out", args->out, "Output folder")->capture_default_str();
        build->callback([args] {
          for (const auto& f : modelseg::build_models(args->out)) std::cout << "wrote " << f.string() << "\n";

@@ -6,9 +6,9 @@
 #include <memory>
 #include <optional>
 
-#include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
 #include "apps/command.hpp"
 #include "apps/scene_file_options.hpp"
@@ -38,7 +38,8 @@ struct RecognizeArgs {
 
 /// The models named on the command line: a folder holding models.json (all its models), or
 /// mesh / point files, each named by its file name without extension.
-std::vector<modelseg::ModelInfo> resolve_models(const std::vector<std::string>& args, const std::string& units) {
+std::vector<modelseg::ModelInfo> resolve_models(const std::vector<std::string>& args,
+                                                const std::string& units) {
   using namespace modelseg;
   std::vector<ModelInfo> out;
   for (const auto& a : args) {
@@ -111,8 +112,10 @@ const bool registered = modelseg::register_command(
        sub.add_option("--config", args->config,
                       "JSON configuration; its \"library\", \"virtual_camera\", \"segmentation\" and "
                       "the method's sections apply (see modelseg config --reference)");
-       sub.add_option("--out", args->out, "Output JSON (hypotheses, stage timings), written atomically; missing parent folders are "
-                      "created, as bench creates its --out")
+       sub.add_option(
+              "--out", args->out,
+              "Output JSON (hypotheses, stage timings), written atomically; missing parent folders are "
+              "created, as bench creates its --out")
            ->required();
        sub.add_option("--labels", args->labels,
                       "Also write a PCD with one label per scene point (0 = unexplained, k = "
@@ -124,12 +127,14 @@ const bool registered = modelseg::register_command(
          if (!args->labels.empty()) check_output_file(args->labels);
          const BenchConfig config = load_bench_config(args->config);
          const std::vector<ModelInfo> models = resolve_models(args->models, args->units);
-         const SceneGrid scene = make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)),
-                                                 config.virtual_camera);
+         const SceneGrid scene = make_scene_grid(
+             read_scene(args->scene, scene_read_options(args->scene_file)), config.virtual_camera);
          const MethodEntry& method = method_entry(args->method);
          if (!args->segments.empty() && !method.needs_segments)
-           throw InputError(args->segments, "--segments is for a method that reads the model-free "
-                                            "segmentation; " + method.name + " does not");
+           throw InputError(args->segments,
+                            "--segments is for a method that reads the model-free "
+                            "segmentation; " +
+                                method.name + " does not");
          // A given segmentation is read before the library is built: a bad file costs nothing.
          std::optional<std::vector<std::uint32_t>> given_segments;
          if (!args->segments.empty()) {
@@ -156,8 +161,9 @@ const bool registered = modelseg::register_command(
          input.camera = scene.camera;
          std::vector<std::string> warnings = scene.warnings;
          if (method.needs_segments) {
-           input.segments = given_segments ? *given_segments
-                                           : run_segmenter(*scene.grid, args->scene, config.segmentation, &warnings);
+           input.segments = given_segments
+                                ? *given_segments
+                                : run_segmenter(*scene.grid, args->scene, config.segmentation, &warnings);
            timings.push_back(timer.lap("segmentation"));
          }
          MethodResult result = method.run(MethodCall{input, *library, config, trained.get(), {}});
@@ -170,14 +176,15 @@ const bool registered = modelseg::register_command(
          j["method"] = method.name;
          j["models"] = nlohmann::json::array();
          for (int i = 0; i < library->size(); ++i)
-           j["models"].push_back({{"name", library->name(i)}, {"file", library->info(i).file.string()},
+           j["models"].push_back({{"name", library->name(i)},
+                                  {"file", library->info(i).file.string()},
                                   {"keypoints", library->keypoint_count(i)},
                                   {"from_cache", library->from_cache(i)}});
          j["scene_file"] = scene_json(scene);
-         j["camera"] = {{"fx", input.camera.fx}, {"fy", input.camera.fy}, {"cx", input.camera.cx},
-                        {"cy", input.camera.cy}, {"width", input.camera.width},
-                        {"height", input.camera.height}, {"fitted", scene.camera_fitted},
-                        {"virtual", scene.virtual_camera.has_value()}};
+         j["camera"] = {{"fx", input.camera.fx},         {"fy", input.camera.fy},
+                        {"cx", input.camera.cx},         {"cy", input.camera.cy},
+                        {"width", input.camera.width},   {"height", input.camera.height},
+                        {"fitted", scene.camera_fitted}, {"virtual", scene.virtual_camera.has_value()}};
          j["hypotheses"] = nlohmann::json::array();
          for (std::size_t i = 0; i < result.hypotheses.size(); ++i) {
            nlohmann::json h = hypothesis_json(result.hypotheses[i]);

@@ -16,8 +16,8 @@
 #include "dataset/png_io.hpp"
 #include "dataset/scene_io.hpp"
 #include "methods/scene_grid.hpp"
-#include "segmentation/segmenter.hpp"
 #include "segmentation/label_cloud.hpp"
+#include "segmentation/segmenter.hpp"
 
 namespace {
 
@@ -36,7 +36,8 @@ std::array<std::uint8_t, 3> segment_colour(std::uint32_t id) {
 
 const bool registered = modelseg::register_command(
     {"segment",
-     "Model-free segmentation of a scene (segmentation.method: colour, lccp, file): a segment id per point (0 = invalid or too small)",
+     "Model-free segmentation of a scene (segmentation.method: colour, lccp, file): a segment id per point "
+     "(0 = invalid or too small)",
      [](CLI::App& sub) {
        auto args = std::make_shared<SegmentArgs>();
        sub.add_option("--scene", args->scene,
@@ -57,8 +58,8 @@ const bool registered = modelseg::register_command(
          check_output_file(args->out);  // before the work
          if (!args->preview.empty()) check_output_file(args->preview);
          const BenchConfig config = load_bench_config(args->config);
-         const SceneGrid scene =
-             make_scene_grid(read_scene(args->scene, scene_read_options(args->scene_file)), config.virtual_camera);
+         const SceneGrid scene = make_scene_grid(
+             read_scene(args->scene, scene_read_options(args->scene_file)), config.virtual_camera);
          std::vector<std::string> warnings = scene.warnings;
          StageTimer timer;
          const auto grid_labels = run_segmenter(*scene.grid, args->scene, config.segmentation, &warnings);
@@ -87,9 +88,8 @@ const bool registered = modelseg::register_command(
            }
            write_png_rgb8(args->preview, int(scene.grid->width), int(scene.grid->height), rgb);
          }
-         std::cout << args->out << ": " << sizes.size() << " segments, " << invalid
-                   << " invalid points, " << unlabelled << " valid points without a segment, "
-                   << t.wall_s << " s\n";
+         std::cout << args->out << ": " << sizes.size() << " segments, " << invalid << " invalid points, "
+                   << unlabelled << " valid points without a segment, " << t.wall_s << " s\n";
        });
      }});
 }  // namespace

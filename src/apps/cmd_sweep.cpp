@@ -18,12 +18,14 @@ const bool registered = modelseg::register_command(
      "share; tidy sweep_*.csv and sweep.json",
      [](CLI::App& sub) {
        auto opt = std::make_shared<SweepOptions>();
-       sub.add_option("--config", opt->config, "base configuration (JSON overrides), e.g. benchmarks/ci.json");
+       sub.add_option("--config", opt->config,
+                      "base configuration (JSON overrides), e.g. benchmarks/ci.json");
        sub.add_option("--grid", opt->grid,
                       "grid JSON: {\"product\": {\"a.b\": [values]}, \"settings\": [partial configs]}, "
                       "e.g. benchmarks/sweeps/labeling_k.json")
            ->required();
-       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")->required();
+       sub.add_option("--out", opt->out, "output folder (created, with any missing parent folders)")
+           ->required();
        sub.add_option("--shard", opt->shard,
                       "K/N: run only items K, K+N, ... of the (setting, scene) items; combine with "
                       "`modelseg merge`");
@@ -37,9 +39,9 @@ const bool registered = modelseg::register_command(
          const modelseg::BenchConfig base = modelseg::load_bench_config(opt->config);
          std::optional<modelseg::Shard> shard;
          if (!opt->shard.empty()) shard = modelseg::parse_shard(opt->shard);
-         const int code = modelseg::sweep_command(base, opt->grid, opt->out, opt->resume, shard, std::cout,
-                                                  std::cerr, modelseg::Progress::stderr_is_terminal(), nullptr,
-                                                  opt->max_settings);
+         const int code =
+             modelseg::sweep_command(base, opt->grid, opt->out, opt->resume, shard, std::cout, std::cerr,
+                                     modelseg::Progress::stderr_is_terminal(), nullptr, opt->max_settings);
          if (code != 0) throw modelseg::ExitCode(code, "some records failed; see the settings' results.json");
        });
      }});

@@ -61,7 +61,8 @@ void render(const SynthArgs& a) {
     check_scene_spec(s, models, f);
     specs.emplace_back(f, std::move(s));
   }
-  const fs::path preview_dir = a.preview_dir.empty() ? fs::path(a.root) / "out" / "previews" : fs::path(a.preview_dir);
+  const fs::path preview_dir =
+      a.preview_dir.empty() ? fs::path(a.root) / "out" / "previews" : fs::path(a.preview_dir);
   std::vector<std::string> strip_done;
   for (const auto& [file, s] : specs) {
     StageTimer t;
@@ -71,8 +72,10 @@ void render(const SynthArgs& a) {
     std::cout << s.scene << ": " << f.cloud.string() << ", " << f.groundtruth.string() << " (render "
               << static_cast<int>(rt.wall_s * 1000) << " ms)\n";
     if (a.preview)
-      for (const auto& p : write_previews(preview_dir, s.scene, r)) std::cout << "  preview " << p.string() << "\n";
-    if (a.readme_previews && std::find(strip_done.begin(), strip_done.end(), s.category) == strip_done.end()) {
+      for (const auto& p : write_previews(preview_dir, s.scene, r))
+        std::cout << "  preview " << p.string() << "\n";
+    if (a.readme_previews &&
+        std::find(strip_done.begin(), strip_done.end(), s.category) == strip_done.end()) {
       const fs::path strip = fs::path(a.root) / "scenes" / "previews" / (s.category + ".png");
       write_preview_strip(strip, r, 2);
       strip_done.push_back(s.category);
@@ -107,9 +110,11 @@ const bool registered = register_command(
        sub.add_option("--models", a->models, "Model catalogue (models.json)")->capture_default_str();
        sub.add_option("--sensor", a->sensor_config, "JSON overrides of the Kinect sensor model");
        sub.add_flag("--preview", a->preview, "Also write colour, depth and label PNGs per scene");
-       sub.add_option("--preview-dir", a->preview_dir, "Where --preview writes (default <root>/out/previews)");
-       sub.add_flag("--readme-previews", a->readme_previews,
-                    "Write scenes/previews/<category>.png (colour | depth | labels) from each category's first scene");
+       sub.add_option("--preview-dir", a->preview_dir,
+                      "Where --preview writes (default <root>/out/previews)");
+       sub.add_flag(
+           "--readme-previews", a->readme_previews,
+           "Write scenes/previews/<category>.png (colour | depth | labels) from each category's first scene");
        sub.add_option("--threads", a->threads, "OpenMP threads (0 = all); the output does not depend on it");
        auto* gen = sub.add_subcommand("generate", "Generate the scene specifications (scenes/specs/*.json)");
        gen->fallthrough();  // --root, --specs, --models may follow `generate`

@@ -8,8 +8,7 @@
 namespace {
 const bool registered = modelseg::register_command(
     {"info", "Print the version and the libraries modelseg was built with", [](CLI::App& sub) {
-       sub.callback([] {
-         std::cout << "modelseg " << MODELSEG_VERSION << "\nPCL " << PCL_VERSION_PRETTY << "\n";
-       });
+       sub.callback(
+           [] { std::cout << "modelseg " << MODELSEG_VERSION << "\nPCL " << PCL_VERSION_PRETTY << "\n"; });
      }});
 }  // namespace

@@ -58,8 +58,9 @@ int main(int argc, char** argv) {
   // PCL prints warnings of its own (SHOT's NaN normals, PCD readers) between the progress lines;
   // the project reports what matters in its own words, so PCL's console stays at errors.
   pcl::console::setVerbosityLevel(pcl::console::L_ERROR);
-  CLI::App app{"modelseg: benchmark harness for model-based segmentation of point clouds\n"
-               "(Explaining Point Cloud Segments in Terms of Object Models)"};
+  CLI::App app{
+      "modelseg: benchmark harness for model-based segmentation of point clouds\n"
+      "(Explaining Point Cloud Segments in Terms of Object Models)"};
   app.set_version_flag("--version", std::string(MODELSEG_VERSION));
   app.require_subcommand(1);
   auto commands = registry();

@@ -35,7 +35,8 @@ inline SceneReadOptions scene_read_options(const SceneFileArgs& args) {
   SceneReadOptions o;
   o.units = args.units;
   o.units_flag = args.units_flag;
-  if (args.viewpoint.size() == 3) o.viewpoint = Eigen::Vector3f(args.viewpoint[0], args.viewpoint[1], args.viewpoint[2]);
+  if (args.viewpoint.size() == 3)
+    o.viewpoint = Eigen::Vector3f(args.viewpoint[0], args.viewpoint[1], args.viewpoint[2]);
   return o;
 }
 

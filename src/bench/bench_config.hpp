@@ -88,13 +88,13 @@ struct BenchConfig {
     v.field("models", models, "",
             "recognise and score only these models (other models' instances are background); "
             "empty = every catalogue model");
-    v.field("threads", threads, "", "OpenMP threads; 0 = all cores (results do not depend on it)",
-            0, 1024);
+    v.field("threads", threads, "", "OpenMP threads; 0 = all cores (results do not depend on it)", 0, 1024);
     v.field("paper_results", paper_results, "",
             "the paper's numbers; empty = $MODELSEG_PAPER_RESULTS or "
             "<repo>/../shared/paper/paper_results.json when present");
     v.field("figures", figures, "", "draw figure6.png (python3-matplotlib) and per-scene panels");
-    v.field("panel_subsample", panel_subsample, "", "panels keep every n-th pixel of their crop (1: full resolution)", 1, 8);
+    v.field("panel_subsample", panel_subsample, "",
+            "panels keep every n-th pixel of their crop (1: full resolution)", 1, 8);
     v.section("library", library, "model library (sampling, keypoints, SHOT, cache)");
     v.section("virtual_camera", virtual_camera,
               "unorganized scenes: the virtual camera whose image the methods work on");

@@ -55,7 +55,8 @@ MethodEntry segment_based() {
   e.needs_segments = true;
   e.reads = {"/library", "/models", "/segmentation", "/segment_based"};
   e.train_stage = "point pair training";
-  e.train_reads = {"/library", "/models", "/segment_based/point_pairs/enabled", "/segment_based/point_pairs/model"};
+  e.train_reads = {"/library", "/models", "/segment_based/point_pairs/enabled",
+                   "/segment_based/point_pairs/model"};
   e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
     if (!config.segment_based.point_pairs.enabled) return nullptr;
     return train_point_pair_models(library, config.segment_based.point_pairs.model);
@@ -78,11 +79,10 @@ MethodEntry ppf_opencv() {
   e.reads = {"/library", "/models", "/ppf_opencv"};
   e.train_stage = "ppf training";
   e.train_reads = {"/library", "/models", "/ppf_opencv/generator"};
-  e.train_drop = {"/ppf_opencv/generator/scene_sample_step", "/ppf_opencv/generator/scene_distance",
-                  "/ppf_opencv/generator/max_scene_cells",
-                  "/ppf_opencv/generator/cluster_translation",
-                  "/ppf_opencv/generator/cluster_rotation",
-                  "/ppf_opencv/generator/max_hypotheses_per_model"};
+  e.train_drop = {
+      "/ppf_opencv/generator/scene_sample_step", "/ppf_opencv/generator/scene_distance",
+      "/ppf_opencv/generator/max_scene_cells",   "/ppf_opencv/generator/cluster_translation",
+      "/ppf_opencv/generator/cluster_rotation",  "/ppf_opencv/generator/max_hypotheses_per_model"};
   e.train = [](const ModelLibrary& library, const BenchConfig& config) -> std::shared_ptr<const void> {
     return train_ppf_models(library, config.ppf_opencv.generator);
   };

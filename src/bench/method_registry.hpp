@@ -28,7 +28,7 @@ using KeepFn = std::function<std::shared_ptr<const void>(
 
 /// One method run on one scene.
 struct MethodCall {
-  const SceneInput& input;       ///< SceneInput::segments filled when the method needs them
+  const SceneInput& input;  ///< SceneInput::segments filled when the method needs them
   const ModelLibrary& library;
   const BenchConfig& config;
   const void* trained = nullptr;  ///< what the entry's `train` made for this library (or null)
@@ -46,8 +46,8 @@ std::shared_ptr<const T> keep(const MethodCall& call, const std::string& stage,
 }
 
 struct MethodEntry {
-  std::string name;            ///< as `methods` and `--method` name it
-  std::string description;     ///< one line, for help texts
+  std::string name;             ///< as `methods` and `--method` name it
+  std::string description;      ///< one line, for help texts
   bool needs_segments = false;  ///< reads the model-free segmentation (SceneInput::segments)
   bool by_default = true;       ///< in the default `methods` list
   /// The configuration parts (JSON pointers, "/models" = the selected models) that decide the

@@ -18,10 +18,10 @@ namespace modelseg {
 /// One scene as the harness gives it to the stages.
 struct LoadedScene {
   GroundTruth truth;
-  LabelImage truth_labels;        ///< instance id per point
-  SceneCloudConstPtr cloud;       ///< may be null in tests that do not need it
-  std::vector<std::uint8_t> valid;  ///< 1 = finite point
-  std::vector<std::uint8_t> rgb;    ///< colour image, 3 bytes per point (for the panels)
+  LabelImage truth_labels;            ///< instance id per point
+  SceneCloudConstPtr cloud;           ///< may be null in tests that do not need it
+  std::vector<std::uint8_t> valid;    ///< 1 = finite point
+  std::vector<std::uint8_t> rgb;      ///< colour image, 3 bytes per point (for the panels)
   std::vector<std::string> warnings;  ///< about the scene file (every record of the scene gets them)
   std::filesystem::path cloud_file;   ///< the scene's file (segmentation.method "file" reads beside it)
 };
@@ -37,8 +37,8 @@ struct Pipeline {
   std::function<std::vector<std::uint32_t>(const LoadedScene&)> segment;
   /// Runs a method on a scene (SceneInput::segments filled for segment-based).
   std::function<MethodResult(const std::string& method, const SceneInput&)> run;
-  ScoringModels scoring_models;   ///< by model name
-  double setup_wall_s = 0.0;      ///< building the library and the scoring models
+  ScoringModels scoring_models;       ///< by model name
+  double setup_wall_s = 0.0;          ///< building the library and the scoring models
   double scoring_setup_wall_s = 0.0;  ///< of which the scoring models
 };
 

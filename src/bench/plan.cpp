@@ -3,9 +3,7 @@
 #include <cstdlib>
 #include <set>
 
-#include "report/run_info.hpp"
 #include "bench/plan.hpp"
-#include "report/records.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -13,6 +11,8 @@
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_io.hpp"
 #include "models/catalog.hpp"
+#include "report/records.hpp"
+#include "report/run_info.hpp"
 #include "segmentation/segmenter.hpp"
 
 namespace modelseg {
@@ -32,7 +32,7 @@ bool contains(const std::vector<std::string>& v, const std::string& x) {
 }
 
 /// The keys that choose what runs or how it is shown, not what a record contains.
-const char* const kRunOnlyKeys[] = {"methods", "scenes",  "categories",     "threads",
+const char* const kRunOnlyKeys[] = {"methods",       "scenes",  "categories",     "threads",
                                     "paper_results", "figures", "panel_subsample"};
 
 }  // namespace
@@ -142,8 +142,7 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
     plan.scenes.push_back(s);
     if (!contains(plan.categories, s.category)) plan.categories.push_back(s.category);
   }
-  if (plan.scenes.empty())
-    throw ConfigError(source + ": the scenes and categories filters select no scene");
+  if (plan.scenes.empty()) throw ConfigError(source + ": the scenes and categories filters select no scene");
   // The scenes the run reads, read as `dataset check --deep` reads them: a labelled pixel
   // without a finite point (NaN or infinite coordinates) is refused before any work.
   if (check_contents) throw_dataset_problems(plan.dataset_root, check_scene_contents(plan.scenes));
@@ -166,29 +165,30 @@ BenchPlan plan_bench(const BenchConfig& config, const fs::path& out, bool resume
   if (resume) check_resumable(plan);
 
   const char* wait_policy = std::getenv("OMP_WAIT_POLICY");
-  plan.run = {{"version", MODELSEG_VERSION},
-              {"git_commit", git_commit(source_dir())},
-              {"date", utc_now()},
-              {"machine",
-               {{"hostname", hostname()},
-                {"cpu", cpu_model()},
-                {"cores", cpu_cores()},
-                // The program sets "passive" unless the user chose (apps/main.cpp).
-                {"omp_wait_policy", wait_policy ? wait_policy : "default"}}},
-              {"threads", config.threads > 0 ? config.threads : cpu_cores()},
-              {"dataset",
-               {{"path", fs::absolute(plan.dataset_root).lexically_normal().string()},
-                {"checksum", checksum},
-                {"scenes", plan.scenes.size()},
-                {"scenes_in_dataset", dataset.scenes.size()}}},
-              {"config", plan.config},
-              {"config_hash", plan.config_hash},
-              {"paper_results", plan.paper ? json(plan.paper->file.string())
-                                           : json(config.paper_results.empty()
-                                                      ? default_paper_results_path().string()
-                                                      : config.paper_results)},
-              {"paper_results_found", plan.paper.has_value()}};
-  if (!not_the_papers.empty()) plan.run["paper_results_skipped"] = "not the paper's dataset: " + not_the_papers;
+  plan.run = {
+      {"version", MODELSEG_VERSION},
+      {"git_commit", git_commit(source_dir())},
+      {"date", utc_now()},
+      {"machine",
+       {{"hostname", hostname()},
+        {"cpu", cpu_model()},
+        {"cores", cpu_cores()},
+        // The program sets "passive" unless the user chose (apps/main.cpp).
+        {"omp_wait_policy", wait_policy ? wait_policy : "default"}}},
+      {"threads", config.threads > 0 ? config.threads : cpu_cores()},
+      {"dataset",
+       {{"path", fs::absolute(plan.dataset_root).lexically_normal().string()},
+        {"checksum", checksum},
+        {"scenes", plan.scenes.size()},
+        {"scenes_in_dataset", dataset.scenes.size()}}},
+      {"config", plan.config},
+      {"config_hash", plan.config_hash},
+      {"paper_results", plan.paper ? json(plan.paper->file.string())
+                                   : json(config.paper_results.empty() ? default_paper_results_path().string()
+                                                                       : config.paper_results)},
+      {"paper_results_found", plan.paper.has_value()}};
+  if (!not_the_papers.empty())
+    plan.run["paper_results_skipped"] = "not the paper's dataset: " + not_the_papers;
   return plan;
 }
 

@@ -25,12 +25,12 @@ struct BenchPlan {
   std::vector<std::string> categories;  ///< of the selected scenes, dataset order
   std::filesystem::path out;
   bool resume = false;
-  nlohmann::json config;                ///< the effective configuration
+  nlohmann::json config;  ///< the effective configuration
   /// sha256 of what decides a record's content: the config without the run-only keys
   /// (methods, scenes, categories, threads, paper_results, figures, panel_subsample) and the
   /// dataset checksum. --resume reuses records with the same hash only.
   std::string config_hash;
-  nlohmann::json run;                   ///< results.json's "run" block (filled as it goes)
+  nlohmann::json run;  ///< results.json's "run" block (filled as it goes)
   /// The paper's numbers, for the tables' paper columns: when found and the dataset is the
   /// paper's (its categories and models all in the paper), or when the config names the file.
   std::optional<PaperResults> paper;

@@ -16,12 +16,12 @@
 #include "core/timer.hpp"
 #include "dataset/png_io.hpp"
 #include "report/bop_results.hpp"
-#include "report/csv.hpp"
 #include "report/console_summary.hpp"
+#include "report/csv.hpp"
 #include "report/figure6_plot.hpp"
 #include "report/gallery.hpp"
-#include "report/scene_panel.hpp"
 #include "report/paper_tables.hpp"
+#include "report/scene_panel.hpp"
 #include "report/tables.hpp"
 
 namespace modelseg {
@@ -41,8 +41,8 @@ fs::path labels_path(const BenchPlan& plan, const std::string& scene, const std:
 /// A stored record that --resume may reuse: sound with its labels PNG (stored_record_problem:
 /// the panels and a later resume need the labels), same config, no error. A damaged one is
 /// said in `warnings` and computed again.
-std::optional<SceneRecord> reusable(const BenchPlan& plan, const std::string& scene, const std::string& method,
-                                    std::vector<std::string>& warnings) {
+std::optional<SceneRecord> reusable(const BenchPlan& plan, const std::string& scene,
+                                    const std::string& method, std::vector<std::string>& warnings) {
   const fs::path file = record_path(plan, scene, method);
   if (!plan.resume || !fs::exists(file)) return std::nullopt;
   SceneRecord r;
@@ -110,7 +110,7 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
                    Progress& progress) {
   BenchRun run;
   const double t0 = wall_seconds();
-  if (plan.resume) remove_stale_temporaries(plan.out);  // a killed run's half-written files
+  if (plan.resume) remove_stale_temporaries(plan.out);              // a killed run's half-written files
   std::map<std::string, std::map<std::string, int>> gallery_taken;  // method -> stage -> crops
   std::vector<std::string> steps = plan.methods;
   steps.push_back(kModelFreeMethod);
@@ -216,8 +216,8 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
                 score_method(result, scene, pipeline.scoring_models, config.evaluation, r);
                 if (config.figures)
                   add_gallery_entries(plan.out, r, result.diagnostics, scene.rgb, scene.truth,
-                                      scene.truth_labels, pipeline.scoring_models,
-                                      gallery_taken[m], run.gallery);
+                                      scene.truth_labels, pipeline.scoring_models, gallery_taken[m],
+                                      run.gallery);
                 labels[m] = std::move(result.labels);
               } catch (const std::exception& e) {
                 fail(r, std::string("scoring failed: ") + e.what(), &scene);
@@ -254,8 +254,8 @@ BenchRun run_bench(const BenchPlan& plan, const BenchConfig& config, const Pipel
             }
           }
           try {
-            ScenePanel panel{&scene.truth, &scene.truth_labels, &scene.valid, &scene.rgb, plan.models,
-                             plan.methods, std::move(labels), std::move(by_method)};
+            ScenePanel panel{&scene.truth, &scene.truth_labels, &scene.valid,      &scene.rgb,
+                             plan.models,  plan.methods,        std::move(labels), std::move(by_method)};
             draw_scene_panel(panel, panel_file, config.panel_subsample);
             run.figures.push_back("panels/" + s.name + ".png");
           } catch (const std::exception& e) {
@@ -281,7 +281,8 @@ json run_block(const BenchPlan& plan, const BenchRun& run) {
 }
 }  // namespace
 
-std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchConfig& config, BenchRun& run) {
+std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchConfig& config,
+                                             BenchRun& run) {
   std::vector<std::string> written;
   begin_output_set(plan.out);  // compare refuses the folder until end_output_set below
   auto text = [&](const std::string& name, const std::string& content) {
@@ -300,9 +301,9 @@ std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchC
   info["scenes_run"] = run.scenes_run;
   info["failed"] = run.failed;
   info["units"] = {{"recognition_rate", "percent"},
-                       {"pose_errors", "te, add, adds, mssd: m; re: rad"},
-                       {"variation_of_information", "nat"},
-                       {"timing", "seconds"}};
+                   {"pose_errors", "te, add, adds, mssd: m; re: rad"},
+                   {"variation_of_information", "nat"},
+                   {"timing", "seconds"}};
 
   text("instances.csv", instances_csv(run.records));
   text("hypotheses.csv", hypotheses_csv(run.records));
@@ -352,14 +353,18 @@ std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchC
 }
 
 std::string bench_summary(const BenchPlan& plan, const BenchRun& run) {
-  RunCounts counts{int(plan.scenes.size()), int(run.records.size()), run.resumed, run.failed,
-                   run.scoring_wall_s, run.wall_s};
+  RunCounts counts{int(plan.scenes.size()),
+                   int(run.records.size()),
+                   run.resumed,
+                   run.failed,
+                   run.scoring_wall_s,
+                   run.wall_s};
   return console_summary(run.aggregates, plan.paper ? &*plan.paper : nullptr, counts, run.warnings,
                          plan.out.string());
 }
 
-int bench_command(const BenchConfig& config, const fs::path& out, bool resume,
-                  std::ostream& summary_out, std::ostream& progress_out, bool terminal) {
+int bench_command(const BenchConfig& config, const fs::path& out, bool resume, std::ostream& summary_out,
+                  std::ostream& progress_out, bool terminal) {
   const double t0 = wall_seconds();
   BenchPlan plan = plan_bench(config, out, resume);  // throws on bad input, before any work
   if (config.threads > 0) omp_set_num_threads(config.threads);
@@ -371,8 +376,7 @@ int bench_command(const BenchConfig& config, const fs::path& out, bool resume,
                  << ": tables without paper columns\n";
   else if (!plan.paper)
     progress_out << "bench: the paper's numbers were not found ("
-                 << plan.run["paper_results"].get<std::string>()
-                 << "): tables without paper columns\n";
+                 << plan.run["paper_results"].get<std::string>() << "): tables without paper columns\n";
   progress_out << "bench: building the model library...\n" << std::flush;
   const Pipeline pipeline = make_pipeline(config, plan);
   Progress progress(progress_out, int(plan.scenes.size()), terminal);

@@ -25,28 +25,28 @@
 #include "bench/bench_config.hpp"
 #include "bench/pipeline.hpp"
 #include "bench/plan.hpp"
-#include "report/progress.hpp"
 #include "dataset/dataset.hpp"
 #include "evaluation/scoring_model.hpp"
 #include "methods/method.hpp"
 #include "report/aggregate.hpp"
 #include "report/gallery.hpp"
 #include "report/paper.hpp"
+#include "report/progress.hpp"
 #include "report/records.hpp"
 
 namespace modelseg {
 
 struct BenchRun {
-  std::vector<SceneRecord> records;  ///< per scene: each method, then "model-free"
-  int failed = 0;                    ///< records with an error
-  int resumed = 0;                   ///< records reused from an earlier run
-  int scenes_run = 0;                ///< scenes loaded in this run
-  double wall_s = 0.0;               ///< the whole run, set-up included
-  double scoring_wall_s = 0.0;       ///< scoring in this run
-  std::vector<std::string> figures;  ///< figure files relative to the output folder
-  std::vector<GalleryEntry> gallery; ///< the gallery of misses (report/gallery.hpp)
+  std::vector<SceneRecord> records;   ///< per scene: each method, then "model-free"
+  int failed = 0;                     ///< records with an error
+  int resumed = 0;                    ///< records reused from an earlier run
+  int scenes_run = 0;                 ///< scenes loaded in this run
+  double wall_s = 0.0;                ///< the whole run, set-up included
+  double scoring_wall_s = 0.0;        ///< scoring in this run
+  std::vector<std::string> figures;   ///< figure files relative to the output folder
+  std::vector<GalleryEntry> gallery;  ///< the gallery of misses (report/gallery.hpp)
   std::vector<std::string> warnings;
-  Aggregates aggregates;             ///< set by write_bench_outputs
+  Aggregates aggregates;  ///< set by write_bench_outputs
   /// What the run adds to results.json's "run" block (set-up and run times, counts, warnings),
   /// over the plan's block (BenchPlan::run: what was planned).
   nlohmann::json info = nlohmann::json::object();
@@ -66,8 +66,7 @@ std::string stored_record_problem(const std::filesystem::path& record_file, Scen
 
 /// Writes results.json, the CSVs, table1.csv, figure6.csv (and .png), report.md. Returns the
 /// files written (relative to plan.out).
-std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchConfig& config,
-                                             BenchRun& run);
+std::vector<std::string> write_bench_outputs(const BenchPlan& plan, const BenchConfig& config, BenchRun& run);
 
 /// The summary table printed at the end of `modelseg bench`.
 std::string bench_summary(const BenchPlan& plan, const BenchRun& run);

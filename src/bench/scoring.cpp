@@ -31,9 +31,9 @@ void score_method(const MethodResult& result, const LoadedScene& scene, const Sc
   record.hypotheses = result.hypotheses;
   record.matching = match_scene(result.hypotheses, scene.truth, models, config.matching);
   store_visible_fraction(scene.truth, record);
-  record.attribution = attribute_instances(result.diagnostics, result.hypotheses, record.matching,
-                                           scene.truth, scene.truth_labels, models,
-                                           config.matching, config.attribution);
+  record.attribution =
+      attribute_instances(result.diagnostics, result.hypotheses, record.matching, scene.truth,
+                          scene.truth_labels, models, config.matching, config.attribution);
   const SegmentAssignment assignment = label_assignment(record.matching);
   const auto& cam = scene.truth.camera;
   store_segmentation(segmentation_scores(result.labels, scene.truth_labels, scene.valid, cam.width,
@@ -46,8 +46,8 @@ void score_segments(const std::vector<std::uint32_t>& segments, const LoadedScen
   check_size(segments, scene, "the model-free segments");
   store_visible_fraction(scene.truth, record);
   const auto& cam = scene.truth.camera;
-  store_segmentation(segmentation_scores(segments, scene.truth_labels, scene.valid, cam.width,
-                                         cam.height, config.segmentation, nullptr),
+  store_segmentation(segmentation_scores(segments, scene.truth_labels, scene.valid, cam.width, cam.height,
+                                         config.segmentation, nullptr),
                      record);
 }
 

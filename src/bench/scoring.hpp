@@ -15,8 +15,8 @@ namespace modelseg {
 /// k - 1 matched). Fills hypotheses, matching, visible_fraction, segmentation, instance_iou.
 /// std::invalid_argument when the labels do not have one entry per point, or a hypothesis names
 /// a model without a scoring model.
-void score_method(const MethodResult& result, const LoadedScene& scene,
-                  const ScoringModels& models, const EvaluationConfig& config, SceneRecord& record);
+void score_method(const MethodResult& result, const LoadedScene& scene, const ScoringModels& models,
+                  const EvaluationConfig& config, SceneRecord& record);
 
 /// Scores a model-free segmentation (segment ids, instance IoU by max-IoU assignment).
 void score_segments(const std::vector<std::uint32_t>& segments, const LoadedScene& scene,

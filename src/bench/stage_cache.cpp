@@ -4,11 +4,11 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "bench/method_registry.hpp"
 #include "bench/model_filter.hpp"
 #include "core/config.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
-#include "bench/method_registry.hpp"
 #include "models/catalog.hpp"
 #include "recognition/scene_feature_cache.hpp"
 #include "segmentation/segmenter.hpp"
@@ -111,8 +111,9 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   Pipeline p;
   const double t1 = wall_seconds();
   const auto scoring = through(
-      c.scoring, stage_key(keyed, {"/library", "/models", "/evaluation"}), "scoring models", stats,
-      [&] { return std::make_shared<const ScoringModels>(make_scoring_models(*library, config.evaluation)); });
+      c.scoring, stage_key(keyed, {"/library", "/models", "/evaluation"}), "scoring models", stats, [&] {
+        return std::make_shared<const ScoringModels>(make_scoring_models(*library, config.evaluation));
+      });
   p.scoring_models = *scoring;
   p.scoring_setup_wall_s = wall_seconds() - t1;
 
@@ -144,7 +145,7 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
   p.setup_wall_s = wall_seconds() - t0;  // the library, the scoring models and the trainings
   const auto settings = std::make_shared<const BenchConfig>(config);
   p.run = [&c, &stats, library, settings, keyed, trained](const std::string& method,
-                                                           const SceneInput& given) -> MethodResult {
+                                                          const SceneInput& given) -> MethodResult {
     const MethodEntry& m = method_entry(method);
     SceneInput input = given;
     if (!input.features && input.cloud) {
@@ -154,10 +155,10 @@ Pipeline StageCache::pipeline(const BenchConfig& config, const BenchPlan& plan) 
     }
     const auto t = trained.find(method);
     MethodCall call{input, *library, *settings, t == trained.end() ? nullptr : t->second.get(), {}};
-    call.keep = [&c, &stats, &keyed, name = input.name](const std::string& stage,
-                                                        const std::vector<std::string>& parts,
-                                                        const std::vector<std::string>& drop,
-                                                        const std::function<std::shared_ptr<const void>()>& make) {
+    call.keep = [&c, &stats, &keyed, name = input.name](
+                    const std::string& stage, const std::vector<std::string>& parts,
+                    const std::vector<std::string>& drop,
+                    const std::function<std::shared_ptr<const void>()>& make) {
       return through(c.kept, name + "/" + stage + "/" + stage_key(keyed, parts, drop), stage.c_str(), stats,
                      make);
     };

@@ -113,8 +113,7 @@ class Reader {
   }
 
   /// A string field restricted to a set of choices.
-  void choice(const char* key, std::string& value, const std::vector<std::string>& choices,
-              const char* doc) {
+  void choice(const char* key, std::string& value, const std::vector<std::string>& choices, const char* doc) {
     field(key, value, "", doc);
     bool ok = false;
     for (const auto& c : choices) ok = ok || c == value;
@@ -190,8 +189,7 @@ class Describer {
     }
     rows_.push_back({join_key(prefix_, key), nlohmann::json(value).dump(), unit, range, doc});
   }
-  void choice(const char* key, std::string& value, const std::vector<std::string>& choices,
-              const char* doc) {
+  void choice(const char* key, std::string& value, const std::vector<std::string>& choices, const char* doc) {
     std::string list;
     for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
     rows_.push_back({join_key(prefix_, key), nlohmann::json(value).dump(), "", list, doc});

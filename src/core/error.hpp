@@ -15,8 +15,8 @@ inline std::string quote_cut(const std::string& text, std::size_t max_chars = 30
   std::string out = text;
   if (out.size() > max_chars) {
     const std::size_t head = max_chars * 2 / 3, tail = max_chars - head;
-    out = text.substr(0, head) + "...[" + std::to_string(text.size() - head - tail) +
-          " characters cut]..." + text.substr(text.size() - tail);
+    out = text.substr(0, head) + "...[" + std::to_string(text.size() - head - tail) + " characters cut]..." +
+          text.substr(text.size() - tail);
   }
   for (char& c : out)
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';

@@ -12,8 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <openssl/evp.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 
@@ -21,12 +21,12 @@ namespace modelseg {
 namespace fs = std::filesystem;
 
 void write_file_atomic(const fs::path& target, const std::function<void(const fs::path&)>& write) {
-  if (fs::is_directory(target))
-    throw InputError(target, "is a folder; expected the name of a file to write");
+  if (fs::is_directory(target)) throw InputError(target, "is a folder; expected the name of a file to write");
   std::error_code ec;
   if (target.has_parent_path()) {
     fs::create_directories(target.parent_path(), ec);
-    if (ec) throw InputError(target, "cannot be written: its folder cannot be created (" + ec.message() + ")");
+    if (ec)
+      throw InputError(target, "cannot be written: its folder cannot be created (" + ec.message() + ")");
   }
   fs::path tmp = target;
   tmp += ".tmp." + std::to_string(::getpid());
@@ -137,15 +137,21 @@ nlohmann::json parse_json_strict(const std::string& text) {
   auto where = [&] {
     std::string path;
     for (const auto& f : stack) {
-      if (!f.object) path += "[]";
-      else if (!f.key.empty()) path += (path.empty() ? "" : ".") + f.key;
+      if (!f.object)
+        path += "[]";
+      else if (!f.key.empty())
+        path += (path.empty() ? "" : ".") + f.key;
     }
     return path;
   };
   const json::parser_callback_t cb = [&](int, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: stack.push_back({true, {}, {}}); break;
-      case json::parse_event_t::array_start: stack.push_back({false, {}, {}}); break;
+      case json::parse_event_t::object_start:
+        stack.push_back({true, {}, {}});
+        break;
+      case json::parse_event_t::array_start:
+        stack.push_back({false, {}, {}});
+        break;
       case json::parse_event_t::object_end:
       case json::parse_event_t::array_end:
         if (!stack.empty()) stack.pop_back();
@@ -157,7 +163,8 @@ nlohmann::json parse_json_strict(const std::string& text) {
           if (!f.keys.insert(f.key).second) throw DuplicateKey{where()};
         }
         break;
-      case json::parse_event_t::value: break;
+      case json::parse_event_t::value:
+        break;
     }
     return true;
   };

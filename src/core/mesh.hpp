@@ -8,8 +8,8 @@
 namespace modelseg {
 
 struct Mesh {
-  std::vector<Eigen::Vector3d> vertices;  ///< metres
-  std::vector<Eigen::Vector3i> triangles; ///< vertex indices, counter-clockwise seen from outside
+  std::vector<Eigen::Vector3d> vertices;   ///< metres
+  std::vector<Eigen::Vector3i> triangles;  ///< vertex indices, counter-clockwise seen from outside
 };
 
 }  // namespace modelseg

@@ -18,7 +18,8 @@ void check_output_file(const fs::path& file) {
   std::error_code ec;
   fs::create_directories(folder, ec);
   if (ec) throw InputError(file, "cannot be written: its folder cannot be created (" + ec.message() + ")");
-  if (!fs::is_directory(folder)) throw InputError(file, "cannot be written: " + folder.string() + " is not a folder");
+  if (!fs::is_directory(folder))
+    throw InputError(file, "cannot be written: " + folder.string() + " is not a folder");
   const fs::path probe = folder / (".modelseg-write-test." + std::to_string(::getpid()));
   {
     std::ofstream out(probe);

@@ -39,7 +39,8 @@ bool read_numbers(std::istringstream& in, std::vector<std::uint64_t>& out) {
   out.clear();
   std::string tok;
   while (in >> tok) {
-    if (tok.empty() || tok.find_first_not_of("0123456789") != std::string::npos || tok.size() > 19) return false;
+    if (tok.empty() || tok.find_first_not_of("0123456789") != std::string::npos || tok.size() > 19)
+      return false;
     out.push_back(std::stoull(tok));
   }
   return true;
@@ -152,7 +153,8 @@ void check_pcd_header_sizes(const fs::path& file) {
       layout_line("SIZE", h.sizes.size());
     } else if (is(key, "COUNT")) {
       if (!read_numbers(s, h.counts)) throw InputError(file, "PCD header: COUNT must list whole numbers");
-      for (auto c : h.counts) counts_so_far = std::min<std::uint64_t>(counts_so_far + c, std::uint64_t(1) << 40);
+      for (auto c : h.counts)
+        counts_so_far = std::min<std::uint64_t>(counts_so_far + c, std::uint64_t(1) << 40);
       layout_line("COUNT", h.counts.size());
     } else if (is(key, "WIDTH")) {
       one(h.width, h.has_width);
@@ -163,7 +165,8 @@ void check_pcd_header_sizes(const fs::path& file) {
       bool overflow = false;
       const std::uint64_t bound = 8 * names_so_far + 8 * counts_so_far;
       const std::uint64_t allocation = mul_checked(h.points, bound, overflow);
-      if (overflow || allocation > 16 * file_size + 65536) early_points.push_back({line, bound, overflow ? ~0ull : allocation});
+      if (overflow || allocation > 16 * file_size + 65536)
+        early_points.push_back({line, bound, overflow ? ~0ull : allocation});
     } else if (is(key, "DATA")) {
       h.data.clear();
       s >> h.data;
@@ -194,15 +197,18 @@ void check_pcd_header_sizes(const fs::path& file) {
     point_size += mul_checked(h.sizes[i], h.counts[i], overflow);
     values += h.counts[i];
   }
-  std::uint64_t points = h.has_points ? h.points : mul_checked(h.width, h.has_height ? h.height : 1, overflow);
-  if (h.has_width && h.has_height && h.has_points && mul_checked(h.width, h.height, overflow) != h.points && !overflow)
+  std::uint64_t points =
+      h.has_points ? h.points : mul_checked(h.width, h.has_height ? h.height : 1, overflow);
+  if (h.has_width && h.has_height && h.has_points && mul_checked(h.width, h.height, overflow) != h.points &&
+      !overflow)
     throw InputError(file, "PCD header: WIDTH x HEIGHT (" + std::to_string(h.width) + " x " +
-                               std::to_string(h.height) + ") is not POINTS (" + std::to_string(h.points) + ")");
+                               std::to_string(h.height) + ") is not POINTS (" + std::to_string(h.points) +
+                               ")");
   if (h.has_width && h.has_height) points = std::max(points, mul_checked(h.width, h.height, overflow));
   const std::uint64_t body_bytes = mul_checked(points, point_size, overflow);
   const std::uint64_t available = file_size > h.data_offset ? file_size - h.data_offset : 0;
-  const std::string claim = "the header claims " + std::to_string(points) + " points of " +
-                            std::to_string(point_size) + " bytes";
+  const std::string claim =
+      "the header claims " + std::to_string(points) + " points of " + std::to_string(point_size) + " bytes";
   // A point of more than 16 MB (4 million 4-byte values; real descriptors have hundreds): PCL's
   // ASCII reader allocates 32 bytes per value of a field even when the cloud has no points.
   if (!overflow && point_size > (std::uint64_t(1) << 24))
@@ -212,15 +218,19 @@ void check_pcd_header_sizes(const fs::path& file) {
     throw InputError(file, "implausible PCD header: " + claim + " (more than 1 TB)");
 
   // The body's type as PCL tells it: by prefix, the compressed one first.
-  if (h.data.rfind("binary_compressed", 0) == 0) h.data = "binary_compressed";
-  else if (h.data.rfind("binary", 0) == 0) h.data = "binary";
+  if (h.data.rfind("binary_compressed", 0) == 0)
+    h.data = "binary_compressed";
+  else if (h.data.rfind("binary", 0) == 0)
+    h.data = "binary";
   if (h.data == "binary") {
     if (body_bytes > available)
       throw InputError(file, "truncated PCD: " + claim + " (" + std::to_string(body_bytes) +
-                                 " bytes), the file holds " + std::to_string(available) + " after the header");
+                                 " bytes), the file holds " + std::to_string(available) +
+                                 " after the header");
   } else if (h.data == "binary_compressed") {
     std::uint32_t sizes[2] = {0, 0};
-    if (available < sizeof sizes) throw InputError(file, "truncated PCD: the compressed body has no size fields");
+    if (available < sizeof sizes)
+      throw InputError(file, "truncated PCD: the compressed body has no size fields");
     in.clear();
     in.seekg(static_cast<std::streamoff>(h.data_offset));
     in.read(reinterpret_cast<char*>(sizes), sizeof sizes);
@@ -231,7 +241,8 @@ void check_pcd_header_sizes(const fs::path& file) {
                                  " bytes, the file holds " + std::to_string(available - sizeof sizes));
     if (uncompressed != body_bytes)
       throw InputError(file, "corrupt PCD: the compressed body states " + std::to_string(uncompressed) +
-                                 " bytes uncompressed, " + claim + " (" + std::to_string(body_bytes) + " bytes)");
+                                 " bytes uncompressed, " + claim + " (" + std::to_string(body_bytes) +
+                                 " bytes)");
     // LZF encodes at most 264 bytes in a 3-byte back reference: it never expands more than 88x.
     if (uncompressed > 88 * compressed + 64)
       throw InputError(file, "corrupt PCD: " + std::to_string(compressed) + " compressed bytes cannot hold " +
@@ -248,9 +259,9 @@ void check_pcd_header_sizes(const fs::path& file) {
     return p.allocation > factor * file_size + 65536;
   });
   if (early != early_points.end())
-    throw InputError(file, "implausible PCD header: \"" + quote_cut(early->line, 80) + "\" with points of up to " +
-                               std::to_string(early->point_bound) + " bytes, in a file of " +
-                               std::to_string(file_size) + " bytes");
+    throw InputError(file, "implausible PCD header: \"" + quote_cut(early->line, 80) +
+                               "\" with points of up to " + std::to_string(early->point_bound) +
+                               " bytes, in a file of " + std::to_string(file_size) + " bytes");
   if (!layout_after_points.empty())
     throw InputError(file, "corrupt PCD header: \"" + quote_cut(layout_after_points, 80) +
                                "\" comes after POINTS (the point layout must precede it)");
@@ -262,8 +273,10 @@ void check_pcd_header_sizes(const fs::path& file) {
                                    quote_cut(std::string(1, type), 4) + "\" (allowed: F, I, U)");
       // Integers take any size SIZE allows (1, 2, 4, 8, checked above); floats 4 or 8.
       if (type == 'F' && h.sizes[i] != 4 && h.sizes[i] != 8)
-        throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has SIZE " + std::to_string(h.sizes[i]) +
-                                   (types.empty() ? " and no TYPE (PCL reads 4-byte floats)" : " for TYPE F (floats take 4 or 8)"));
+        throw InputError(file, "PCD header: field " + std::to_string(i + 1) + " has SIZE " +
+                                   std::to_string(h.sizes[i]) +
+                                   (types.empty() ? " and no TYPE (PCL reads 4-byte floats)"
+                                                  : " for TYPE F (floats take 4 or 8)"));
     }
   }
   if (!layout_problem.empty()) throw InputError(file, "corrupt PCD header: " + layout_problem);

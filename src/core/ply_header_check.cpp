@@ -19,9 +19,9 @@ namespace {
 // header); only the size-deciding lines are read here, the reader still parses the header after.
 std::uint64_t type_size(const std::string& type) {
   static const std::map<std::string, std::uint64_t> sizes = {
-      {"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},   {"short", 2},   {"ushort", 2},
-      {"int16", 2},  {"uint16", 2}, {"int", 4},     {"uint", 4},    {"int32", 4},   {"uint32", 4},
-      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+      {"char", 1},  {"uchar", 1},   {"int8", 1},   {"uint8", 1},  {"short", 2}, {"ushort", 2},
+      {"int16", 2}, {"uint16", 2},  {"int", 4},    {"uint", 4},   {"int32", 4}, {"uint32", 4},
+      {"float", 4}, {"float32", 4}, {"double", 8}, {"float64", 8}};
   const auto it = sizes.find(type);
   return it == sizes.end() ? 0 : it->second;
 }
@@ -61,12 +61,16 @@ struct PlyElement {
 void check_ply_element_kinds(const fs::path& file, const std::vector<PlyElement>& elements) {
   std::map<std::string, std::string> first;  // kind -> the first element of that kind
   for (const auto& e : elements) {
-    const std::string kind = e.name == "vertex" ? "vertex" : e.name == "face" || e.name == "tristrips" ? "face" : e.name;
+    const std::string kind = e.name == "vertex"                          ? "vertex"
+                             : e.name == "face" || e.name == "tristrips" ? "face"
+                                                                         : e.name;
     const auto [it, added] = first.emplace(kind, e.name);
     if (!added)
-      throw InputError(file, "PLY header declares " + (kind == "face" ? std::string("a face list") : "element " + quote_cut(e.name, 40)) +
-                                 " twice (elements \"" + quote_cut(it->second, 40) + "\" and \"" + quote_cut(e.name, 40) +
-                                 "\"): which one counts is ambiguous");
+      throw InputError(
+          file, "PLY header declares " +
+                    (kind == "face" ? std::string("a face list") : "element " + quote_cut(e.name, 40)) +
+                    " twice (elements \"" + quote_cut(it->second, 40) + "\" and \"" + quote_cut(e.name, 40) +
+                    "\"): which one counts is ambiguous");
   }
 }
 
@@ -92,7 +96,8 @@ void check_binary_lists(const fs::path& file, std::ifstream& in, std::uint64_t r
         }
         unsigned char bytes[8] = {};
         if (skip + p.count_size > remaining ||
-            !in.ignore(static_cast<std::streamsize>(skip)).read(reinterpret_cast<char*>(bytes), static_cast<std::streamsize>(p.count_size)))
+            !in.ignore(static_cast<std::streamsize>(skip))
+                 .read(reinterpret_cast<char*>(bytes), static_cast<std::streamsize>(p.count_size)))
           throw InputError(file, "truncated PLY: " + record_name(e, r) + " ends past the file's end");
         remaining -= skip + p.count_size;
         std::uint64_t n = 0;
@@ -101,27 +106,34 @@ void check_binary_lists(const fs::path& file, std::ifstream& in, std::uint64_t r
         if (p.count_signed && (n >> (8 * p.count_size - 1)) != 0)
           throw InputError(file, "corrupt PLY: " + record_name(e, r) + " has a list of negative length");
         if (n > remaining / p.size)
-          throw InputError(file, "truncated PLY: " + record_name(e, r) + " has a list of " + std::to_string(n) +
-                                     " values, the file holds " + std::to_string(remaining) + " bytes after its count");
+          throw InputError(file, "truncated PLY: " + record_name(e, r) + " has a list of " +
+                                     std::to_string(n) + " values, the file holds " +
+                                     std::to_string(remaining) + " bytes after its count");
         skip = n * p.size;
       }
     }
   }
-  if (skip > remaining) throw InputError(file, "truncated PLY: element " + quote_cut(elements[last].name, 40) + " ends past the file's end");
+  if (skip > remaining)
+    throw InputError(
+        file, "truncated PLY: element " + quote_cut(elements[last].name, 40) + " ends past the file's end");
 }
 
 // ASCII records, a line each, from the body's start (`in` is there) up to element `last`.
-void check_ascii_lists(const fs::path& file, std::ifstream& in, const std::vector<PlyElement>& elements, std::size_t last) {
+void check_ascii_lists(const fs::path& file, std::ifstream& in, const std::vector<PlyElement>& elements,
+                       std::size_t last) {
   std::string line;
   std::vector<std::string> values;
   std::uint64_t line_number = 0;  // in the body
   for (std::size_t i = 0; i <= last; ++i) {
     const PlyElement& e = elements[i];
     for (std::uint64_t r = 0; r < e.count; ++r) {
-      if (!std::getline(in, line)) throw InputError(file, "truncated PLY: " + record_name(e, r) + " is missing");
+      if (!std::getline(in, line))
+        throw InputError(file, "truncated PLY: " + record_name(e, r) + " is missing");
       ++line_number;
       if (!line.empty() && line.back() == '\r') line.pop_back();
-      const auto where = [&] { return "PLY body line " + std::to_string(line_number) + " (" + record_name(e, r) + ")"; };
+      const auto where = [&] {
+        return "PLY body line " + std::to_string(line_number) + " (" + record_name(e, r) + ")";
+      };
       values.clear();
       std::string value;
       for (const char c : line + ' ') {
@@ -148,7 +160,8 @@ void check_ascii_lists(const fs::path& file, std::ifstream& in, const std::vecto
         }
         const std::string& count = values[next++];
         if (count.size() > 19 || count.find_first_not_of("0123456789") != std::string::npos)
-          throw InputError(file, where() + ": a list's count \"" + quote_cut(count, 40) + "\" is not a whole number");
+          throw InputError(
+              file, where() + ": a list's count \"" + quote_cut(count, 40) + "\" is not a whole number");
         const std::uint64_t n = std::stoull(count);
         if (n > values.size() - next)
           throw InputError(file, where() + ": a list of " + std::to_string(n) + " values, the line holds " +
@@ -240,7 +253,8 @@ void check_ply_header_sizes(const fs::path& file) {
         s >> count_type >> item_type;
         if (type_size(count_type) == 0) throw unknown(count_type);
         if (!is_integer_type(count_type))
-          throw InputError(file, "PLY header line \"" + quote_cut(line, 80) + "\": a list's count type must be an integer type, not \"" +
+          throw InputError(file, "PLY header line \"" + quote_cut(line, 80) +
+                                     "\": a list's count type must be an integer type, not \"" +
                                      quote_cut(count_type, 40) + "\"");
         if (type_size(item_type) == 0) throw unknown(item_type);
         p.list = true;

@@ -38,10 +38,12 @@ void check_point_field_layout(const pcl::PCLPointCloud2& blob, const std::filesy
 
 /// InputError naming `file` and the field unless `field` holds one value per point (COUNT 1, a
 /// PLY scalar property); `role` says what it is read as ("a coordinate").
-void require_single_value(const std::filesystem::path& file, const pcl::PCLPointField& field, const std::string& role);
+void require_single_value(const std::filesystem::path& file, const pcl::PCLPointField& field,
+                          const std::string& role);
 
 /// As require_single_value, and the value is a number of any type PCL knows but bool.
-void require_number_field(const std::filesystem::path& file, const pcl::PCLPointField& field, const std::string& role);
+void require_number_field(const std::filesystem::path& file, const pcl::PCLPointField& field,
+                          const std::string& role);
 
 /// Point i's value (file order: row after row) of a numeric field of `blob`, as a double (exact
 /// for every type but 64-bit integers beyond 2^53); NaN for a datatype that is no number.

@@ -26,7 +26,8 @@ Pose pose_from_json(const nlohmann::json& j) {
     if (!((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() <= 1e-9)) {
       std::ostringstream row;
       row << m(3, 0) << " " << m(3, 1) << " " << m(3, 2) << " " << m(3, 3);
-      throw std::invalid_argument("pose's bottom row is " + row.str() + ", expected 0 0 0 1 (a rigid transform)");
+      throw std::invalid_argument("pose's bottom row is " + row.str() +
+                                  ", expected 0 0 0 1 (a rigid transform)");
     }
   } else if (j.is_object() && j.contains("R") && j.contains("t") && j["R"].size() == 9 &&
              j["t"].size() == 3) {

@@ -5,9 +5,9 @@
 #include <limits>
 #include <map>
 
-#include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -30,8 +30,12 @@ json models_info_entry(const ModelInfo& info, const Mesh& mesh) {
   for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
   const double mm = 1000.0;
   json e{{"diameter", info.diameter * mm},
-         {"min_x", lo.x() * mm}, {"min_y", lo.y() * mm}, {"min_z", lo.z() * mm},
-         {"size_x", (hi.x() - lo.x()) * mm}, {"size_y", (hi.y() - lo.y()) * mm}, {"size_z", (hi.z() - lo.z()) * mm}};
+         {"min_x", lo.x() * mm},
+         {"min_y", lo.y() * mm},
+         {"min_z", lo.z() * mm},
+         {"size_x", (hi.x() - lo.x()) * mm},
+         {"size_y", (hi.y() - lo.y()) * mm},
+         {"size_z", (hi.z() - lo.z()) * mm}};
   if (!info.symmetries_discrete.empty()) {
     json d = json::array();
     for (const auto& s : info.symmetries_discrete) {
@@ -68,7 +72,8 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
     for (const auto& s : options.scenes) dataset.at(s);  // InputError naming unknown scenes
     std::vector<BopIds::Image> kept;
     for (const auto& i : ids.images)
-      if (std::find(options.scenes.begin(), options.scenes.end(), i.scene) != options.scenes.end()) kept.push_back(i);
+      if (std::find(options.scenes.begin(), options.scenes.end(), i.scene) != options.scenes.end())
+        kept.push_back(i);
     ids.images = kept;
   }
   return write_bop_folder(out, [&](const fs::path& tmp) {
@@ -118,7 +123,8 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
         if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || p.z <= 0) continue;
         const double units = std::round(p.z * 1000.0 / options.depth_scale);
         if (units > 65535)
-          throw InputError(s.cloud_file, "depth " + std::to_string(p.z) + " m does not fit 16 bits at depth_scale " +
+          throw InputError(s.cloud_file, "depth " + std::to_string(p.z) +
+                                             " m does not fit 16 bits at depth_scale " +
                                              std::to_string(options.depth_scale));
         depth[i] = std::uint16_t(std::max(1.0, units));
       }
@@ -132,8 +138,12 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
                {"cam_R_w2c", rotation_to_bop(w2c)},
                {"cam_t_w2c", translation_to_bop(w2c)}};
       if (!camera_written) {
-        write_json_atomic(tmp / "camera.json", json{{"width", cam.width}, {"height", cam.height}, {"fx", cam.fx},
-                                                    {"fy", cam.fy}, {"cx", cam.cx}, {"cy", cam.cy},
+        write_json_atomic(tmp / "camera.json", json{{"width", cam.width},
+                                                    {"height", cam.height},
+                                                    {"fx", cam.fx},
+                                                    {"fy", cam.fy},
+                                                    {"cx", cam.cx},
+                                                    {"cy", cam.cy},
                                                     {"depth_scale", options.depth_scale}});
         camera_written = true;
       }
@@ -154,7 +164,8 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
             const int u = int(i % cam.width), v = int(i / cam.width);
             vx0 = std::min(vx0, u), vx1 = std::max(vx1, u), vy0 = std::min(vy0, v), vy1 = std::max(vy1, v);
           }
-        write_png_gray8(dir / "mask_visib" / (stem + "_" + bop_id(int(k)) + ".png"), cam.width, cam.height, mask);
+        write_png_gray8(dir / "mask_visib" / (stem + "_" + bop_id(int(k)) + ".png"), cam.width, cam.height,
+                        mask);
         double ox0 = 1e18, oy0 = 1e18, ox1 = -1e18, oy1 = -1e18;
         for (const auto& x : meshes.at(inst.model).vertices) {
           const Eigen::Vector3d p = inst.pose * x;
@@ -163,8 +174,8 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
           ox0 = std::min(ox0, u), ox1 = std::max(ox1, u), oy0 = std::min(oy0, v), oy1 = std::max(oy1, v);
         }
         const int px_all = inst.unoccluded_pixels >= 0 ? inst.unoccluded_pixels : visib;
-        info_list.push_back({{"bbox_obj", bbox_json(int(std::floor(ox0)), int(std::floor(oy0)), int(std::floor(ox1)),
-                                                    int(std::floor(oy1)))},
+        info_list.push_back({{"bbox_obj", bbox_json(int(std::floor(ox0)), int(std::floor(oy0)),
+                                                    int(std::floor(ox1)), int(std::floor(oy1)))},
                              {"bbox_visib", bbox_json(vx0, vy0, vx1, vy1)},
                              {"px_count_all", px_all},
                              {"px_count_valid", visib},
@@ -175,7 +186,8 @@ int export_bop_dataset(const Dataset& dataset, const Catalog& catalog, const fs:
       gts[im.scene_id][std::to_string(im.im_id)] = gt_list;
       infos[im.scene_id][std::to_string(im.im_id)] = info_list;
       for (const auto& [obj, count] : target_count)
-        targets.push_back({{"scene_id", im.scene_id}, {"im_id", im.im_id}, {"obj_id", obj}, {"inst_count", count}});
+        targets.push_back(
+            {{"scene_id", im.scene_id}, {"im_id", im.im_id}, {"obj_id", obj}, {"inst_count", count}});
     }
     for (const auto& [scene_id, j] : cameras) {
       const fs::path dir = tmp / options.split / bop_id(scene_id);

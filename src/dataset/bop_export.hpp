@@ -30,7 +30,7 @@ struct Dataset;
 struct Catalog;
 
 struct BopExportOptions {
-  std::string name = "cranfield";   ///< dataset name in bop.json (results: METHOD_NAME-SPLIT.csv)
+  std::string name = "cranfield";  ///< dataset name in bop.json (results: METHOD_NAME-SPLIT.csv)
   std::string split = "test";
   double depth_scale = 0.1;         ///< mm per depth unit (BOP: depth_mm = value * depth_scale)
   std::vector<std::string> scenes;  ///< only these scenes (names); empty = all

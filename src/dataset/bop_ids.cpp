@@ -60,13 +60,16 @@ BopIds bop_ids_for(const Dataset& dataset, const Catalog& catalog) {
 json bop_ids_to_json(const BopIds& ids) {
   json images = json::array();
   for (const auto& i : ids.images)
-    images.push_back({{"scene", i.scene}, {"category", i.category}, {"scene_id", i.scene_id}, {"im_id", i.im_id}});
+    images.push_back(
+        {{"scene", i.scene}, {"category", i.category}, {"scene_id", i.scene_id}, {"im_id", i.im_id}});
   return json{{"dataset", ids.dataset}, {"split", ids.split}, {"images", images}, {"objects", ids.objects}};
 }
 
 const std::string& bop_plain_name(const std::string& name, const fs::path& file, const std::string& what) {
-  if (name.empty() || name == "." || name == ".." || name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
-    throw InputError(file, what + " \"" + quote_cut(name, 80) + "\" is not a plain file name (it names files of the dataset)");
+  if (name.empty() || name == "." || name == ".." ||
+      name.find_first_of(std::string("/\\\0", 3)) != std::string::npos)
+    throw InputError(file, what + " \"" + quote_cut(name, 80) +
+                               "\" is not a plain file name (it names files of the dataset)");
   return name;
 }
 
@@ -74,13 +77,15 @@ namespace {
 
 /// A field of the mapping: present, of the type `get` takes (the message says which).
 const json& field(const json& j, const char* key, const fs::path& file, const std::string& where) {
-  if (!j.is_object() || !j.contains(key)) throw InputError(file, "malformed BOP mapping: " + where + " has no \"" + key + "\"");
+  if (!j.is_object() || !j.contains(key))
+    throw InputError(file, "malformed BOP mapping: " + where + " has no \"" + key + "\"");
   return j.at(key);
 }
 
 std::string name_at(const json& j, const char* key, const fs::path& file, const std::string& where) {
   const json& v = field(j, key, file, where);
-  if (!v.is_string()) throw InputError(file, "malformed BOP mapping: " + where + "." + key + " must be a string");
+  if (!v.is_string())
+    throw InputError(file, "malformed BOP mapping: " + where + "." + key + " must be a string");
   return bop_plain_name(v.get<std::string>(), file, "malformed BOP mapping: " + where + "." + key);
 }
 
@@ -99,7 +104,8 @@ BopIds bop_ids_from_json(const json& j, const fs::path& file) {
   if (!j.is_object()) throw InputError(file, "malformed BOP mapping: must be a JSON object");
   const auto text = [&](const char* key) {
     const json& v = field(j, key, file, "the mapping");
-    if (!v.is_string()) throw InputError(file, std::string("malformed BOP mapping: ") + key + " must be a string");
+    if (!v.is_string())
+      throw InputError(file, std::string("malformed BOP mapping: ") + key + " must be a string");
     return v.get<std::string>();
   };
   ids.dataset = text("dataset");
@@ -114,9 +120,11 @@ BopIds bop_ids_from_json(const json& j, const fs::path& file) {
                           id_of(field(i, "im_id", file, where), file, where + ".im_id")});
   }
   const json& objects = field(j, "objects", file, "the mapping");
-  if (!objects.is_object()) throw InputError(file, "malformed BOP mapping: objects must map model names to obj_ids");
+  if (!objects.is_object())
+    throw InputError(file, "malformed BOP mapping: objects must map model names to obj_ids");
   for (const auto& [k, v] : objects.items()) {
-    ids.objects[bop_plain_name(k, file, "malformed BOP mapping: objects: model name")] = id_of(v, file, "objects." + quote_cut(k, 80));
+    ids.objects[bop_plain_name(k, file, "malformed BOP mapping: objects: model name")] =
+        id_of(v, file, "objects." + quote_cut(k, 80));
   }
   return ids;
 }

@@ -28,7 +28,7 @@ struct BopIds {
   std::string dataset = "cranfield";  ///< BOP dataset name (results files are METHOD_DATASET-SPLIT.csv)
   std::string split = "test";
   struct Image {
-    std::string scene;     ///< the project's scene name
+    std::string scene;  ///< the project's scene name
     std::string category;
     int scene_id = 0;
     int im_id = 0;
@@ -56,7 +56,8 @@ BopIds bop_ids_from_json(const nlohmann::json& j, const std::filesystem::path& f
 /// `name` when it is one plain path component (not empty, ".", "..", nor holding '/', '\\' or
 /// NUL): the scene, category and model names a BOP import makes files and folders of. InputError
 /// naming `file` and saying `what` otherwise.
-const std::string& bop_plain_name(const std::string& name, const std::filesystem::path& file, const std::string& what);
+const std::string& bop_plain_name(const std::string& name, const std::filesystem::path& file,
+                                  const std::string& what);
 
 /// BOP's zero-padded 6-digit id, e.g. 7 -> "000007".
 std::string bop_id(int id);

@@ -2,16 +2,16 @@
 
 #include <algorithm>
 #include <cctype>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <optional>
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -56,7 +56,11 @@ json import_models(const fs::path& bop, const fs::path& out_models, const std::m
     const std::string name = n != names.end() ? n->second : bop_object_name(e.obj_id);
     model_of[e.obj_id] = name;
     fs::copy_file(ply, out_models / (name + ".ply"), fs::copy_options::overwrite_existing);
-    json m{{"name", name}, {"file", name + ".ply"}, {"units", "mm"}, {"diameter", e.diameter}, {"closed", false}};
+    json m{{"name", name},
+           {"file", name + ".ply"},
+           {"units", "mm"},
+           {"diameter", e.diameter},
+           {"closed", false}};
     if (e.symmetries_discrete) m["symmetries_discrete"] = *e.symmetries_discrete;
     if (e.symmetries_continuous) m["symmetries_continuous"] = *e.symmetries_continuous;
     models.push_back(m);
@@ -95,7 +99,8 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
   if (scenes.empty()) {
     for (const auto& d : fs::directory_iterator(split_dir)) {
       const std::string n = d.path().filename().string();
-      if (!d.is_directory() || n.empty() || !std::all_of(n.begin(), n.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; }))
+      if (!d.is_directory() || n.empty() ||
+          !std::all_of(n.begin(), n.end(), [](unsigned char ch) { return std::isdigit(ch) != 0; }))
         continue;
       if (n.size() > 9) throw InputError(d.path(), "scene folder name is no scene id an int holds");
       scenes.push_back(std::stoi(n));
@@ -126,8 +131,10 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
       files.gt_info_file = dir / "scene_gt_info.json";
       files.camera = read_json(files.camera_file);
       files.gt = read_json(files.gt_file);
-      if (fs::exists(files.gt_info_file)) files.gt_info = read_json(files.gt_info_file);
-      else summary.warnings.push_back(files.gt_info_file.string() + ": missing; visible fractions set to 1");
+      if (fs::exists(files.gt_info_file))
+        files.gt_info = read_json(files.gt_info_file);
+      else
+        summary.warnings.push_back(files.gt_info_file.string() + ": missing; visible fractions set to 1");
       // Every JSON file of the scene is checked before its first image is read.
       const std::vector<BopGtImage> images = parse_bop_scene(files, size, camera_file);
       ++summary.scenes;
@@ -174,7 +181,8 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
           check_size(rgb_png, c.width, c.height, size.width, size.height);
           rgb = std::move(c.rgb);
         } else if (!warned_colour) {
-          summary.warnings.push_back(dir.string() + ": no rgb/<im_id>.png (JPEG and TIFF are not read): grey points");
+          summary.warnings.push_back(dir.string() +
+                                     ": no rgb/<im_id>.png (JPEG and TIFF are not read): grey points");
           warned_colour = true;
         }
         const float nan = std::numeric_limits<float>::quiet_NaN();
@@ -192,8 +200,9 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
             // A scene's points are finite floats (dataset check --deep refuses any other).
             const double limit = std::numeric_limits<float>::max();
             if (!(std::abs(x) <= limit && std::abs(y) <= limit && std::abs(z) <= limit))
-              throw InputError(files.camera_file, where + ": pixel (" + std::to_string(u) + ", " + std::to_string(v) +
-                                                      ") of depth " + std::to_string(depth.pixels[i]) +
+              throw InputError(files.camera_file, where + ": pixel (" + std::to_string(u) + ", " +
+                                                      std::to_string(v) + ") of depth " +
+                                                      std::to_string(depth.pixels[i]) +
                                                       " lies beyond a float's range (cam_K, depth_scale)");
             p.x = float(x), p.y = float(y), p.z = float(z);
           }
@@ -207,7 +216,8 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
           inst.id = int(k) + 1;
           auto mo = model_of.find(b.obj_id);
           if (mo == model_of.end())
-            throw InputError(files.gt_file, w + ": obj_id " + std::to_string(b.obj_id) + " is not in models_info.json");
+            throw InputError(files.gt_file,
+                             w + ": obj_id " + std::to_string(b.obj_id) + " is not in models_info.json");
           inst.model = mo->second;
           inst.pose = b.pose;
           inst.visible_fraction = b.visible_fraction;
@@ -219,7 +229,8 @@ BopImportSummary import_bop_dataset(const BopImportOptions& o, const fs::path& o
           check_size(mask_png, mask.width, mask.height, size.width, size.height);
           int labelled = 0;
           for (std::size_t i = 0; i < labels.size(); ++i)
-            if (mask.pixels[i] > 0 && depth.pixels[i] > 0 && labels[i] == 0) labels[i] = std::uint32_t(inst.id), ++labelled;
+            if (mask.pixels[i] > 0 && depth.pixels[i] > 0 && labels[i] == 0)
+              labels[i] = std::uint32_t(inst.id), ++labelled;
           inst.labelled_points = labelled;
           gt.instances.push_back(inst);
         }

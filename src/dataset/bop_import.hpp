@@ -31,16 +31,16 @@
 namespace modelseg {
 
 struct BopImportOptions {
-  std::filesystem::path bop;           ///< BOP dataset root (models/, <split>/, camera.json)
+  std::filesystem::path bop;  ///< BOP dataset root (models/, <split>/, camera.json)
   std::string split = "test";
-  std::vector<int> scenes;             ///< BOP scene ids; empty = all in the split
-  std::filesystem::path categories;    ///< optional JSON file {"<scene_id>": "category"}
-  std::string name;                    ///< dataset name for bop.json; empty = the BOP folder's name
+  std::vector<int> scenes;           ///< BOP scene ids; empty = all in the split
+  std::filesystem::path categories;  ///< optional JSON file {"<scene_id>": "category"}
+  std::string name;                  ///< dataset name for bop.json; empty = the BOP folder's name
 };
 
 struct BopImportSummary {
-  int scenes = 0;   ///< BOP scenes read
-  int images = 0;   ///< project scenes written
+  int scenes = 0;  ///< BOP scenes read
+  int images = 0;  ///< project scenes written
   int models = 0;
   std::vector<std::string> warnings;
 };

@@ -33,8 +33,8 @@ double number_at(const json& j, const char* key, const fs::path& file, const std
 int int_at(const json& j, const char* key, const fs::path& file, const std::string& where, int least) {
   const double v = number_at(j, key, file, where);
   if (!(v >= least) || v > std::numeric_limits<int>::max() || std::floor(v) != v)
-    throw InputError(file, where + ": \"" + key + "\" is " + j.at(key).dump() + ", expected a whole number of at least " +
-                               std::to_string(least));
+    throw InputError(file, where + ": \"" + key + "\" is " + j.at(key).dump() +
+                               ", expected a whole number of at least " + std::to_string(least));
   return int(v);
 }
 
@@ -59,7 +59,8 @@ std::map<int, json> bop_entries_by_id(const json& j, const fs::path& file) {
     if (!digits) throw InputError(file, "key \"" + k + "\" is not an id (decimal digits)");
     const int id = std::stoi(k);
     if (!key_of.emplace(id, k).second)
-      throw InputError(file, "keys \"" + key_of[id] + "\" and \"" + k + "\" are the same id " + std::to_string(id));
+      throw InputError(file,
+                       "keys \"" + key_of[id] + "\" and \"" + k + "\" are the same id " + std::to_string(id));
     out.emplace(id, v);
   }
   return out;
@@ -68,8 +69,10 @@ std::map<int, json> bop_entries_by_id(const json& j, const fs::path& file) {
 std::map<int, std::string> parse_bop_categories(const json& c, const fs::path& file) {
   std::map<int, std::string> categories;
   for (const auto& [scene, cat] : bop_entries_by_id(c, file)) {
-    if (!cat.is_string()) throw InputError(file, "category of scene " + std::to_string(scene) + " must be a string");
-    categories[scene] = bop_plain_name(cat.get<std::string>(), file, "category of scene " + std::to_string(scene));
+    if (!cat.is_string())
+      throw InputError(file, "category of scene " + std::to_string(scene) + " must be a string");
+    categories[scene] =
+        bop_plain_name(cat.get<std::string>(), file, "category of scene " + std::to_string(scene));
   }
   return categories;
 }
@@ -106,7 +109,8 @@ std::vector<BopModelInfo> parse_bop_models_info(const json& info, const fs::path
   return models;
 }
 
-std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& s, const BopCamera& camera, const fs::path& camera_json) {
+std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& s, const BopCamera& camera,
+                                        const fs::path& camera_json) {
   const std::map<int, json> cams = bop_entries_by_id(s.camera, s.camera_file);
   std::map<int, json> infos;
   if (!s.gt_info.is_null()) infos = bop_entries_by_id(s.gt_info, s.gt_info_file);
@@ -119,12 +123,14 @@ std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& s, const BopCamera& 
     if (c == cams.end()) throw InputError(s.camera_file, "has no entry for " + where);
     const json& cam = c->second;
     const json* K = member(cam, "cam_K");
-    if (!K || !K->is_array() || K->size() != 9 ||
-        !std::all_of(K->begin(), K->end(), [](const json& x) { return x.is_number() && std::isfinite(x.get<double>()); }))
+    if (!K || !K->is_array() || K->size() != 9 || !std::all_of(K->begin(), K->end(), [](const json& x) {
+          return x.is_number() && std::isfinite(x.get<double>());
+        }))
       throw InputError(s.camera_file, where + ": cam_K must be 9 finite numbers");
     image.fx = (*K)[0].get<double>(), image.cx = (*K)[2].get<double>();
     image.fy = (*K)[4].get<double>(), image.cy = (*K)[5].get<double>();
-    if (!(image.fx > 0) || !(image.fy > 0)) throw InputError(s.camera_file, where + ": cam_K has no positive focal lengths");
+    if (!(image.fx > 0) || !(image.fy > 0))
+      throw InputError(s.camera_file, where + ": cam_K has no positive focal lengths");
     // No stated scale is refused: guessing 1 mm per unit puts a 0.1 mm depth 10 times too far.
     if (member(cam, "depth_scale")) {
       image.depth_scale = depth_scale_at(cam, s.camera_file, where);
@@ -144,11 +150,12 @@ std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& s, const BopCamera& 
     const json* info_list = nullptr;
     if (auto i = infos.find(im_id); i != infos.end()) info_list = &i->second;
     if (!s.gt_info.is_null() && (!info_list || !info_list->is_array() || info_list->size() != gt_list.size()))
-      throw InputError(s.gt_info_file,
-                       where + ": has " +
-                           (info_list && info_list->is_array() ? std::to_string(info_list->size()) : std::string("no")) +
-                           " instance entries, " + s.gt_file.string() + " has " + std::to_string(gt_list.size()) +
-                           " (the files must list the same instances)");
+      throw InputError(
+          s.gt_info_file,
+          where + ": has " +
+              (info_list && info_list->is_array() ? std::to_string(info_list->size()) : std::string("no")) +
+              " instance entries, " + s.gt_file.string() + " has " + std::to_string(gt_list.size()) +
+              " (the files must list the same instances)");
     for (std::size_t k = 0; k < gt_list.size(); ++k) {
       const json& g = gt_list[k];
       const std::string w = where + ", instance " + std::to_string(k);
@@ -161,8 +168,10 @@ std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& s, const BopCamera& 
       if (info_list) {
         const json& e = (*info_list)[k];
         inst.visible_fraction = std::clamp(number_at(e, "visib_fract", s.gt_info_file, w), 0.0, 1.0);
-        if (member(e, "px_count_visib")) inst.visible_pixels = int_at(e, "px_count_visib", s.gt_info_file, w, 0);
-        if (member(e, "px_count_all")) inst.unoccluded_pixels = int_at(e, "px_count_all", s.gt_info_file, w, 0);
+        if (member(e, "px_count_visib"))
+          inst.visible_pixels = int_at(e, "px_count_visib", s.gt_info_file, w, 0);
+        if (member(e, "px_count_all"))
+          inst.unoccluded_pixels = int_at(e, "px_count_all", s.gt_info_file, w, 0);
       }
       image.instances.push_back(inst);
     }

@@ -33,7 +33,8 @@ struct BopModelInfo {
   double diameter = 0;
   std::optional<nlohmann::json> symmetries_discrete, symmetries_continuous;
 };
-std::vector<BopModelInfo> parse_bop_models_info(const nlohmann::json& info, const std::filesystem::path& file);
+std::vector<BopModelInfo> parse_bop_models_info(const nlohmann::json& info,
+                                                const std::filesystem::path& file);
 
 /// One instance of an image of scene_gt.json, with scene_gt_info.json's numbers when given
 /// (visible_fraction 1 and the pixel counts -1 otherwise).
@@ -63,10 +64,11 @@ struct BopSceneJson {
 /// Every image of scene_gt.json in im_id order. `camera_json` names the BOP root's camera.json
 /// in the message for an image without a depth_scale.
 std::vector<BopGtImage> parse_bop_scene(const BopSceneJson& scene, const BopCamera& camera,
-                                      const std::filesystem::path& camera_json);
+                                        const std::filesystem::path& camera_json);
 
 /// A category file ({"<scene_id>": "category"}).
-std::map<int, std::string> parse_bop_categories(const nlohmann::json& categories, const std::filesystem::path& file);
+std::map<int, std::string> parse_bop_categories(const nlohmann::json& categories,
+                                                const std::filesystem::path& file);
 
 /// The entries of a BOP file keyed by id ({"<id>": ...}; images, objects, or scenes in a
 /// category file), in id order. A key is the decimal digits of an id within int's range; two

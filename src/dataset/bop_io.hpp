@@ -29,6 +29,7 @@ void check_output_folder(const std::filesystem::path& out);
 /// Writes a folder at once: `write(tmp)` fills `out` + ".tmp", which then replaces `out`.
 /// `out` must not exist or be an empty folder (InputError otherwise); on an exception the
 /// temporary folder is removed. Returns what `write` returns.
-int write_bop_folder(const std::filesystem::path& out, const std::function<int(const std::filesystem::path&)>& write);
+int write_bop_folder(const std::filesystem::path& out,
+                     const std::function<int(const std::filesystem::path&)>& write);
 
 }  // namespace modelseg

@@ -57,11 +57,14 @@ std::string format_value(double v) {
 }
 
 /// Packed colour: `rgba` or `rgb`, 4 bytes of 0xAARRGGBB.
-void read_packed_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, const Field& f, SceneCloud& cloud) {
+void read_packed_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, const Field& f,
+                        SceneCloud& cloud) {
   require_single_value(file, f, "a packed colour");
   if (f.datatype != Field::FLOAT32 && f.datatype != Field::UINT32 && f.datatype != Field::INT32)
-    throw InputError(file, "field " + point_field_label(f.name) + " has " + describe_point_field_type(f.datatype) +
-                               ", which cannot be read as a packed colour (readable: float32, uint32, int32 holding 0xAARRGGBB)");
+    throw InputError(file, "field " + point_field_label(f.name) + " has " +
+                               describe_point_field_type(f.datatype) +
+                               ", which cannot be read as a packed colour (readable: float32, uint32, int32 "
+                               "holding 0xAARRGGBB)");
   const bool alpha = f.name == "rgba";
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const std::size_t v = i / blob.width, u = i % blob.width;
@@ -74,16 +77,18 @@ void read_packed_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, c
 }
 
 /// Separate colour channels: red green blue [alpha] (see the header for the rules by type).
-void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, const std::vector<const Field*>& channels,
-                         SceneCloud& cloud, const std::vector<bool>& valid) {
+void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file,
+                         const std::vector<const Field*>& channels, SceneCloud& cloud,
+                         const std::vector<bool>& valid) {
   bool any_float = false;
   for (const Field* f : channels) {
     require_single_value(file, *f, "a colour channel");
     if (f->datatype != Field::UINT8 && f->datatype != Field::UINT16 && f->datatype != Field::FLOAT32 &&
         f->datatype != Field::FLOAT64)
-      throw InputError(file, "field " + point_field_label(f->name) + " has " + describe_point_field_type(f->datatype) +
-                                 ", which cannot be read as a colour channel (readable: uint8 0-255, uint16 0-65535, "
-                                 "float32 or float64 0-1 or 0-255)");
+      throw InputError(
+          file, "field " + point_field_label(f->name) + " has " + describe_point_field_type(f->datatype) +
+                    ", which cannot be read as a colour channel (readable: uint8 0-255, uint16 0-65535, "
+                    "float32 or float64 0-1 or 0-255)");
     any_float = any_float || f->datatype == Field::FLOAT32 || f->datatype == Field::FLOAT64;
   }
   // Float channels: 0-1 unless a value of a valid point exceeds 1 (then 0-255). A value that is
@@ -98,8 +103,9 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
         if (!valid[i]) continue;
         const double c = read(i);
         if (!(c >= 0.0 && c <= 255.0))
-          throw InputError(file, "field " + point_field_label(f->name) + " holds " + format_value(c) + " at point " +
-                                     std::to_string(i + 1) + " of " + std::to_string(cloud.size()) +
+          throw InputError(file, "field " + point_field_label(f->name) + " holds " + format_value(c) +
+                                     " at point " + std::to_string(i + 1) + " of " +
+                                     std::to_string(cloud.size()) +
                                      " (a float colour channel holds 0-1 or 0-255)");
         largest = std::max(largest, c);
       }
@@ -109,7 +115,9 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
   for (std::size_t k = 0; k < channels.size(); ++k) {
     const Field& f = *channels[k];
     const FieldReader read(blob, f);
-    const double scale = f.datatype == Field::UINT8 ? 1.0 : f.datatype == Field::UINT16 ? 1.0 / 257.0 : float_scale;
+    const double scale = f.datatype == Field::UINT8    ? 1.0
+                         : f.datatype == Field::UINT16 ? 1.0 / 257.0
+                                                       : float_scale;
     for (std::size_t i = 0; i < cloud.size(); ++i) {
       const double c = valid[i] ? read(i) * scale : (k == 3 ? 255.0 : 0.0);
       const auto value = static_cast<std::uint8_t>(std::clamp(std::lround(c), 0L, 255L));
@@ -121,9 +129,11 @@ void read_channel_colour(const pcl::PCLPointCloud2& blob, const fs::path& file, 
 
 }  // namespace
 
-SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs::path& file, SceneFields* fields) {
+SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs::path& file,
+                                      SceneFields* fields) {
   check_point_field_layout(blob, file);
-  const Field* xyz[3] = {find_point_field(blob, "x"), find_point_field(blob, "y"), find_point_field(blob, "z")};
+  const Field* xyz[3] = {find_point_field(blob, "x"), find_point_field(blob, "y"),
+                         find_point_field(blob, "z")};
   if (!xyz[0] || !xyz[1] || !xyz[2]) throw InputError(file, "has no x, y, z fields");
   for (const Field* f : xyz) require_number_field(file, *f, "a coordinate");
   SceneFields info;
@@ -147,8 +157,10 @@ SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs:
   }
 
   // Normals: PCL's names or Open3D's; a set in part is no normals.
-  for (const auto& names : {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
-    const Field* n[3] = {find_point_field(blob, names[0]), find_point_field(blob, names[1]), find_point_field(blob, names[2])};
+  for (const auto& names :
+       {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
+    const Field* n[3] = {find_point_field(blob, names[0]), find_point_field(blob, names[1]),
+                         find_point_field(blob, names[2])};
     if (!n[0] || !n[1] || !n[2]) continue;
     for (const Field* f : n) require_number_field(file, *f, "a normal component");
     info.has_normals = true;
@@ -165,9 +177,11 @@ SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs:
     channels.push_back(f);
   }
   if (packed && !present.empty())
-    throw InputError(file, "has both a packed colour field " + point_field_label(packed->name) + " and a separate field " +
-                               point_field_label(present[0]) +
-                               ": which one is the colour is ambiguous (in a PLY, red, green and blue must have one type)");
+    throw InputError(
+        file,
+        "has both a packed colour field " + point_field_label(packed->name) + " and a separate field " +
+            point_field_label(present[0]) +
+            ": which one is the colour is ambiguous (in a PLY, red, green and blue must have one type)");
   if (packed) {
     read_packed_colour(blob, file, *packed, *cloud);
     info.has_colour = true;
@@ -185,8 +199,10 @@ SceneCloudPtr scene_cloud_from_fields(const pcl::PCLPointCloud2& blob, const fs:
     info.has_colour = true;
     std::string types;
     for (const Field* f : channels)
-      if (types.find(point_field_type_name(f->datatype)) == std::string::npos) types += (types.empty() ? "" : ", ") + point_field_type_name(f->datatype);
-    info.colour = std::string(channels.size() == 4 ? "red green blue alpha" : "red green blue") + " (" + types + ")";
+      if (types.find(point_field_type_name(f->datatype)) == std::string::npos)
+        types += (types.empty() ? "" : ", ") + point_field_type_name(f->datatype);
+    info.colour =
+        std::string(channels.size() == 4 ? "red green blue alpha" : "red green blue") + " (" + types + ")";
   }
   if (fields) *fields = info;
   return cloud;

@@ -50,9 +50,12 @@ std::pair<int, int> pcd_header_size(const fs::path& file) {
     std::istringstream words(line);
     std::string key;
     words >> key;
-    if (key == "WIDTH") words >> w;
-    else if (key == "HEIGHT") words >> h;
-    else if (key == "DATA") break;
+    if (key == "WIDTH")
+      words >> w;
+    else if (key == "HEIGHT")
+      words >> h;
+    else if (key == "DATA")
+      break;
   }
   return {w, h};
 }
@@ -76,7 +79,8 @@ bool check_scene_headers(const DatasetScene& s, const GroundTruth& gt, std::vect
   } catch (const InputError& e) {
     problems.push_back(e.what());
   }
-  if (is_point_label_file(gt.labels_file)) return problems.size() == before;  // per point: deep (needs the cloud)
+  if (is_point_label_file(gt.labels_file))
+    return problems.size() == before;  // per point: deep (needs the cloud)
   Gray16Image labels;
   try {
     labels = read_png_gray16(gt.labels_file);
@@ -92,9 +96,9 @@ bool check_scene_headers(const DatasetScene& s, const GroundTruth& gt, std::vect
                          size_text(camera.first, camera.second) + ", but the scene " + s.cloud_file.string() +
                          " and its label image are " + size_text(image.first, image.second));
     else
-      problems.push_back(gt.labels_file.string() + ": label image is " + size_text(image.first, image.second) +
-                         ", the camera of " + s.groundtruth_file.string() + " is " +
-                         size_text(camera.first, camera.second));
+      problems.push_back(gt.labels_file.string() + ": label image is " +
+                         size_text(image.first, image.second) + ", the camera of " +
+                         s.groundtruth_file.string() + " is " + size_text(camera.first, camera.second));
   } else if (organized && cloud != camera) {
     problems.push_back(s.cloud_file.string() + ": cloud is " + size_text(cloud.first, cloud.second) +
                        ", the ground truth camera is " + size_text(camera.first, camera.second));
@@ -118,8 +122,9 @@ void check_scene_files(const DatasetScene& s, const GroundTruth& gt, std::vector
       // An unorganized scene: one label per point, in the file's order.
       if (cloud->height > 1 || !is_point_label_file(gt.labels_file)) {
         problems.push_back(gt.labels_file.string() + ": " +
-                           (cloud->height > 1 ? "per-point labels for an organized scene (give a label image)"
-                                              : "a label image for an unorganized scene (give per-point labels, .txt)"));
+                           (cloud->height > 1
+                                ? "per-point labels for an organized scene (give a label image)"
+                                : "a label image for an unorganized scene (give per-point labels, .txt)"));
         return;
       }
       const auto labels = read_point_labels(gt.labels_file, cloud->size());
@@ -168,7 +173,9 @@ const DatasetScene& Dataset::at(const std::string& name) const {
 std::vector<std::string> check_dataset(const fs::path& root, const std::vector<std::string>& names,
                                        const DatasetCheckOptions& options, Dataset* listing) {
   std::vector<std::string> problems;
-  auto problem = [&](const fs::path& f, const std::string& what) { problems.push_back(f.string() + ": " + what); };
+  auto problem = [&](const fs::path& f, const std::string& what) {
+    problems.push_back(f.string() + ": " + what);
+  };
   Dataset ds;
   ds.root = root;
   const fs::path scenes_dir = root / "scenes", gt_dir = root / "groundtruth";
@@ -184,7 +191,8 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
     if (category == "specs" || category == "previews") continue;  // the generator's own files
     for (const auto& f : fs::directory_iterator(cat.path())) {
       if (f.path().extension() != ".pcd" && f.path().extension() != ".ply") continue;
-      DatasetScene s{f.path().stem().string(), category, f.path(), gt_dir / (f.path().stem().string() + ".json")};
+      DatasetScene s{f.path().stem().string(), category, f.path(),
+                     gt_dir / (f.path().stem().string() + ".json")};
       auto [it, fresh] = by_name.emplace(s.name, s);
       if (!fresh) problem(f.path(), "scene name also used by " + it->second.cloud_file.string());
     }
@@ -207,13 +215,19 @@ std::vector<std::string> check_dataset(const fs::path& root, const std::vector<s
     }
     try {
       const GroundTruth gt = read_groundtruth(s.groundtruth_file);
-      if (gt.scene != name) problem(s.groundtruth_file, "names scene \"" + gt.scene + "\", its file name says \"" + name + "\"");
+      if (gt.scene != name)
+        problem(s.groundtruth_file, "names scene \"" + gt.scene + "\", its file name says \"" + name + "\"");
       if (gt.category != s.category)
-        problem(s.groundtruth_file, "category \"" + gt.category + "\" but the scene is in scenes/" + s.category);
+        problem(s.groundtruth_file,
+                "category \"" + gt.category + "\" but the scene is in scenes/" + s.category);
       for (const auto& i : gt.instances)
-        if (!known.count(i.model)) problem(s.groundtruth_file, "instance " + std::to_string(i.id) + " names unknown model \"" + i.model + "\"");
-      if (!fs::exists(gt.labels_file, ec)) problem(gt.labels_file, ec ? "cannot be read: " + ec.message() : "label file missing");
-      else if (check_scene_headers(s, gt, problems) && options.deep) check_scene_files(s, gt, problems);
+        if (!known.count(i.model))
+          problem(s.groundtruth_file,
+                  "instance " + std::to_string(i.id) + " names unknown model \"" + i.model + "\"");
+      if (!fs::exists(gt.labels_file, ec))
+        problem(gt.labels_file, ec ? "cannot be read: " + ec.message() : "label file missing");
+      else if (check_scene_headers(s, gt, problems) && options.deep)
+        check_scene_files(s, gt, problems);
     } catch (const InputError& e) {
       problems.push_back(e.what());
     }
@@ -249,10 +263,13 @@ std::vector<std::string> dataset_files(const fs::path& root, std::vector<std::st
       std::error_code st;
       const fs::file_status status = it->status(st);
       if (st && status.type() != fs::file_type::not_found) {
-        problems.push_back(InputError(it->path(), "cannot be read: " + st.message() + " (remove it or fix the link)").what());
+        problems.push_back(
+            InputError(it->path(), "cannot be read: " + st.message() + " (remove it or fix the link)")
+                .what());
         continue;
       }
-      if (status.type() == fs::file_type::regular) files.push_back(fs::relative(it->path(), root).generic_string());
+      if (status.type() == fs::file_type::regular)
+        files.push_back(fs::relative(it->path(), root).generic_string());
     }
     if (ec) problems.push_back(InputError(dir, "cannot be read: " + ec.message()).what());
   }
@@ -262,7 +279,8 @@ std::vector<std::string> dataset_files(const fs::path& root, std::vector<std::st
 
 void throw_dataset_problems(const fs::path& root, const std::vector<std::string>& problems) {
   if (problems.empty()) return;
-  std::string msg = "dataset " + quote_cut(root.string()) + " has " + std::to_string(problems.size()) + " problem(s):";
+  std::string msg =
+      "dataset " + quote_cut(root.string()) + " has " + std::to_string(problems.size()) + " problem(s):";
   for (const auto& p : problems) msg += "\n  " + p;
   throw InputError(msg);
 }
@@ -283,7 +301,8 @@ std::vector<std::string> check_dataset_folder(const fs::path& root, const fs::pa
   std::vector<std::string> names;
   bool have_catalog = false;
   if (!fs::exists(cat_file)) {
-    problems.push_back(InputError(cat_file, "model catalogue not found (a dataset needs models/models.json)").what());
+    problems.push_back(
+        InputError(cat_file, "model catalogue not found (a dataset needs models/models.json)").what());
   } else {
     try {
       Catalog c = load_catalog(cat_file);

@@ -56,8 +56,7 @@ struct DatasetCheckOptions {
 /// `listing` (if given) receives the scenes that were found.
 std::vector<std::string> check_dataset(const std::filesystem::path& root,
                                        const std::vector<std::string>& model_names,
-                                       const DatasetCheckOptions& options = {},
-                                       Dataset* listing = nullptr);
+                                       const DatasetCheckOptions& options = {}, Dataset* listing = nullptr);
 
 /// The deep checks of `dataset check --deep` (DatasetCheckOptions::deep), the same code, for
 /// these scenes only, whose shallow checks passed: every scene readable with a finite point, and

@@ -87,7 +87,7 @@ GroundTruth read_groundtruth(const fs::path& json_file) {
       throw InputError(json_file, where + ".id " + std::to_string(g.id) + " is used twice");
     g.model = text(e, "model", json_file, where);
     g.pose = pose_of(member(e, "pose", json_file, where), json_file,
-                    where + ".pose (model \"" + quote_cut(g.model, 80) + "\")");
+                     where + ".pose (model \"" + quote_cut(g.model, 80) + "\")");
     g.visible_fraction = number(e, "visible_fraction", json_file, where);
     if (g.visible_fraction < 0 || g.visible_fraction > 1)
       throw InputError(json_file, where + ".visible_fraction must be in [0, 1]");
@@ -112,7 +112,9 @@ json groundtruth_to_json(const GroundTruth& gt) {
   cam["pose"] = pose_to_json(gt.camera_to_world);
   json inst = json::array();
   for (const auto& g : gt.instances) {
-    json e{{"id", g.id}, {"model", g.model}, {"pose", pose_to_json(g.pose)},
+    json e{{"id", g.id},
+           {"model", g.model},
+           {"pose", pose_to_json(g.pose)},
            {"visible_fraction", g.visible_fraction}};
     if (g.visible_pixels >= 0) e["visible_pixels"] = g.visible_pixels;
     if (g.unoccluded_pixels >= 0) e["unoccluded_pixels"] = g.unoccluded_pixels;

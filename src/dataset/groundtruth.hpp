@@ -26,10 +26,10 @@ struct CameraIntrinsics {
 };
 
 struct GroundTruthInstance {
-  int id = 0;                 ///< 1..N, the value of its pixels in the label image
+  int id = 0;  ///< 1..N, the value of its pixels in the label image
   std::string model;
-  Pose pose = Pose::Identity();  ///< model to camera, metres
-  double visible_fraction = 0.0; ///< visible pixels / pixels it would cover unoccluded
+  Pose pose = Pose::Identity();   ///< model to camera, metres
+  double visible_fraction = 0.0;  ///< visible pixels / pixels it would cover unoccluded
   /// Added by the dataset stage (optional in files, -1 when absent):
   int visible_pixels = -1;     ///< pixels where it is the first surface hit by the camera ray
   int unoccluded_pixels = -1;  ///< pixels it covers when rendered alone

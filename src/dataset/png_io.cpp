@@ -2,9 +2,9 @@
 
 #include <png.h>
 
+#include <csetjmp>
 #include <cstdio>
 #include <memory>
-#include <csetjmp>
 #include <stdexcept>
 #include <string>
 
@@ -38,8 +38,7 @@ void png_warning_ignore(png_structp, png_const_charp) {}
 // Writes rows of `bytes_per_row` to an open file; returns false (message in err) on failure.
 bool write_png_rows(std::FILE* f, int width, int height, int bit_depth, int color_type,
                     const std::uint8_t* data, std::size_t bytes_per_row, PngError& err) {
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, png_error_keep,
-                                            png_warning_ignore);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, &err, png_error_keep, png_warning_ignore);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_write_struct(&png, &info);
@@ -51,9 +50,8 @@ bool write_png_rows(std::FILE* f, int width, int height, int bit_depth, int colo
     return false;
   }
   png_init_io(png, f);
-  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height),
-               bit_depth, color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), bit_depth,
+               color_type, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   png_set_compression_level(png, 9);
   png_write_info(png, info);
   if (bit_depth == 16) png_set_swap(png);  // the buffers hold little-endian uint16
@@ -85,8 +83,7 @@ struct ReadPng {
 // `alloc` callback once the size is known). Returns false (message in err) on failure.
 bool read_png_rows(std::FILE* f, bool to_rgb, std::uintmax_t file_size, ReadPng& out,
                    std::vector<png_bytep>& rows, PngError& err) {
-  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, png_error_keep,
-                                           png_warning_ignore);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &err, png_error_keep, png_warning_ignore);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info) {
     png_destroy_read_struct(&png, &info, nullptr);
@@ -127,8 +124,9 @@ bool read_png_rows(std::FILE* f, bool to_rgb, std::uintmax_t file_size, ReadPng&
   // refuse before allocating what the header claims.
   if (static_cast<double>(row) * out.height > 1032.0 * static_cast<double>(file_size) + 65536.0) {
     png_destroy_read_struct(&png, &info, nullptr);
-    std::snprintf(err.message, sizeof err.message, "header claims %d x %d pixels, more than %ju bytes can hold",
-                  out.width, out.height, file_size);
+    std::snprintf(err.message, sizeof err.message,
+                  "header claims %d x %d pixels, more than %ju bytes can hold", out.width, out.height,
+                  file_size);
     return false;
   }
   out.bytes.resize(row * static_cast<std::size_t>(out.height));
@@ -184,8 +182,9 @@ void write_png_gray8(const fs::path& path, int width, int height, const std::vec
 
 Gray16Image read_png_gray16(const fs::path& path) {
   ReadPng p = read_png(path, false);
-  if (p.channels != 1) throw InputError(path, "expected a single-channel (grey) PNG, found " +
-                                                  std::to_string(p.channels) + " channels");
+  if (p.channels != 1)
+    throw InputError(
+        path, "expected a single-channel (grey) PNG, found " + std::to_string(p.channels) + " channels");
   Gray16Image img;
   img.width = p.width;
   img.height = p.height;

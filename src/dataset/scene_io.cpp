@@ -41,7 +41,8 @@ std::string format_number(double x) {
 
 /// "12 (0.75%)" of `total`.
 std::string share(std::size_t n, std::size_t total) {
-  return std::to_string(n) + " (" + format_number(total == 0 ? 0.0 : 100.0 * double(n) / double(total)) + "%)";
+  return std::to_string(n) + " (" + format_number(total == 0 ? 0.0 : 100.0 * double(n) / double(total)) +
+         "%)";
 }
 
 std::string interval(double a, double b) { return "[" + format_number(a) + ", " + format_number(b) + "]"; }
@@ -76,8 +77,9 @@ SceneFormat scene_format(const fs::path& file) {
   };
   for (const auto& [magic, what] : known)
     if (head.compare(0, magic.size(), magic) == 0)
-      throw InputError(file, std::string("is not a PCD or PLY file: it is ") + what +
-                                 "; save the points as PLY or PCD (e.g. with Open3D's o3d.io.write_point_cloud)");
+      throw InputError(file,
+                       std::string("is not a PCD or PLY file: it is ") + what +
+                           "; save the points as PLY or PCD (e.g. with Open3D's o3d.io.write_point_cloud)");
   std::istringstream lines(head);
   std::string line;
   while (std::getline(lines, line) && line.empty()) {
@@ -85,7 +87,8 @@ SceneFormat scene_format(const fs::path& file) {
   std::istringstream words(line);
   std::string key;
   words >> key;
-  for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"})
+  for (const char* k : {"#", "VERSION", "FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT",
+                        "VIEWPOINT", "POINTS", "DATA"})
     if (!key.empty() && key.rfind(k, 0) == 0) return SceneFormat::pcd;
   throw InputError(file, "is not a PCD or PLY file (it starts with neither \"ply\" nor a PCD header line)");
 }
@@ -167,7 +170,8 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     }
   }
   if (rc < 0)
-    throw InputError(file, std::string("cannot be read: truncated or corrupt ") + (is_ply ? "PLY" : "PCD") + " file");
+    throw InputError(
+        file, std::string("cannot be read: truncated or corrupt ") + (is_ply ? "PLY" : "PCD") + " file");
   if (blob.width == 0 || blob.height == 0) throw InputError(file, "has no points");
   SceneFields fields;
   const SceneCloudPtr cloud = scene_cloud_from_fields(blob, file, &fields);
@@ -219,7 +223,8 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   }
   const std::size_t invalid_points = cloud->size() - finite_range.size();
   if (finite_range.empty())
-    throw InputError(file, "has no finite point (all " + std::to_string(cloud->size()) + " are NaN or infinite)");
+    throw InputError(file,
+                     "has no finite point (all " + std::to_string(cloud->size()) + " are NaN or infinite)");
   // An organized scene is a depth image: its sensor looks along +z, so a point at z <= 0 is
   // behind it, and a scene with no point in front would run to nothing.
   if (out.organized && in_front == 0)
@@ -248,8 +253,7 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
   if (out.implausible_points > 0)
     out.warnings.push_back(std::to_string(out.implausible_points) + " point" +
                            (out.implausible_points == 1 ? "" : "s") + " of " + file.string() +
-                           " farther than " + format_number(limit) +
-                           " m from the sensor treated as invalid");
+                           " farther than " + format_number(limit) + " m from the sensor treated as invalid");
   if (kept.empty()) throw InputError(file, "has no point within a plausible range");
   mid = kept.begin() + static_cast<std::ptrdiff_t>(kept.size() / 2);
   std::nth_element(kept.begin(), mid, kept.end());
@@ -264,33 +268,41 @@ SceneFile read_scene(const fs::path& file, const SceneReadOptions& options) {
     low = low.cwiseMin(p.getVector3fMap().cast<double>());
     high = high.cwiseMax(p.getVector3fMap().cast<double>());
   }
-  const std::string types = "x, y, z " + (fields.coordinates == "mixed" ? std::string("of mixed types") : "of type " + fields.coordinates);
+  const std::string types = "x, y, z " + (fields.coordinates == "mixed" ? std::string("of mixed types")
+                                                                        : "of type " + fields.coordinates);
   if (zero_points == kept.size())
-    throw InputError(file, "every point is at x = y = z = 0 (" + std::to_string(kept.size()) + " point" +
-                               (kept.size() == 1 ? "" : "s") + ", " + types + "): the file holds no positions" +
-                               (invalid_points > 0 ? " (and " + std::to_string(invalid_points) + " invalid points)" : ""));
+    throw InputError(
+        file, "every point is at x = y = z = 0 (" + std::to_string(kept.size()) + " point" +
+                  (kept.size() == 1 ? "" : "s") + ", " + types + "): the file holds no positions" +
+                  (invalid_points > 0 ? " (and " + std::to_string(invalid_points) + " invalid points)" : ""));
   if (!(depth >= min_plausible_depth && depth <= max_plausible_depth)) {
     // How to say the unit: the running command's option, else (a dataset scene) the file itself.
     const auto say = [&](const std::string& unit) {
       return options.units_flag.empty()
-                 ? "convert the file to metres" + std::string(unit == "mm" ? " (or give a PLY comment \"units mm\")" : "")
-                 : "give " + options.units_flag + " " + unit + (unit == "mm" ? " (or a PLY comment \"units mm\")" : "");
+                 ? "convert the file to metres" +
+                       std::string(unit == "mm" ? " (or give a PLY comment \"units mm\")" : "")
+                 : "give " + options.units_flag + " " + unit +
+                       (unit == "mm" ? " (or a PLY comment \"units mm\")" : "");
     };
     std::string hint;
     const double in_m = depth;  // in the unit read
-    if (in_m > max_plausible_depth && in_m * 0.001 >= min_plausible_depth && in_m * 0.001 <= max_plausible_depth)
+    if (in_m > max_plausible_depth && in_m * 0.001 >= min_plausible_depth &&
+        in_m * 0.001 <= max_plausible_depth)
       hint = "the file looks like millimetres: " + say("mm");
-    else if (in_m > max_plausible_depth && in_m * 0.01 >= min_plausible_depth && in_m * 0.01 <= max_plausible_depth)
+    else if (in_m > max_plausible_depth && in_m * 0.01 >= min_plausible_depth &&
+             in_m * 0.01 <= max_plausible_depth)
       hint = "the file looks like centimetres: " + say("cm");
     else
-      hint = options.units_flag.empty() ? "expected metres" : "expected metres (or give " + options.units_flag + ")";
-    throw InputError(file, "implausible units: median distance from the sensor is " + format_number(depth) +
-                               " m read as " + out.units + " (plausible: " + format_number(min_plausible_depth) +
-                               " to " + format_number(max_plausible_depth) + " m); " + hint + "; measured over " +
-                               std::to_string(cloud->size()) + " points: " + share(zero_points, cloud->size()) +
-                               " at x = y = z = 0, " + share(invalid_points + out.implausible_points, cloud->size()) +
-                               " invalid or out of range; bounding box x " + interval(low.x(), high.x()) + ", y " +
-                               interval(low.y(), high.y()) + ", z " + interval(low.z(), high.z()) + " m (" + types + ")");
+      hint = options.units_flag.empty() ? "expected metres"
+                                        : "expected metres (or give " + options.units_flag + ")";
+    throw InputError(
+        file, "implausible units: median distance from the sensor is " + format_number(depth) +
+                  " m read as " + out.units + " (plausible: " + format_number(min_plausible_depth) + " to " +
+                  format_number(max_plausible_depth) + " m); " + hint + "; measured over " +
+                  std::to_string(cloud->size()) + " points: " + share(zero_points, cloud->size()) +
+                  " at x = y = z = 0, " + share(invalid_points + out.implausible_points, cloud->size()) +
+                  " invalid or out of range; bounding box x " + interval(low.x(), high.x()) + ", y " +
+                  interval(low.y(), high.y()) + ", z " + interval(low.z(), high.z()) + " m (" + types + ")");
   }
   cloud->is_dense = out.implausible_points == 0 && out.finite_points == static_cast<int>(cloud->size());
   out.cloud = cloud;

@@ -51,13 +51,14 @@ struct SceneReadOptions {
 };
 
 struct SceneFile {
-  std::filesystem::path path;  ///< the file it was read from (for messages)
-  SceneCloudPtr cloud;  ///< metres, invalid points NaN, in file order
-  bool organized = false;   ///< height > 1: a depth image
-  bool has_colour = false;  ///< the file has rgb / rgba / red-green-blue fields
-  bool has_normals = false; ///< the file has normals (unused: scene normals are estimated)
+  std::filesystem::path path;   ///< the file it was read from (for messages)
+  SceneCloudPtr cloud;          ///< metres, invalid points NaN, in file order
+  bool organized = false;       ///< height > 1: a depth image
+  bool has_colour = false;      ///< the file has rgb / rgba / red-green-blue fields
+  bool has_normals = false;     ///< the file has normals (unused: scene normals are estimated)
   std::string coordinate_type;  ///< the type of x, y, z in the file ("float32", "float64", "int16", ...)
-  std::string colour_fields;    ///< how the colour was read ("rgb (float32)", "red green blue (uint16)"); empty without
+  std::string
+      colour_fields;  ///< how the colour was read ("rgb (float32)", "red green blue (uint16)"); empty without
   /// The sensor: position and orientation in the scene's frame (the PCD VIEWPOINT, or
   /// SceneReadOptions::viewpoint, else the origin looking along +z).
   Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();

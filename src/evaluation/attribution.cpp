@@ -26,8 +26,8 @@ bool is_found(const SceneMatching& matching, int id) {
 /// lies within confusion_distance x diameter of the instance's centre, and this instance is the
 /// nearest one of that model to it (each hypothesis lies on one instance at most).
 bool wrong_pose_accepted(const std::vector<Hypothesis>& accepted, const SceneMatching& matching,
-                         const GroundTruth& truth, const GroundTruthInstance& inst,
-                         const ScoringModel& model, const MatchingConfig& config) {
+                         const GroundTruth& truth, const GroundTruthInstance& inst, const ScoringModel& model,
+                         const MatchingConfig& config) {
   for (int h : matching.false_positives) {
     if (h < 0 || h >= int(accepted.size()) || accepted[h].model != inst.model) continue;
     const Eigen::Vector3d c = accepted[h].pose * model.centre;
@@ -35,8 +35,7 @@ bool wrong_pose_accepted(const std::vector<Hypothesis>& accepted, const SceneMat
     if (d > config.confusion_distance * model.diameter) continue;
     bool nearest = true;
     for (const auto& other : truth.instances)
-      if (other.id != inst.id && other.model == inst.model &&
-          (c - other.pose * model.centre).norm() < d)
+      if (other.id != inst.id && other.model == inst.model && (c - other.pose * model.centre).norm() < d)
         nearest = false;
     if (nearest) return true;
   }
@@ -56,17 +55,15 @@ bool wrong_pose_accepted(const std::vector<Hypothesis>& accepted, const SceneMat
 std::string rejection_criterion(const RecognitionDiagnostics& d, const GroundTruthInstance& inst,
                                 const ScoringModel& model, const MatchingConfig& config) {
   static const std::vector<std::string> order{
-      "max_hypotheses", "icp",      "duplicate", "supported",        "inlier_fraction",
-      "free_space",     "interpenetration", "explained", "conflict", "score", "explained_points",
-      "matched_elsewhere"};
+      "max_hypotheses",   "icp",       "duplicate", "supported", "inlier_fraction",  "free_space",
+      "interpenetration", "explained", "conflict",  "score",     "explained_points", "matched_elsewhere"};
   auto rank = [&](const std::string& c) {
     return int(std::find(order.begin(), order.end(), c) - order.begin());
   };
   const int m = d.model_index(inst.model);
   std::vector<std::vector<const VerifierDecision*>> decisions(d.hypotheses.size());
   for (const auto& x : d.decisions)
-    if (x.hypothesis >= 0 && x.hypothesis < int(d.hypotheses.size()))
-      decisions[x.hypothesis].push_back(&x);
+    if (x.hypothesis >= 0 && x.hypothesis < int(d.hypotheses.size())) decisions[x.hypothesis].push_back(&x);
   std::string best;
   auto consider = [&](const std::string& c) {
     if (best.empty() || rank(c) > rank(best)) best = c;
@@ -134,14 +131,12 @@ struct PatchView {
 
 /// never_seeded: the patches that reached the instance, i.e. held at least min_patch_share of
 /// its points; none = never seeded.
-std::vector<const PatchView*> reaching_patches(const std::vector<PatchView>& patches,
-                                               std::uint32_t id, int size,
-                                               const AttributionConfig& config) {
+std::vector<const PatchView*> reaching_patches(const std::vector<PatchView>& patches, std::uint32_t id,
+                                               int size, const AttributionConfig& config) {
   std::vector<const PatchView*> out;
   for (const auto& p : patches) {
     auto it = p.held.find(id);
-    if (it != p.held.end() && size > 0 && it->second >= config.min_patch_share * size)
-      out.push_back(&p);
+    if (it != p.held.end() && size > 0 && it->second >= config.min_patch_share * size) out.push_back(&p);
   }
   return out;
 }
@@ -176,9 +171,14 @@ bool patch_mixed(const PatchView& p, std::uint32_t id, const std::map<std::uint3
 }  // namespace
 
 const std::vector<std::string>& attribution_stages() {
-  static const std::vector<std::string> stages{
-      "found",        "wrong_pose_accepted", "rejected",   "no_correct_hypothesis",
-      "no_correspondences", "never_seeded",  "patch_mixed", "marked_unrecognizable"};
+  static const std::vector<std::string> stages{"found",
+                                               "wrong_pose_accepted",
+                                               "rejected",
+                                               "no_correct_hypothesis",
+                                               "no_correspondences",
+                                               "never_seeded",
+                                               "patch_mixed",
+                                               "marked_unrecognizable"};
   return stages;
 }
 
@@ -206,10 +206,9 @@ bool pose_is_correct(const Pose& est, const Pose& gt, const ScoringModel& model,
 }
 
 std::map<int, InstanceAttribution> attribute_instances(
-    const RecognitionDiagnostics& d, const std::vector<Hypothesis>& accepted,
-    const SceneMatching& matching, const GroundTruth& truth, const LabelImage& labels,
-    const ScoringModels& models, const MatchingConfig& matching_config,
-    const AttributionConfig& config) {
+    const RecognitionDiagnostics& d, const std::vector<Hypothesis>& accepted, const SceneMatching& matching,
+    const GroundTruth& truth, const LabelImage& labels, const ScoringModels& models,
+    const MatchingConfig& matching_config, const AttributionConfig& config) {
   std::map<int, InstanceAttribution> out;
   std::map<std::uint32_t, int> sizes;  // instance id -> points
   for (std::uint32_t l : labels)
@@ -260,8 +259,8 @@ std::map<int, InstanceAttribution> attribute_instances(
     } else {
       const PatchView* own = own_patch(reaching, id);
       a.stage = own->patch->outcome == PatchOutcome::unrecognizable ? "marked_unrecognizable"
-                : patch_mixed(*own, id, sizes, config)               ? "patch_mixed"
-                                                                     : "no_correct_hypothesis";
+                : patch_mixed(*own, id, sizes, config)              ? "patch_mixed"
+                                                                    : "no_correct_hypothesis";
     }
   }
   return out;

@@ -60,8 +60,7 @@ struct AttributionConfig {
             "keypoint this close to its scene keypoint",
             0.0001, 0.1);
     v.field("min_patch_share", min_patch_share, "",
-            "attribution: a patch reached an instance when it held this share of its points", 0.0,
-            1.0);
+            "attribution: a patch reached an instance when it held this share of its points", 0.0, 1.0);
     v.field("mixed_share", mixed_share, "",
             "attribution: a patch is mixed when it held more than this share of another "
             "instance's points",
@@ -86,8 +85,7 @@ struct InstanceAttribution {
 std::map<int, InstanceAttribution> attribute_instances(
     const RecognitionDiagnostics& diagnostics, const std::vector<Hypothesis>& accepted,
     const SceneMatching& matching, const GroundTruth& truth, const LabelImage& labels,
-    const ScoringModels& models, const MatchingConfig& matching_config,
-    const AttributionConfig& config);
+    const ScoringModels& models, const MatchingConfig& matching_config, const AttributionConfig& config);
 
 /// Whether `est` passes the matching criterion against `gt` (MSSD and ADD first compare the
 /// model centroids, a lower bound of both, so that far-off hypotheses cost nothing).

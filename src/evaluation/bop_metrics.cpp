@@ -63,7 +63,8 @@ DistanceImage render_distance(const ModelRenderer& model, const Pose& pose, cons
 #pragma omp parallel for schedule(static)
   for (int v = by0; v < by1; ++v)
     for (int u = bx0; u < bx1; ++u) {
-      const Eigen::Vector3d d = Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0).normalized();
+      const Eigen::Vector3d d =
+          Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0).normalized();
       const RayHit hit = model.caster().intersect(origin, Rt * d, 0.0, 1e9);
       if (hit.hit) img.distance[std::size_t(v) * cam.width + u] = float(hit.t);  // |d| = 1
     }
@@ -145,7 +146,8 @@ BopImage bop_image_errors(const GroundTruth& truth, const std::vector<BopEstimat
   std::map<std::string, int> counted;  // instances of a model with visible fraction >= min
   for (const auto& inst : truth.instances) {
     const auto m = models.find(inst.model);
-    image.instances.push_back({inst.model, m == models.end() ? 0.0 : m->second.diameter, inst.visible_fraction});
+    image.instances.push_back(
+        {inst.model, m == models.end() ? 0.0 : m->second.diameter, inst.visible_fraction});
     if (inst.visible_fraction >= th.visib_gt_min) ++counted[inst.model];
   }
   // Per model, the best-scored N estimates (stable: equal scores keep their order).
@@ -170,7 +172,8 @@ BopImage bop_image_errors(const GroundTruth& truth, const std::vector<BopEstimat
       err.mssd = mssd(e.pose, inst.pose, *m->second.points, *m->second.symmetries);
       err.mspd = mspd(e.pose, inst.pose, truth.camera, *m->second.points, *m->second.symmetries);
       if (m->second.renderer) {
-        if (!rendered) est_render = render_distance(*m->second.renderer, e.pose, truth.camera), rendered = true;
+        if (!rendered)
+          est_render = render_distance(*m->second.renderer, e.pose, truth.camera), rendered = true;
         auto r = gt_render.find(int(g));
         if (r == gt_render.end())
           r = gt_render.emplace(int(g), render_distance(*m->second.renderer, inst.pose, truth.camera)).first;
@@ -218,7 +221,8 @@ BopRecall bop_average_recall(const std::vector<const BopImage*>& images, const B
       if (inst.visible_fraction >= th.visib_gt_min) ++r.instances;
     for (const auto& e : im->estimates)
       for (const auto& [g, err] : e.errors)
-        if (err.vsd.size() != th.vsd_taus.size() && im->instances[std::size_t(g)].visible_fraction >= th.visib_gt_min)
+        if (err.vsd.size() != th.vsd_taus.size() &&
+            im->instances[std::size_t(g)].visible_fraction >= th.visib_gt_min)
           r.vsd_available = false;
   }
   if (r.instances == 0) return r;

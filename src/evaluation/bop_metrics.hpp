@@ -33,12 +33,12 @@ class RayCaster;
 
 /// BOP19's constants.
 struct BopThresholds {
-  double vsd_delta = 0.015;              ///< m (15 mm)
-  std::vector<double> vsd_taus;          ///< diameter fractions 0.05 .. 0.5
-  std::vector<double> vsd_correct;       ///< 0.05 .. 0.5
-  std::vector<double> mssd_correct;      ///< diameter fractions 0.05 .. 0.5
-  std::vector<double> mspd_correct;      ///< px at width 640: 5 .. 50
-  double visib_gt_min = 0.1;             ///< counted instances are at least this visible
+  double vsd_delta = 0.015;          ///< m (15 mm)
+  std::vector<double> vsd_taus;      ///< diameter fractions 0.05 .. 0.5
+  std::vector<double> vsd_correct;   ///< 0.05 .. 0.5
+  std::vector<double> mssd_correct;  ///< diameter fractions 0.05 .. 0.5
+  std::vector<double> mspd_correct;  ///< px at width 640: 5 .. 50
+  double visib_gt_min = 0.1;         ///< counted instances are at least this visible
   BopThresholds();
 };
 
@@ -104,10 +104,10 @@ struct BopErrors {
 /// One image (a scene) of one method: its instances and scored estimates.
 struct BopImage {
   std::string category;
-  int width = 640;              ///< image width (MSPD thresholds scale with width / 640)
+  int width = 640;  ///< image width (MSPD thresholds scale with width / 640)
   struct Instance {
     std::string model;
-    double diameter = 0.0;      ///< m
+    double diameter = 0.0;  ///< m
     double visible_fraction = 1.0;
   };
   std::vector<Instance> instances;
@@ -122,7 +122,7 @@ struct BopImage {
 /// Average recalls of a set of images (see the file comment); fractions in [0, 1].
 struct BopRecall {
   double ar_vsd = 0.0, ar_mssd = 0.0, ar_mspd = 0.0, ar = 0.0;
-  int instances = 0;   ///< counted ground-truth instances
+  int instances = 0;          ///< counted ground-truth instances
   bool vsd_available = true;  ///< false if some counted pair has no VSD (no mesh): AR_VSD, AR omitted
 };
 BopRecall bop_average_recall(const std::vector<const BopImage*>& images, const BopThresholds& th = {});

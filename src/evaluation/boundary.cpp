@@ -28,8 +28,8 @@ std::vector<std::pair<int, int>> disk(int tolerance) {
 }
 
 /// Pixels of `from` with a pixel of `to` within the disk.
-std::size_t matched(const std::vector<std::uint8_t>& from, const std::vector<std::uint8_t>& to,
-                    int width, int height, const std::vector<std::pair<int, int>>& offsets) {
+std::size_t matched(const std::vector<std::uint8_t>& from, const std::vector<std::uint8_t>& to, int width,
+                    int height, const std::vector<std::pair<int, int>>& offsets) {
   std::size_t count = 0;
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x) {
@@ -49,8 +49,7 @@ std::size_t matched(const std::vector<std::uint8_t>& from, const std::vector<std
 }  // namespace
 
 std::vector<std::uint8_t> boundary_map(const std::vector<std::uint32_t>& labels,
-                                       const std::vector<std::uint8_t>& valid, int width,
-                                       int height) {
+                                       const std::vector<std::uint8_t>& valid, int width, int height) {
   check_sizes(labels.size(), labels.size(), valid.size(), width, height);
   auto ok = [&](std::size_t i) { return valid.empty() || valid[i] != 0; };
   std::vector<std::uint8_t> out(labels.size(), 0);
@@ -66,9 +65,8 @@ std::vector<std::uint8_t> boundary_map(const std::vector<std::uint32_t>& labels,
 }
 
 BoundaryScore boundary_score(const std::vector<std::uint32_t>& predicted,
-                             const std::vector<std::uint32_t>& truth,
-                             const std::vector<std::uint8_t>& valid, int width, int height,
-                             const BoundaryConfig& config) {
+                             const std::vector<std::uint32_t>& truth, const std::vector<std::uint8_t>& valid,
+                             int width, int height, const BoundaryConfig& config) {
   check_sizes(predicted.size(), truth.size(), valid.size(), width, height);
   const auto bp = boundary_map(predicted, valid, width, height);
   const auto bg = boundary_map(truth, valid, width, height);

@@ -33,15 +33,16 @@ struct BoundaryConfig {
   void visit(V& v) {
     v.field("tolerance", tolerance, "px",
             "a boundary pixel is matched if one of the other labelling lies within this "
-            "Euclidean distance on the 640 x 480 grid", 0, 50);
+            "Euclidean distance on the 640 x 480 grid",
+            0, 50);
   }
 };
 
 struct BoundaryScore {
-  std::size_t predicted_pixels = 0;  ///< |B_p|
-  std::size_t truth_pixels = 0;      ///< |B_g|
-  std::size_t predicted_matched = 0; ///< numerator of P
-  std::size_t truth_matched = 0;     ///< numerator of R
+  std::size_t predicted_pixels = 0;   ///< |B_p|
+  std::size_t truth_pixels = 0;       ///< |B_g|
+  std::size_t predicted_matched = 0;  ///< numerator of P
+  std::size_t truth_matched = 0;      ///< numerator of R
   double precision = 1.0;
   double recall = 1.0;
   double f = 1.0;
@@ -49,14 +50,12 @@ struct BoundaryScore {
 
 /// 1 for the boundary pixels of `labels`, 0 elsewhere (see the file comment).
 std::vector<std::uint8_t> boundary_map(const std::vector<std::uint32_t>& labels,
-                                       const std::vector<std::uint8_t>& valid, int width,
-                                       int height);
+                                       const std::vector<std::uint8_t>& valid, int width, int height);
 
 /// Boundary precision / recall / F of `predicted` against `truth`. An empty `valid` means all
 /// pixels are valid. Throws std::invalid_argument on size mismatch.
 BoundaryScore boundary_score(const std::vector<std::uint32_t>& predicted,
-                             const std::vector<std::uint32_t>& truth,
-                             const std::vector<std::uint8_t>& valid, int width, int height,
-                             const BoundaryConfig& config = {});
+                             const std::vector<std::uint32_t>& truth, const std::vector<std::uint8_t>& valid,
+                             int width, int height, const BoundaryConfig& config = {});
 
 }  // namespace modelseg

@@ -17,10 +17,10 @@ struct ContingencyTable {
     std::uint32_t predicted = 0;
     std::size_t count = 0;
   };
-  std::vector<Cell> cells;                             ///< non-zero cells, sorted by (truth, predicted)
-  std::map<std::uint32_t, std::size_t> truth_sizes;    ///< a_g = sum_p n_gp
-  std::map<std::uint32_t, std::size_t> predicted_sizes;///< b_p = sum_g n_gp
-  std::size_t total = 0;                               ///< n = number of valid points
+  std::vector<Cell> cells;                               ///< non-zero cells, sorted by (truth, predicted)
+  std::map<std::uint32_t, std::size_t> truth_sizes;      ///< a_g = sum_p n_gp
+  std::map<std::uint32_t, std::size_t> predicted_sizes;  ///< b_p = sum_g n_gp
+  std::size_t total = 0;                                 ///< n = number of valid points
 };
 
 /// Builds the table over the points i with valid[i] != 0 (an empty `valid` means all points).

@@ -9,8 +9,7 @@ namespace modelseg {
 
 namespace {
 
-const ScoringModel& model_of(const ScoringModels& models, const std::string& name,
-                             const char* what) {
+const ScoringModel& model_of(const ScoringModels& models, const std::string& name, const char* what) {
   auto it = models.find(name);
   if (it == models.end())
     throw std::invalid_argument(std::string(what) + " names model \"" + name +
@@ -24,8 +23,7 @@ bool is_correct(const PoseErrors& e, double diameter, const MatchingConfig& conf
   if (config.metric == "mssd") return e.mssd < config.threshold * diameter;
   if (config.metric == "add") return e.add < config.threshold * diameter;
   if (config.metric == "adds") return e.adds < config.threshold * diameter;
-  if (config.metric == "te_re")
-    return e.te_at_best_re < config.max_translation && e.re < config.max_rotation;
+  if (config.metric == "te_re") return e.te_at_best_re < config.max_translation && e.re < config.max_rotation;
   throw std::invalid_argument("unknown matching metric \"" + config.metric + "\"");
 }
 
@@ -59,17 +57,16 @@ SceneMatching match_scene(const std::vector<Hypothesis>& hypotheses, const Groun
     for (int i = 0; i < ni; ++i) {
       if (truth.instances[i].model != hypotheses[h].model) continue;
       pair_of[h][i] = static_cast<int>(out.pairs.size());
-      out.pairs.push_back({h, truth.instances[i].id,
-                           pose_errors(hypotheses[h].pose, truth.instances[i].pose, m)});
+      out.pairs.push_back(
+          {h, truth.instances[i].id, pose_errors(hypotheses[h].pose, truth.instances[i].pose, m)});
     }
   }
 
   // Greedy matching by decreasing score (stable: equal scores keep index order).
   std::vector<int> order(nh);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return hypotheses[a].score > hypotheses[b].score;
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return hypotheses[a].score > hypotheses[b].score; });
   std::vector<bool> instance_used(ni, false), hypothesis_used(nh, false);
   for (int h : order) {
     const ScoringModel& m = models.at(hypotheses[h].model);
@@ -115,8 +112,8 @@ SceneMatching match_scene(const std::vector<Hypothesis>& hypotheses, const Groun
       }
     }
     if (best >= 0)
-      out.confusions.push_back({h, hypotheses[h].model, truth.instances[best].id,
-                                truth.instances[best].model, best_d});
+      out.confusions.push_back(
+          {h, hypotheses[h].model, truth.instances[best].id, truth.instances[best].model, best_d});
   }
   return out;
 }

@@ -34,10 +34,10 @@ namespace modelseg {
 
 struct MatchingConfig {
   std::string metric = "mssd";
-  double threshold = 0.1;          ///< fraction of the diameter, for mssd / add / adds
-  double max_translation = 0.05;   ///< m, for te_re (the classic 5 cm, 5 degrees)
+  double threshold = 0.1;              ///< fraction of the diameter, for mssd / add / adds
+  double max_translation = 0.05;       ///< m, for te_re (the classic 5 cm, 5 degrees)
   double max_rotation = 0.0872664626;  ///< rad (5 degrees), for te_re
-  double confusion_distance = 0.5; ///< fraction of the instance model's diameter
+  double confusion_distance = 0.5;     ///< fraction of the instance model's diameter
   SymmetryConfig symmetries;
 
   template <class V>
@@ -50,7 +50,8 @@ struct MatchingConfig {
     v.field("max_rotation", max_rotation, "rad", "te_re: largest rotation error", 1e-6, 3.1416);
     v.field("confusion_distance", confusion_distance, "diameter fraction",
             "an unmatched hypothesis of model A whose centre is within this fraction of B's "
-            "diameter of an instance of model B counts as confusing A for B", 0.0, 10.0);
+            "diameter of an instance of model B counts as confusing A for B",
+            0.0, 10.0);
     v.section("symmetries", symmetries, "symmetry discretisation");
   }
 };

@@ -18,8 +18,8 @@ struct PointIndex::Impl {
 PointIndex::PointIndex(const std::vector<Eigen::Vector3d>& points) : impl_(new Impl) {
   impl_->cloud->reserve(points.size());
   for (const auto& p : points)
-    impl_->cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                          static_cast<float>(p.z())));
+    impl_->cloud->push_back(
+        pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   if (!impl_->cloud->empty()) impl_->tree.setInputCloud(impl_->cloud);
 }
 
@@ -32,8 +32,7 @@ double PointIndex::nearest_distance(const Eigen::Vector3d& q) const {
   pcl::PointXYZ query(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
   std::vector<int> idx(1);
   std::vector<float> d2(1);
-  if (impl_->tree.nearestKSearch(query, 1, idx, d2) < 1)
-    return std::numeric_limits<double>::infinity();
+  if (impl_->tree.nearestKSearch(query, 1, idx, d2) < 1) return std::numeric_limits<double>::infinity();
   // Recompute in double from the stored point (the tree works in float).
   const auto& p = (*impl_->cloud)[idx[0]];
   return (Eigen::Vector3d(p.x, p.y, p.z) - q).norm();

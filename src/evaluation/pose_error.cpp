@@ -20,9 +20,7 @@ double translation_error(const Pose& est, const Pose& gt) {
   return (est.translation() - gt.translation()).norm();
 }
 
-double rotation_error(const Pose& est, const Pose& gt) {
-  return angle_between(est.linear(), gt.linear());
-}
+double rotation_error(const Pose& est, const Pose& gt) { return angle_between(est.linear(), gt.linear()); }
 
 double translation_error_sym(const Pose& est, const Pose& gt, const std::vector<Pose>& syms) {
   if (syms.empty()) return translation_error(est, gt);

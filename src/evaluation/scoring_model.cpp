@@ -7,14 +7,12 @@ namespace modelseg {
 
 ScoringModel make_scoring_model(const ModelInfo& info, std::vector<Eigen::Vector3d> points,
                                 const SymmetryConfig& config) {
-  if (points.empty())
-    throw std::invalid_argument("model " + info.name + ": no points to score poses with");
+  if (points.empty()) throw std::invalid_argument("model " + info.name + ": no points to score poses with");
   if (!(info.diameter > 0.0) || !std::isfinite(info.diameter))
     throw std::invalid_argument("model " + info.name + ": diameter must be positive");
   Eigen::Vector3d lo = points.front(), hi = points.front();
   for (const auto& p : points) {
-    if (!p.allFinite())
-      throw std::invalid_argument("model " + info.name + ": non-finite model point");
+    if (!p.allFinite()) throw std::invalid_argument("model " + info.name + ": non-finite model point");
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }

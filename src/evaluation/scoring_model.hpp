@@ -18,9 +18,9 @@ namespace modelseg {
 
 struct ScoringModel {
   std::string name;
-  double diameter = 0.0;                 ///< metres (from the catalogue)
-  std::vector<Eigen::Vector3d> points;   ///< model frame, metres (mesh vertices or samples)
-  std::vector<Pose> symmetries;          ///< symmetry_transformations(), identity first
+  double diameter = 0.0;                             ///< metres (from the catalogue)
+  std::vector<Eigen::Vector3d> points;               ///< model frame, metres (mesh vertices or samples)
+  std::vector<Pose> symmetries;                      ///< symmetry_transformations(), identity first
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< centre of the points' bounding box
   std::shared_ptr<const PointIndex> index;           ///< over `points`, for ADD-S
 };

@@ -96,8 +96,7 @@ SegmentAssignment max_iou_assignment(const ContingencyTable& table) {
   return out;
 }
 
-std::vector<InstanceIoU> instance_iou(const ContingencyTable& table,
-                                      const SegmentAssignment& assignment) {
+std::vector<InstanceIoU> instance_iou(const ContingencyTable& table, const SegmentAssignment& assignment) {
   std::vector<InstanceIoU> out;
   for (const auto& [g, a] : table.truth_sizes) {
     if (g == 0) continue;
@@ -128,8 +127,7 @@ OsdRates osd_rates(const ContingencyTable& table, bool count_background) {
     const ContingencyTable::Cell* best = nullptr;
     const auto [lo, hi] = cells_of(table, g);
     for (auto c = lo; c != hi; ++c)
-      if (is_segment(c->predicted, count_background) && (!best || c->count > best->count))
-        best = &*c;
+      if (is_segment(c->predicted, count_background) && (!best || c->count > best->count)) best = &*c;
     if (!best) continue;
     tp += static_cast<double>(best->count);
     fp += static_cast<double>(table.predicted_sizes.at(best->predicted) - best->count);
@@ -181,18 +179,17 @@ double adjusted_rand_index(const ContingencyTable& table, bool count_background)
   return (sum_cells - expected) / (max_index - expected);
 }
 
-SegmentationScores segmentation_scores(const std::vector<std::uint32_t>& predicted,
-                                       const LabelImage& truth,
-                                       const std::vector<std::uint8_t>& valid, int width,
-                                       int height, const SegmentationScoreConfig& config,
+SegmentationScores segmentation_scores(const std::vector<std::uint32_t>& predicted, const LabelImage& truth,
+                                       const std::vector<std::uint8_t>& valid, int width, int height,
+                                       const SegmentationScoreConfig& config,
                                        const SegmentAssignment* assignment) {
-  const std::size_t n = static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
+  const std::size_t n =
+      static_cast<std::size_t>(std::max(width, 0)) * static_cast<std::size_t>(std::max(height, 0));
   if (predicted.size() != n || truth.size() != n || (!valid.empty() && valid.size() != n))
-    throw std::invalid_argument("segmentation scores: " + std::to_string(predicted.size()) +
-                                " predicted labels, " + std::to_string(truth.size()) +
-                                " ground-truth labels, " + std::to_string(valid.size()) +
-                                " validity flags for a " + std::to_string(width) + " x " +
-                                std::to_string(height) + " scene");
+    throw std::invalid_argument(
+        "segmentation scores: " + std::to_string(predicted.size()) + " predicted labels, " +
+        std::to_string(truth.size()) + " ground-truth labels, " + std::to_string(valid.size()) +
+        " validity flags for a " + std::to_string(width) + " x " + std::to_string(height) + " scene");
   const ContingencyTable table = contingency_table(predicted, truth, valid);
   const bool bg = config.count_background;
   SegmentationScores s;

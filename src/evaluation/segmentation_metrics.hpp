@@ -83,10 +83,10 @@ struct OsdRates {
 };
 
 struct SegmentationScores {
-  std::size_t valid_points = 0;         ///< valid points in the scene
-  std::size_t reference_points = 0;     ///< N: points of the reference segments
-  std::vector<InstanceIoU> instances;   ///< by instance id
-  double mean_iou = 0.0;                ///< NaN if there is no instance
+  std::size_t valid_points = 0;        ///< valid points in the scene
+  std::size_t reference_points = 0;    ///< N: points of the reference segments
+  std::vector<InstanceIoU> instances;  ///< by instance id
+  double mean_iou = 0.0;               ///< NaN if there is no instance
   double f_os = 0.0;
   double f_us = 0.0;
   double covering = 0.0;
@@ -100,8 +100,7 @@ using SegmentAssignment = std::map<std::uint32_t, std::uint32_t>;
 
 // The metrics one by one, on a contingency table (formulas in the file comment).
 SegmentAssignment max_iou_assignment(const ContingencyTable& table);
-std::vector<InstanceIoU> instance_iou(const ContingencyTable& table,
-                                      const SegmentAssignment& assignment);
+std::vector<InstanceIoU> instance_iou(const ContingencyTable& table, const SegmentAssignment& assignment);
 OsdRates osd_rates(const ContingencyTable& table, bool count_background);
 double segmentation_covering(const ContingencyTable& table, bool count_background);
 double variation_of_information(const ContingencyTable& table, bool count_background);
@@ -110,10 +109,9 @@ double adjusted_rand_index(const ContingencyTable& table, bool count_background)
 /// Every score of one scene. `valid` (1 = finite point) may be empty (all valid); sizes must be
 /// width * height (std::invalid_argument otherwise). With `assignment` null, instance IoU uses
 /// max_iou_assignment().
-SegmentationScores segmentation_scores(const std::vector<std::uint32_t>& predicted,
-                                       const LabelImage& truth,
-                                       const std::vector<std::uint8_t>& valid, int width,
-                                       int height, const SegmentationScoreConfig& config = {},
+SegmentationScores segmentation_scores(const std::vector<std::uint32_t>& predicted, const LabelImage& truth,
+                                       const std::vector<std::uint8_t>& valid, int width, int height,
+                                       const SegmentationScoreConfig& config = {},
                                        const SegmentAssignment* assignment = nullptr);
 
 /// One named value per score, for tables and CSV rows, in a fixed order:

@@ -6,8 +6,7 @@
 namespace modelseg {
 
 int continuous_symmetry_steps(double max_sym_disc_step) {
-  if (!(max_sym_disc_step > 0.0))
-    throw std::invalid_argument("max_sym_disc_step must be positive");
+  if (!(max_sym_disc_step > 0.0)) throw std::invalid_argument("max_sym_disc_step must be positive");
   return static_cast<int>(std::ceil(M_PI / max_sym_disc_step));
 }
 

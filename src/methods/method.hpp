@@ -19,7 +19,7 @@ class SceneFeatureCache;  // recognition/scene_feature_cache.hpp
 
 struct SceneInput {
   std::string name;
-  SceneCloudConstPtr cloud;   ///< organized scene, metres, NaN for invalid pixels
+  SceneCloudConstPtr cloud;  ///< organized scene, metres, NaN for invalid pixels
   CameraIntrinsics camera;
   /// The model-free segmentation of the scene (segment id per point, 0 = no segment), computed
   /// by the segmentation stage; empty when the method does not need it.

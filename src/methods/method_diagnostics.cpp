@@ -7,8 +7,7 @@ namespace modelseg {
 
 RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
                                                const VerificationResult& verified,
-                                               const SceneFeatures& features,
-                                               const ModelLibrary& library) {
+                                               const SceneFeatures& features, const ModelLibrary& library) {
   RecognitionDiagnostics d = start_diagnostics(library);
   d.correspondences = correspondence_positions(stats.matches, features, library);
   d.hypotheses = stats.generated;
@@ -19,13 +18,12 @@ RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
 
 RecognitionDiagnostics ppf_diagnostics(const std::vector<Pose>& initial,
                                        const std::vector<Hypothesis>& refined,
-                                       const VerificationResult& verified,
-                                       const ModelLibrary& library) {
+                                       const VerificationResult& verified, const ModelLibrary& library) {
   RecognitionDiagnostics d = start_diagnostics(library);
   d.correspondence_based = false;
   for (std::size_t k = 0; k < refined.size() && k < initial.size(); ++k) {
-    d.hypotheses.push_back({library.find(refined[k].model), initial[k], refined[k].pose,
-                            refined[k].correspondences, -1, -1});
+    d.hypotheses.push_back(
+        {library.find(refined[k].model), initial[k], refined[k].pose, refined[k].correspondences, -1, -1});
     if (k < verified.verdicts.size()) d.decisions.push_back({int(k), -1, verified.verdicts[k], false});
   }
   return d;
@@ -46,8 +44,7 @@ void PatchDiagnosticsRecorder::begin_patch(std::uint32_t seed, const std::vector
 }
 
 void PatchDiagnosticsRecorder::verified(const std::vector<Hypothesis>& hypotheses,
-                                        const std::vector<Pose>& initial,
-                                        const VerificationResult& result) {
+                                        const std::vector<Pose>& initial, const VerificationResult& result) {
   const int patch = int(d_.patches.size()) - 1;
   for (std::size_t k = 0; k < hypotheses.size() && k < initial.size(); ++k) {
     const int model = library_.find(hypotheses[k].model);
@@ -57,12 +54,11 @@ void PatchDiagnosticsRecorder::verified(const std::vector<Hypothesis>& hypothese
       for (int c = 0; c < 4; ++c) key[1 + 4 * r + c] = initial[k].matrix()(r, c);
     auto it = index_.find(key);
     if (it == index_.end()) {
-      d_.hypotheses.push_back({model, initial[k], hypotheses[k].pose,
-                               hypotheses[k].correspondences, -1, patch});
+      d_.hypotheses.push_back(
+          {model, initial[k], hypotheses[k].pose, hypotheses[k].correspondences, -1, patch});
       it = index_.emplace(std::move(key), int(d_.hypotheses.size()) - 1).first;
     }
-    if (k < result.verdicts.size())
-      d_.decisions.push_back({it->second, patch, result.verdicts[k], false});
+    if (k < result.verdicts.size()) d_.decisions.push_back({it->second, patch, result.verdicts[k], false});
   }
 }
 

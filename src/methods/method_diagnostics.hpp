@@ -16,20 +16,19 @@ namespace modelseg {
 /// `stats` (GenerationStats::record set) and verification's verdict on each returned one.
 RecognitionDiagnostics point_based_diagnostics(const GenerationStats& stats,
                                                const VerificationResult& verified,
-                                               const SceneFeatures& features,
-                                               const ModelLibrary& library);
+                                               const SceneFeatures& features, const ModelLibrary& library);
 
-/// The point pair methods' diagnostics (ppf, ppf-opencv): every clustered pose (`initial`, before ICP) with its
-/// refined pose (`refined`, the same order, votes in `correspondences`) and verification's
-/// verdict on each; no correspondences (both vote with point pairs).
+/// The point pair methods' diagnostics (ppf, ppf-opencv): every clustered pose (`initial`, before ICP) with
+/// its refined pose (`refined`, the same order, votes in `correspondences`) and verification's verdict on
+/// each; no correspondences (both vote with point pairs).
 RecognitionDiagnostics ppf_diagnostics(const std::vector<Pose>& initial,
                                        const std::vector<Hypothesis>& refined,
-                                       const VerificationResult& verified,
-                                       const ModelLibrary& library);
+                                       const VerificationResult& verified, const ModelLibrary& library);
 
 /// The segment-based method's diagnostics, recorded as it goes: per surface patch its points, its
-/// own matches (each patch is described on its own points), each verification's hypotheses (poses before and after ICP; one
-/// entry per distinct initial pose of a model) and verdicts, dropped hypotheses and the outcome.
+/// own matches (each patch is described on its own points), each verification's hypotheses (poses before and
+/// after ICP; one entry per distinct initial pose of a model) and verdicts, dropped hypotheses and the
+/// outcome.
 class PatchDiagnosticsRecorder {
  public:
   explicit PatchDiagnosticsRecorder(const ModelLibrary& library);

@@ -12,14 +12,13 @@
 namespace modelseg {
 
 PointBasedRecognition recognize_point_based(const SceneInput& input, const ModelLibrary& library,
-                                            const PointBasedConfig& config,
-                                            SceneFeaturesPtr features) {
+                                            const PointBasedConfig& config, SceneFeaturesPtr features) {
   if (!input.cloud) throw std::invalid_argument("run_point_based: scene \"" + input.name + "\" has no cloud");
   PointBasedRecognition out;
-  out.features = features ? std::move(features)
-                          : shared_scene_features(input.features, input.cloud, config.scene,
-                                                  library.config().descriptor,
-                                                  largest_model_diameter(library));
+  out.features = features
+                     ? std::move(features)
+                     : shared_scene_features(input.features, input.cloud, config.scene,
+                                             library.config().descriptor, largest_model_diameter(library));
   out.timings = out.features->timings();
   out.warnings = out.features->warnings();
 
@@ -38,8 +37,8 @@ PointBasedRecognition recognize_point_based(const SceneInput& input, const Model
   return out;
 }
 
-MethodResult label_point_based(const PointBasedRecognition& recognition,
-                               const ModelLibrary& library, const LabelingConfig& labeling) {
+MethodResult label_point_based(const PointBasedRecognition& recognition, const ModelLibrary& library,
+                               const LabelingConfig& labeling) {
   MethodResult result;
   result.timings = recognition.timings;
   result.warnings = recognition.warnings;

@@ -68,17 +68,17 @@ MethodResult run_point_based(const SceneInput& input, const ModelLibrary& librar
 /// in the labelling only (bench/stage_cache.hpp). run_point_based = label(recognize(...)).
 struct PointBasedRecognition {
   SceneFeaturesPtr features;
-  std::vector<Hypothesis> accepted;       ///< verified hypotheses
-  std::vector<StageTiming> timings;       ///< scene features, matching ... verification
+  std::vector<Hypothesis> accepted;  ///< verified hypotheses
+  std::vector<StageTiming> timings;  ///< scene features, matching ... verification
   std::vector<std::string> warnings;
-  RecognitionDiagnostics diagnostics;     ///< for the failure attribution only
+  RecognitionDiagnostics diagnostics;  ///< for the failure attribution only
 };
 /// Section 3.1's recognition on the whole scene; `features` computed here when null.
 PointBasedRecognition recognize_point_based(const SceneInput& input, const ModelLibrary& library,
                                             const PointBasedConfig& config,
                                             SceneFeaturesPtr features = nullptr);
 /// Section 3.3's kNN labelling of a recognition's accepted hypotheses.
-MethodResult label_point_based(const PointBasedRecognition& recognition,
-                               const ModelLibrary& library, const LabelingConfig& labeling);
+MethodResult label_point_based(const PointBasedRecognition& recognition, const ModelLibrary& library,
+                               const LabelingConfig& labeling);
 
 }  // namespace modelseg

@@ -38,8 +38,9 @@ MethodResult run_point_pairs(const SceneInput& input, const ModelLibrary& librar
     StageTimer timer;
     VerificationConfig support = config.verification;
     support.inlier_distance = config.clustering.rescore_distance;
-    hypotheses = keep_best_supported(*features, input.camera, library, hypotheses, support,
-                                     config.clustering.max_clusters, config.clustering.rescore_score == "fit");
+    hypotheses =
+        keep_best_supported(*features, input.camera, library, hypotheses, support,
+                            config.clustering.max_clusters, config.clustering.rescore_score == "fit");
     const StageTiming t = timer.lap("pose clustering");
     stats.clustering_time.wall_s += t.wall_s;
     stats.clustering_time.cpu_s += t.cpu_s;

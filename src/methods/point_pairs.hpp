@@ -1,7 +1,7 @@
 #pragma once
 // The project's own point pair feature method: Drost et al. ("Model Globally, Match Locally",
-// CVPR 2010) with corrections of OpenCV's implementation (below) and the improvements of Vidal et al. (ICCAR 2018),
-// on the whole scene, then the same ICP, verification and k-nearest labelling as the point-based
+// CVPR 2010) with corrections of OpenCV's implementation (below) and the improvements of Vidal et al. (ICCAR
+// 2018), on the whole scene, then the same ICP, verification and k-nearest labelling as the point-based
 // baseline and the OpenCV-based ppf-opencv method (paper sections 3.1, 3.3), so that a comparison
 // isolates the hypothesis generator.
 //

@@ -20,10 +20,10 @@
 namespace modelseg {
 
 struct SceneGrid {
-  SceneFile file;                   ///< the scene as read
-  SceneCloudPtr grid;               ///< organized cloud the methods run on
-  CameraIntrinsics camera;          ///< of the grid
-  bool camera_fitted = false;       ///< organized: the intrinsics were fitted (else defaults)
+  SceneFile file;                               ///< the scene as read
+  SceneCloudPtr grid;                           ///< organized cloud the methods run on
+  CameraIntrinsics camera;                      ///< of the grid
+  bool camera_fitted = false;                   ///< organized: the intrinsics were fitted (else defaults)
   std::optional<VirtualCamera> virtual_camera;  ///< unorganized scenes only
   VirtualCameraConfig config;
   std::vector<std::string> warnings;  ///< the file's and the grid's

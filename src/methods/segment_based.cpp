@@ -8,10 +8,10 @@
 #include <set>
 #include <stdexcept>
 
-#include <Eigen/Eigenvalues>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Eigenvalues>
 
 #include "methods/method_diagnostics.hpp"
 #include "methods/segment_patches.hpp"
@@ -78,7 +78,8 @@ class IcpMemo {
     std::vector<Pose> refined(missing.size());
 #pragma omp parallel for schedule(dynamic, 1)
     for (int k = 0; k < static_cast<int>(missing.size()); ++k)
-      refined[k] = refine_pose_icp(features, library, models[missing[k]], initial[missing[k]], config, partners_);
+      refined[k] =
+          refine_pose_icp(features, library, models[missing[k]], initial[missing[k]], config, partners_);
     for (std::size_t k = 0; k < missing.size(); ++k) memo_.emplace(keys[missing[k]], refined[k]);
     std::vector<Pose> out;
     for (int i = 0; i < n; ++i) out.push_back(memo_.at(keys[i]));
@@ -175,8 +176,8 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
   GroupingMemo grouping;
   VerificationMemo evaluations;  // the same hypotheses recur at the next threshold
   auto hypotheses_at = [&](int t, std::vector<Pose>& initial) {
-    return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, grouping,
-                            timings, initial);
+    return patch_hypotheses(matches, patch, scene, library, t, config.generator, memo, grouping, timings,
+                            initial);
   };
   auto verify = [&](const std::vector<Hypothesis>& hyps, const std::vector<Pose>& initial) {
     StageTimer timer;
@@ -221,13 +222,11 @@ VerificationResult recognise_patch(const SceneMatches& matches, const SceneFeatu
 // the project's, not the paper's): the patch's described points with finite normals vote
 // against every model; each model's best clusters are refined by ICP (through the memo, with the
 // patch's partners) and verified as the grouping's hypotheses are.
-VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& described, const SceneFeatures& scene,
-                                                  const CameraIntrinsics& camera, const ModelLibrary& library,
-                                                  const PointPairModels& models, const std::vector<int>& subset,
-                                                  const SegmentBasedConfig& config, IcpMemo& memo,
-                                                  const std::vector<std::uint8_t>* taken,
-                                                  const PlacedSolids* solids, Timings& timings,
-                                                  PatchDiagnosticsRecorder& diagnostics) {
+VerificationResult recognise_patch_by_point_pairs(
+    const std::vector<int>& described, const SceneFeatures& scene, const CameraIntrinsics& camera,
+    const ModelLibrary& library, const PointPairModels& models, const std::vector<int>& subset,
+    const SegmentBasedConfig& config, IcpMemo& memo, const std::vector<std::uint8_t>* taken,
+    const PlacedSolids* solids, Timings& timings, PatchDiagnosticsRecorder& diagnostics) {
   StageTimer timer;
   const auto& sd = scene.data();
   std::vector<Eigen::Vector3f> points, normals;
@@ -259,8 +258,8 @@ VerificationResult recognise_patch_by_point_pairs(const std::vector<int>& descri
 
 // Section 4.2: the points of unexplained segments that the placed model covers (nearest model
 // point within `radius`). Only points within the model's bounding sphere are searched.
-std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
-                                const ModelCloud& model, const Pose& pose, double radius) {
+std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces, const ModelCloud& model,
+                                const Pose& pose, double radius) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr placed(new pcl::PointCloud<pcl::PointXYZ>);
   placed->reserve(model.size());
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
@@ -273,8 +272,7 @@ std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
   if (placed->empty()) return out;
   centre /= double(placed->size());
   double reach = 0.0;
-  for (const auto& p : *placed)
-    reach = std::max(reach, (Eigen::Vector3d(p.x, p.y, p.z) - centre).norm());
+  for (const auto& p : *placed) reach = std::max(reach, (Eigen::Vector3d(p.x, p.y, p.z) - centre).norm());
   reach += radius;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   tree.setInputCloud(placed);
@@ -291,8 +289,7 @@ std::vector<int> covered_points(const SceneCloud& scene, const PieceMap& pieces,
       const auto& s = scene[i];
       const Eigen::Vector3d q(s.x, s.y, s.z);
       if ((q - centre).norm() > reach) continue;
-      if (tree.nearestKSearch(pcl::PointXYZ(s.x, s.y, s.z), 1, index, d2) == 1 && d2[0] <= r2)
-        hit[i] = 1;
+      if (tree.nearestKSearch(pcl::PointXYZ(s.x, s.y, s.z), 1, index, d2) == 1 && d2[0] <= r2) hit[i] = 1;
     }
   }
   for (std::ptrdiff_t i = 0; i < n; ++i)
@@ -361,19 +358,18 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
 
   // Support surfaces (the table), split off once; their status never changes (support_split.hpp).
   const SupportSurfaces support_surfaces =
-      split_support_surfaces(pieces, cloud, depth, config.adjacency, largest_diameter,
-                             config.plane_tolerance, config.plane_inlier_fraction,
-                             config.plane_max_hidden_fraction);
+      split_support_surfaces(pieces, cloud, depth, config.adjacency, largest_diameter, config.plane_tolerance,
+                             config.plane_inlier_fraction, config.plane_max_hidden_fraction);
   auto support = [&](std::uint32_t id) { return support_surfaces.pieces.count(id) > 0; };
   // Points near a support plane stay out of the patches' descriptors, as the scene stage leaves
   // the table plane out of the baseline's (scene.remove_plane, scene.plane_distance).
   std::vector<std::uint8_t> near_plane(cloud.size(), 0);
   if (config.scene.remove_plane)
     for (std::size_t i = 0; i < cloud.size(); ++i)
-      near_plane[i] = std::isfinite(depth[i]) &&
-                      distance_to_planes(support_surfaces.planes,
-                                         Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z)) <=
-                          config.scene.plane_distance;
+      near_plane[i] =
+          std::isfinite(depth[i]) &&
+          distance_to_planes(support_surfaces.planes, Eigen::Vector3d(cloud[i].x, cloud[i].y, cloud[i].z)) <=
+              config.scene.plane_distance;
   if (trace) {
     trace->support.assign(cloud.size(), 0);
     for (std::size_t i = 0; i < cloud.size(); ++i) trace->support[i] = support(pieces.piece[i]);
@@ -381,7 +377,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
   timings.add(timer.lap("support split"));
 
   std::set<std::uint32_t> unrecognizable;
-  std::set<std::uint32_t> remnants;  // parts split off recognised patches (section 4.2)
+  std::set<std::uint32_t> remnants;   // parts split off recognised patches (section 4.2)
   std::set<std::vector<int>> failed;  // patches whose recognition failed (same points, same verdict)
   IcpMemo icp;
   int iterations = 0;
@@ -402,8 +398,7 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     std::uint32_t seed = 0;
     std::int64_t seed_size = 0;
     for (const auto& [id, n] : sizes)
-      if (n >= config.min_seed_points && !unrecognizable.count(id) && !support(id) &&
-          n > seed_size) {
+      if (n >= config.min_seed_points && !unrecognizable.count(id) && !support(id) && n > seed_size) {
         seed = id;
         seed_size = n;
       }
@@ -413,13 +408,11 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     }
     const Adjacency adjacency = piece_adjacency(pieces, depth, config.adjacency);
     const Eigen::Vector3d seed_centre = centroid.at(seed);
-    const auto patch = grow_patch(seed, adjacency, sizes,
-                                  remnants.count(seed) ? config.remnant_patch_points : config.min_patch_points,
-                                  config.min_border_pixels, [&](std::uint32_t id) {
-                                    return (centroid.at(id) - seed_centre).norm() <=
-                                               patch_radius &&
-                                           !support(id);
-                                  });
+    const auto patch = grow_patch(
+        seed, adjacency, sizes, remnants.count(seed) ? config.remnant_patch_points : config.min_patch_points,
+        config.min_border_pixels, [&](std::uint32_t id) {
+          return (centroid.at(id) - seed_centre).norm() <= patch_radius && !support(id);
+        });
     const std::set<std::uint32_t> patch_set(patch.begin(), patch.end());
     std::vector<int> subset, described;
     for (std::size_t i = 0; i < cloud.size(); ++i)
@@ -441,12 +434,10 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     }
 
     // Section 4.1: the patch described on its own points, matched against the model library.
-    const SceneFeaturesPtr patch_features =
-        compute_subset_features(*features, described, config.scene);
+    const SceneFeaturesPtr patch_features = compute_subset_features(*features, described, config.scene);
     for (const auto& t : patch_features->timings()) timings.add(t);
     timer.lap("idle");
-    const SceneMatches matches =
-        match_scene(*patch_features, library, nullptr, config.generator.matching);
+    const SceneMatches matches = match_scene(*patch_features, library, nullptr, config.generator.matching);
     timings.add(timer.lap("matching"));
 
     diagnostics.matched(matches, *patch_features);
@@ -473,8 +464,8 @@ MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& libr
     if (solids.max_fraction < 1.0)
       for (const Hypothesis& h : result.hypotheses) solids.parts.push_back({library.find(h.model), h.pose});
     VerificationResult verified =
-        recognise_patch(matches, *patch_features, *features, input.camera, library, subset, config,
-                        icp, taken.empty() ? nullptr : &taken, &solids, timings, diagnostics);
+        recognise_patch(matches, *patch_features, *features, input.camera, library, subset, config, icp,
+                        taken.empty() ? nullptr : &taken, &solids, timings, diagnostics);
     if (verified.accepted.empty() && config.point_pairs.enabled &&
         std::int64_t(subset.size()) <= config.point_pairs.max_patch_points &&
         (!config.point_pairs.remnants_only || remnants.count(seed)))

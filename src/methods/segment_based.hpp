@@ -77,7 +77,8 @@ struct PatchPointPairsConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("enabled", enabled, "", "a small patch the adaptive grouping failed on is tried with point pair features");
+    v.field("enabled", enabled, "",
+            "a small patch the adaptive grouping failed on is tried with point pair features");
     v.field("max_patch_points", max_patch_points, "points", "largest patch tried with point pair features", 1,
             100000000);
     v.field("remnants_only", remnants_only, "",
@@ -154,15 +155,15 @@ struct SegmentBasedConfig {
   }();
 
   // Surface patches (section 4).
-  int min_seed_points = 200;     ///< smaller segments never seed a patch
+  int min_seed_points = 200;  ///< smaller segments never seed a patch
   /// A patch grows until it has this many points (chosen on the validation split together with
   /// take_whole_fraction, docs/tuning-study.md).
   int min_patch_points = 4000;
   /// A patch seeded by a part split off a recognised patch (section 4.2: "fed back into the
   /// recognition process") grows until it has this many points; = min_patch_points: like any.
   int remnant_patch_points = 4000;
-  int min_border_pixels = 5;     ///< depth-continuous border for two segments to be adjacent
-  DepthContinuity adjacency;     ///< the depth-gap test of adjacency
+  int min_border_pixels = 5;  ///< depth-continuous border for two segments to be adjacent
+  DepthContinuity adjacency;  ///< the depth-gap test of adjacency
   /// Segments are added to a patch only if their centroid lies within this multiple of the
   /// largest model diameter from the seed's centroid.
   double patch_radius_factor = 1.0;
@@ -173,8 +174,8 @@ struct SegmentBasedConfig {
   /// is not loses its dominant plane's points to a support piece if they are that wide; a plane
   /// with scene surface behind it is no support; pieces lying on a support plane are support
   /// too. Support pieces seed no patch, join none and no model covers them.
-  double plane_tolerance = 0.01;       ///< m
-  double plane_inlier_fraction = 0.95; ///< 1 = never skip a segment
+  double plane_tolerance = 0.01;        ///< m
+  double plane_inlier_fraction = 0.95;  ///< 1 = never skip a segment
   /// A candidate plane with more scene points behind it (farther than plane_tolerance, within
   /// its image rows) than this share of its own points is no support surface: the top faces of
   /// flat parts lying side by side, the table seen through their holes and gaps.
@@ -184,7 +185,7 @@ struct SegmentBasedConfig {
   /// First threshold tried (capped by the correspondences); 12, chosen on the validation split
   /// (docs/tuning-study.md).
   int max_grouping_threshold = 12;
-  int min_grouping_threshold = 3;   ///< below this recognition fails (3: a pose needs three)
+  int min_grouping_threshold = 3;  ///< below this recognition fails (3: a pose needs three)
   int grouping_threshold_step = 1;
   /// Once a threshold yields an accepted hypothesis, the hypotheses of this many next lower
   /// thresholds are verified together with its own (0 = stop at the first threshold).
@@ -218,8 +219,8 @@ struct SegmentBasedConfig {
   /// A segment covered this much is explained whole (chosen on the validation split,
   /// docs/tuning-study.md).
   double take_whole_fraction = 0.9;
-  int min_explained_points = 150;    ///< a hypothesis must explain this many new points
-  int max_iterations = 500;          ///< safety bound on patch attempts
+  int min_explained_points = 150;  ///< a hypothesis must explain this many new points
+  int max_iterations = 500;        ///< safety bound on patch attempts
   PatchPointPairsConfig point_pairs;
   InterpenetrationConfig interpenetration;
 
@@ -228,14 +229,12 @@ struct SegmentBasedConfig {
     v.section("scene", scene, "patch features (keypoints; table points left out)");
     v.section("generator", generator, "hypothesis generation (matching, grouping, ICP)");
     v.section("verification", verification, "hypothesis verification (patches below large_patch_points)");
-    v.field("min_seed_points", min_seed_points, "points",
-            "smallest segment that seeds a surface patch", 1, 10000000);
-    v.field("min_patch_points", min_patch_points, "points",
-            "a surface patch grows with adjacent segments until it has this many points", 1,
+    v.field("min_seed_points", min_seed_points, "points", "smallest segment that seeds a surface patch", 1,
             10000000);
+    v.field("min_patch_points", min_patch_points, "points",
+            "a surface patch grows with adjacent segments until it has this many points", 1, 10000000);
     v.field("remnant_patch_points", remnant_patch_points, "points",
-            "a patch seeded by a part split off a recognised patch grows to this many points", 1,
-            100000000);
+            "a patch seeded by a part split off a recognised patch grows to this many points", 1, 100000000);
     v.field("min_border_pixels", min_border_pixels, "px",
             "depth-continuous border pixels two segments need to be adjacent", 1, 100000);
     v.section("adjacency", adjacency, "depth-gap test of segment adjacency");
@@ -270,8 +269,7 @@ struct SegmentBasedConfig {
             "verification: points explained for earlier patches support no hypothesis of a new "
             "patch (a hypothesis on them conflicts)");
     v.field("large_patch_points", large_patch_points, "points",
-            "patches with at least this many points are verified with the relaxed thresholds", 1,
-            10000000);
+            "patches with at least this many points are verified with the relaxed thresholds", 1, 10000000);
     v.field("relaxed_min_supported", relaxed_min_supported, "",
             "verification.min_supported for large patches", 1, 1000000);
     v.field("relaxed_min_inlier_fraction", relaxed_min_inlier_fraction, "",
@@ -285,14 +283,13 @@ struct SegmentBasedConfig {
             "plus coverage_radius_fraction x diameter",
             0.0, 0.5);
     v.field("take_whole_fraction", take_whole_fraction, "",
-            "a segment covered by at least this fraction is explained whole (1 = never)", 0.0,
-            1.0);
+            "a segment covered by at least this fraction is explained whole (1 = never)", 0.0, 1.0);
     v.field("min_explained_points", min_explained_points, "points",
             "an accepted hypothesis must explain this many unexplained points", 1, 10000000);
-    v.field("max_iterations", max_iterations, "", "safety bound on patch attempts per scene", 1,
-            1000000);
-    v.section("point_pairs", point_pairs,
-              "small patches the adaptive grouping failed on, tried with point pair features (not the paper's)");
+    v.field("max_iterations", max_iterations, "", "safety bound on patch attempts per scene", 1, 1000000);
+    v.section(
+        "point_pairs", point_pairs,
+        "small patches the adaptive grouping failed on, tried with point pair features (not the paper's)");
     v.section("interpenetration", interpenetration,
               "hypotheses may not lie inside the parts accepted for earlier patches (not the paper's)");
   }
@@ -300,9 +297,9 @@ struct SegmentBasedConfig {
 
 /// What the method did, for tests and diagnostics.
 struct SegmentBasedTrace {
-  std::vector<std::uint8_t> support;     ///< per point: on a support piece after the split
-  std::vector<std::vector<int>> seeds;   ///< per patch attempt: the seed's points
-  std::vector<std::vector<int>> patches; ///< per patch attempt: the points its features saw
+  std::vector<std::uint8_t> support;      ///< per point: on a support piece after the split
+  std::vector<std::vector<int>> seeds;    ///< per patch attempt: the seed's points
+  std::vector<std::vector<int>> patches;  ///< per patch attempt: the points its features saw
 };
 
 /// Runs the method on one scene; input.segments must hold one id per point. Timings: "scene
@@ -313,8 +310,7 @@ struct SegmentBasedTrace {
 /// trained on `library` with config.point_pairs.model (train_point_pair_models); null: trained
 /// here, per call. `trace`, when given, is filled.
 MethodResult run_segment_based(const SceneInput& input, const ModelLibrary& library,
-                               const SegmentBasedConfig& config,
-                               SegmentBasedTrace* trace = nullptr,
+                               const SegmentBasedConfig& config, SegmentBasedTrace* trace = nullptr,
                                const PointPairModels* point_pairs = nullptr);
 
 }  // namespace modelseg

@@ -9,9 +9,8 @@ namespace modelseg {
 
 PieceMap make_piece_map(int width, int height, const std::vector<std::uint32_t>& segments) {
   if (std::size_t(width) * std::size_t(height) != segments.size())
-    throw std::invalid_argument("make_piece_map: " + std::to_string(segments.size()) +
-                                " segment ids for a " + std::to_string(width) + " x " +
-                                std::to_string(height) + " grid");
+    throw std::invalid_argument("make_piece_map: " + std::to_string(segments.size()) + " segment ids for a " +
+                                std::to_string(width) + " x " + std::to_string(height) + " grid");
   PieceMap m;
   m.width = width;
   m.height = height;
@@ -46,8 +45,7 @@ Adjacency piece_adjacency(const PieceMap& map, const std::vector<float>& depth,
   return adj;
 }
 
-std::vector<std::pair<std::uint32_t, int>> neighbours_of(const Adjacency& adjacency,
-                                                         std::uint32_t id) {
+std::vector<std::pair<std::uint32_t, int>> neighbours_of(const Adjacency& adjacency, std::uint32_t id) {
   std::vector<std::pair<std::uint32_t, int>> out;
   for (const auto& [key, border] : adjacency) {
     if (key.first == id) out.emplace_back(key.second, border);
@@ -124,8 +122,7 @@ std::vector<std::uint32_t> remove_and_split(PieceMap& map, const std::vector<std
       const int nb[4] = {px > 0 ? p - 1 : -1, px + 1 < w ? p + 1 : -1, py > 0 ? p - w : -1,
                          py + 1 < h ? p + w : -1};
       for (int q : nb)
-        if (q >= 0 && !done[q] && map.piece[q] == old &&
-            continuity.continuous(depth[p], depth[q])) {
+        if (q >= 0 && !done[q] && map.piece[q] == old && continuity.continuous(depth[p], depth[q])) {
           done[q] = 1;
           stack.push_back(q);
         }

@@ -36,8 +36,7 @@ Adjacency piece_adjacency(const PieceMap& map, const std::vector<float>& depth,
                           const DepthContinuity& continuity);
 
 /// The neighbours of `id` with their border length, longest border first (ties: smaller id).
-std::vector<std::pair<std::uint32_t, int>> neighbours_of(const Adjacency& adjacency,
-                                                         std::uint32_t id);
+std::vector<std::pair<std::uint32_t, int>> neighbours_of(const Adjacency& adjacency, std::uint32_t id);
 
 /// Section 4: a surface patch grown from `seed` by adding adjacent pieces (longest shared border
 /// with the patch first, at least `min_border` pairs, and only pieces `allowed` accepts) until

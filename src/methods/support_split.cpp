@@ -6,12 +6,12 @@
 #include <limits>
 #include <map>
 
-#include <Eigen/Eigenvalues>
 #include <pcl/ModelCoefficients.h>
 #include <pcl/console/print.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <Eigen/Eigenvalues>
 
 namespace modelseg {
 namespace {
@@ -49,8 +49,7 @@ std::vector<int> on_plane(const SceneCloud& cloud, const std::vector<int>& point
                           const Eigen::Vector4d& plane, double tolerance) {
   std::vector<int> out;
   for (int i : points)
-    if (std::fabs(plane.head<3>().dot(point_of(cloud, i)) + plane[3]) <= tolerance)
-      out.push_back(i);
+    if (std::fabs(plane.head<3>().dot(point_of(cloud, i)) + plane[3]) <= tolerance) out.push_back(i);
   return out;
 }
 
@@ -90,7 +89,7 @@ bool dominant_plane(const SceneCloud& cloud, const std::vector<int>& points, dou
 /// plane as the camera (at the origin) sees it.
 std::int64_t hidden_behind(const SceneCloud& cloud, int width, const std::vector<int>& inliers,
                            Eigen::Vector4d plane, double tolerance) {
-  if (plane[3] < 0.0) plane = -plane;  // the camera on the positive side
+  if (plane[3] < 0.0) plane = -plane;       // the camera on the positive side
   std::map<int, std::pair<int, int>> rows;  // row -> (leftmost, rightmost) inlier pixel
   for (int i : inliers) {
     auto [it, fresh] = rows.try_emplace(i / width, i % width, i % width);
@@ -118,9 +117,8 @@ double distance_to_planes(const std::vector<Eigen::Vector4d>& planes, const Eige
 }
 
 SupportSurfaces split_support_surfaces(PieceMap& map, const SceneCloud& cloud,
-                                       const std::vector<float>& depth,
-                                       const DepthContinuity& continuity, double min_width,
-                                       double tolerance, double inlier_fraction,
+                                       const std::vector<float>& depth, const DepthContinuity& continuity,
+                                       double min_width, double tolerance, double inlier_fraction,
                                        double max_hidden_fraction) {
   SupportSurfaces out;
   if (inlier_fraction >= 1.0) return out;

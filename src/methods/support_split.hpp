@@ -34,8 +34,8 @@
 namespace modelseg {
 
 struct SupportSurfaces {
-  std::set<std::uint32_t> pieces;      ///< ids of the support pieces
-  std::vector<Eigen::Vector4d> planes; ///< their planes: unit normal n, offset c (n.x + c = 0)
+  std::set<std::uint32_t> pieces;       ///< ids of the support pieces
+  std::vector<Eigen::Vector4d> planes;  ///< their planes: unit normal n, offset c (n.x + c = 0)
 };
 
 /// Splits the support surfaces off `map` (see the file comment). `min_width`: a segment is wide
@@ -45,9 +45,8 @@ struct SupportSurfaces {
 /// more scene points than this share of its own points lie behind it (farther than `tolerance`,
 /// in its image rows between its outermost points). Deterministic.
 SupportSurfaces split_support_surfaces(PieceMap& map, const SceneCloud& cloud,
-                                       const std::vector<float>& depth,
-                                       const DepthContinuity& continuity, double min_width,
-                                       double tolerance, double inlier_fraction,
+                                       const std::vector<float>& depth, const DepthContinuity& continuity,
+                                       double min_width, double tolerance, double inlier_fraction,
                                        double max_hidden_fraction);
 
 /// Distance of `p` from the nearest of `planes` (infinity when there is none).

@@ -4,13 +4,11 @@
 namespace modelseg {
 
 VerificationResult verify_and_label(const SceneFeatures& features, const SceneInput& input,
-                                    const std::vector<Hypothesis>& hypotheses,
-                                    const ModelLibrary& library,
-                                    const VerificationConfig& verification,
-                                    const LabelingConfig& labeling, MethodResult& result) {
+                                    const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                    const VerificationConfig& verification, const LabelingConfig& labeling,
+                                    MethodResult& result) {
   StageTimer timer;
-  VerificationResult verified =
-      verify_hypotheses(features, input.camera, hypotheses, library, verification);
+  VerificationResult verified = verify_hypotheses(features, input.camera, hypotheses, library, verification);
   result.timings.push_back(timer.lap("verification"));
   result.hypotheses = verified.accepted;
   result.labels = label_points_knn(features, result.hypotheses, library, labeling);

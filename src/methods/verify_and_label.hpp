@@ -15,9 +15,8 @@ namespace modelseg {
 /// sets result.hypotheses and result.labels, appends the "verification" and "labeling" timings,
 /// and returns the verification (its verdicts, for the diagnostics).
 VerificationResult verify_and_label(const SceneFeatures& features, const SceneInput& input,
-                                    const std::vector<Hypothesis>& hypotheses,
-                                    const ModelLibrary& library,
-                                    const VerificationConfig& verification,
-                                    const LabelingConfig& labeling, MethodResult& result);
+                                    const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                    const VerificationConfig& verification, const LabelingConfig& labeling,
+                                    MethodResult& result);
 
 }  // namespace modelseg

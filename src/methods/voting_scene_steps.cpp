@@ -14,8 +14,8 @@ SceneFeaturesPtr voting_scene_features(const SceneInput& input, const ModelLibra
                                        const SceneFeatureConfig& config, MethodResult& result) {
   SceneFeatureConfig scene = config;
   scene.keypoint_spacing = 0.2;
-  SceneFeaturesPtr features = shared_scene_features(input.features, input.cloud, scene,
-                                                    library.config().descriptor, largest_model_diameter(library));
+  SceneFeaturesPtr features = shared_scene_features(
+      input.features, input.cloud, scene, library.config().descriptor, largest_model_diameter(library));
   result.timings = features->timings();
   result.warnings = features->warnings();
   result.labels.assign(input.cloud->size(), 0);
@@ -33,8 +33,8 @@ void refine_verify_and_label(const SceneFeatures& features, const SceneInput& in
   const int n = static_cast<int>(hypotheses.size());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < n; ++k)
-    hypotheses[k].pose = refine_pose_icp(features, library, library.find(hypotheses[k].model),
-                                         hypotheses[k].pose, icp);
+    hypotheses[k].pose =
+        refine_pose_icp(features, library, library.find(hypotheses[k].model), hypotheses[k].pose, icp);
   result.timings.push_back(timer.lap("icp"));
   const VerificationResult verified =
       verify_and_label(features, input, hypotheses, library, verification, labeling, result);

@@ -35,9 +35,9 @@ std::vector<fs::path> build_models(const fs::path& out_dir) {
   for (const auto& s : part_specs()) {
     const Mesh mesh = build_part(s.name);
     cat.models.push_back(info_for(s, mesh, out_dir));
-    files.emplace_back(out_dir / s.file,
-                       mesh_to_ply_bytes(mesh, kUnits, "modelseg Cranfield part \"" + s.name +
-                                                           "\" (modelseg models build)"));
+    files.emplace_back(out_dir / s.file, mesh_to_ply_bytes(mesh, kUnits,
+                                                           "modelseg Cranfield part \"" + s.name +
+                                                               "\" (modelseg models build)"));
   }
   nlohmann::json j = catalog_to_json(cat, out_dir);
   j["comment"] =

@@ -26,7 +26,8 @@ const ModelInfo& Catalog::at(const std::string& name) const {
     if (m.name == name) return m;
   std::string known;
   for (const auto& m : models) known += (known.empty() ? "" : ", ") + ("\"" + m.name + "\"");
-  throw InputError(file, "unknown model \"" + name + "\"; the catalogue has " + (known.empty() ? "no models" : known));
+  throw InputError(
+      file, "unknown model \"" + name + "\"; the catalogue has " + (known.empty() ? "no models" : known));
 }
 
 bool Catalog::contains(const std::string& name) const {
@@ -58,8 +59,9 @@ struct EntryReader {
 ModelInfo read_entry(const fs::path& file, const json& e, std::size_t index, std::set<std::string>& names) {
   EntryReader r{file, "models[" + std::to_string(index) + "]"};
   if (!e.is_object()) r.fail("must be an object");
-  static const std::set<std::string> known{"name", "file", "units", "diameter", "symmetries_discrete",
-                                           "symmetries_continuous", "color", "frame", "closed"};
+  static const std::set<std::string> known{
+      "name",  "file",  "units", "diameter", "symmetries_discrete", "symmetries_continuous",
+      "color", "frame", "closed"};
   ModelInfo m;
   if (!e.contains("name") || !e["name"].is_string() || e["name"].get<std::string>().empty())
     r.fail("\"name\" must be a non-empty string");
@@ -114,7 +116,8 @@ ModelInfo read_entry(const fs::path& file, const json& e, std::size_t index, std
       const double err = (rot.transpose() * rot - Eigen::Matrix3d::Identity()).norm();
       if (err > 1e-4) r.fail(key + " is not a rotation (|R^T R - I| = " + std::to_string(err) + ")");
       if (rot.determinant() < 0) r.fail(key + " is a reflection (determinant -1), not a rotation");
-      if ((mat.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9) r.fail(key + " last row must be 0 0 0 1");
+      if ((mat.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).norm() > 1e-9)
+        r.fail(key + " last row must be 0 0 0 1");
       Pose p = Pose::Identity();
       p.linear() = rot;
       p.translation() = mat.topRightCorner<3, 1>() * scale;

@@ -32,20 +32,20 @@
 namespace modelseg {
 
 struct ContinuousSymmetry {
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< unit vector, model frame
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero(); ///< a point on the axis, metres
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   ///< unit vector, model frame
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();  ///< a point on the axis, metres
 };
 
 struct ModelInfo {
   std::string name;
-  std::filesystem::path file;          ///< absolute path of the mesh or point-cloud file
-  std::string units = "m";             ///< units of the file: "m", "cm" or "mm"
-  double diameter = 0.0;               ///< metres
-  std::vector<Pose> symmetries_discrete;        ///< translations in metres
+  std::filesystem::path file;             ///< absolute path of the mesh or point-cloud file
+  std::string units = "m";                ///< units of the file: "m", "cm" or "mm"
+  double diameter = 0.0;                  ///< metres
+  std::vector<Pose> symmetries_discrete;  ///< translations in metres
   std::vector<ContinuousSymmetry> symmetries_continuous;
   std::array<std::uint8_t, 3> color{{128, 128, 128}};
-  std::string frame;                   ///< description of the model frame (documentation)
-  bool closed = true;                  ///< a mesh must be a closed solid (false: open scan)
+  std::string frame;   ///< description of the model frame (documentation)
+  bool closed = true;  ///< a mesh must be a closed solid (false: open scan)
 };
 
 struct Catalog {

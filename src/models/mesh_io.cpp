@@ -1,17 +1,17 @@
 #include "models/mesh_io.hpp"
 
-#include <array>
-#include <cmath>
 #include <algorithm>
+#include <array>
 #include <cctype>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Importer.hpp>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -81,7 +81,8 @@ ModelFileKind model_file_kind(const fs::path& file) {
   }
   // PCD: a header of keyword lines with FIELDS and DATA.
   const std::string ext = lowercase(file.extension().string());
-  if (ext == ".pcd" || (head.find("\nFIELDS ") != std::string::npos && head.find("\nDATA ") != std::string::npos))
+  if (ext == ".pcd" ||
+      (head.find("\nFIELDS ") != std::string::npos && head.find("\nDATA ") != std::string::npos))
     return ModelFileKind::points;
   return ModelFileKind::mesh;
 }
@@ -152,8 +153,9 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
   require_regular_file(file, "mesh file not found", "a mesh file");
   if (fs::file_size(file) == 0) throw InputError(file, "mesh file is empty");
   if (model_file_kind(file) == ModelFileKind::points)
-    throw InputError(file, "contains no triangles: it holds points (PCD, or PLY without faces); load it as a "
-                           "point-cloud model");
+    throw InputError(file,
+                     "contains no triangles: it holds points (PCD, or PLY without faces); load it as a "
+                     "point-cloud model");
 
   // Before assimp allocates what the header claims. assimp takes "Ply" or "PLY" for a PLY too
   // (and a "Ply" file without end_header read past its buffer: SEGV, found by fuzz_mesh_ply), so
@@ -170,9 +172,11 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
     if (added) mesh.vertices.emplace_back(x, y, z);
     return it->second;
   };
-  if (lowercase(file.extension().string()) == ".stl" && is_ascii_stl(file)) {  // not assimp's: see models/stl_ascii.hpp
+  if (lowercase(file.extension().string()) == ".stl" &&
+      is_ascii_stl(file)) {  // not assimp's: see models/stl_ascii.hpp
     for (const auto& t : read_ascii_stl(file))
-      mesh.triangles.emplace_back(vertex_id(t[0].x(), t[0].y(), t[0].z()), vertex_id(t[1].x(), t[1].y(), t[1].z()),
+      mesh.triangles.emplace_back(vertex_id(t[0].x(), t[0].y(), t[0].z()),
+                                  vertex_id(t[1].x(), t[1].y(), t[1].z()),
                                   vertex_id(t[2].x(), t[2].y(), t[2].z()));
   } else {
     read_with_assimp(file, vertex_id, mesh);
@@ -190,7 +194,8 @@ Mesh load_mesh(const fs::path& file, const std::string& units, bool require_clos
                                  " non-manifold edges (used by more than two); declare \"closed\": false "
                                  "in models.json for an open mesh");
     if (r.misoriented_edges > 0)
-      throw InputError(file, "triangles are not consistently oriented (" + std::to_string(r.misoriented_edges) +
+      throw InputError(file, "triangles are not consistently oriented (" +
+                                 std::to_string(r.misoriented_edges) +
                                  " edges used twice in the same direction)");
     if (r.signed_volume < 0)
       for (auto& t : mesh.triangles) std::swap(t[1], t[2]);
@@ -220,7 +225,8 @@ std::string mesh_to_ply_bytes(const Mesh& mesh, const std::string& units, const 
   return out;
 }
 
-void write_mesh_ply(const fs::path& file, const Mesh& mesh, const std::string& units, const std::string& comment) {
+void write_mesh_ply(const fs::path& file, const Mesh& mesh, const std::string& units,
+                    const std::string& comment) {
   write_text_atomic(file, mesh_to_ply_bytes(mesh, units, comment));
 }
 

@@ -29,7 +29,8 @@ Mesh load_mesh(const std::filesystem::path& file, const std::string& units, bool
 /// InputError naming `file` unless an object whose bounding box has this diagonal (in the
 /// file's units) is plausibly sized in `units`: 5 mm to 2 m. The message suggests the units
 /// that would be plausible.
-void check_plausible_size(const std::filesystem::path& file, double diagonal_file_units, const std::string& units);
+void check_plausible_size(const std::filesystem::path& file, double diagonal_file_units,
+                          const std::string& units);
 
 /// The bytes of a binary little-endian PLY of `mesh` (metres) expressed in `units`: float
 /// vertices (rounded to 1e-4 of the unit first, so tiny floating-point differences between

@@ -16,8 +16,8 @@
 
 #include "core/error.hpp"
 #include "core/pcd_header_check.hpp"
-#include "core/point_fields.hpp"
 #include "core/ply_header_check.hpp"
+#include "core/point_fields.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
 
@@ -57,7 +57,9 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   } catch (const std::exception& e) {
     throw InputError(file, std::string("cannot be read as a point cloud: ") + e.what());
   }
-  if (rc < 0) throw InputError(file, std::string("cannot be read as a ") + (is_ply ? "PLY" : "PCD") + " point cloud (corrupt or unsupported)");
+  if (rc < 0)
+    throw InputError(file, std::string("cannot be read as a ") + (is_ply ? "PLY" : "PCD") +
+                               " point cloud (corrupt or unsupported)");
   if (!has_field(raw, "x") || !has_field(raw, "y") || !has_field(raw, "z"))
     throw InputError(file, "point cloud has no x, y, z fields");
 
@@ -65,12 +67,15 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   // The fields of any numeric type (PCL's conversion would leave double x, y, z as zeros), the
   // normals under PCL's names or Open3D's (nx ny nz).
   check_point_field_layout(raw, file);
-  const pcl::PCLPointField* xyz[3] = {find_point_field(raw, "x"), find_point_field(raw, "y"), find_point_field(raw, "z")};
+  const pcl::PCLPointField* xyz[3] = {find_point_field(raw, "x"), find_point_field(raw, "y"),
+                                      find_point_field(raw, "z")};
   for (const auto* f : xyz) require_number_field(file, *f, "a coordinate");
   const pcl::PCLPointField* nf[3] = {nullptr, nullptr, nullptr};
-  for (const auto& names : {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
+  for (const auto& names :
+       {std::vector<std::string>{"normal_x", "normal_y", "normal_z"}, {"nx", "ny", "nz"}}) {
     if (nf[0]) break;
-    const pcl::PCLPointField* n[3] = {find_point_field(raw, names[0]), find_point_field(raw, names[1]), find_point_field(raw, names[2])};
+    const pcl::PCLPointField* n[3] = {find_point_field(raw, names[0]), find_point_field(raw, names[1]),
+                                      find_point_field(raw, names[2])};
     if (!n[0] || !n[1] || !n[2]) continue;
     for (int k = 0; k < 3; ++k) require_number_field(file, *n[k], "a normal component"), nf[k] = n[k];
   }
@@ -117,15 +122,17 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   for (const auto& p : pts) centroid += p;
   centroid /= static_cast<double>(pts.size());
-  const bool inside_box = ((viewpoint.array() >= lo.array() * scale) && (viewpoint.array() <= hi.array() * scale)).all();
-  const bool towards_viewpoint = config.normal_orientation == "viewpoint" ||
-                                 (config.normal_orientation == "auto" && !inside_box);
+  const bool inside_box =
+      ((viewpoint.array() >= lo.array() * scale) && (viewpoint.array() <= hi.array() * scale)).all();
+  const bool towards_viewpoint =
+      config.normal_orientation == "viewpoint" || (config.normal_orientation == "auto" && !inside_box);
   std::vector<SurfaceSample> kept;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     Eigen::Vector3d n(est[i].normal_x, est[i].normal_y, est[i].normal_z);
     if (!n.allFinite() || n.norm() < 1e-6) continue;
     n.normalize();
-    const Eigen::Vector3d ref = towards_viewpoint ? Eigen::Vector3d(viewpoint - pts[i]) : Eigen::Vector3d(pts[i] - centroid);
+    const Eigen::Vector3d ref =
+        towards_viewpoint ? Eigen::Vector3d(viewpoint - pts[i]) : Eigen::Vector3d(pts[i] - centroid);
     if (n.dot(ref) < 0) n = -n;
     kept.push_back({pts[i], n});
   }
@@ -134,7 +141,8 @@ ModelCloudPtr load_point_model(const fs::path& file, const std::string& units, c
 }
 
 ModelCloudPtr load_model_cloud(const ModelInfo& model, const SamplingConfig& config) {
-  if (model_file_kind(model.file) == ModelFileKind::points) return load_point_model(model.file, model.units, config);
+  if (model_file_kind(model.file) == ModelFileKind::points)
+    return load_point_model(model.file, model.units, config);
   return sample_mesh(load_mesh(model.file, model.units, model.closed), config);
 }
 

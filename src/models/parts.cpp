@@ -57,7 +57,8 @@ Mesh faceplate_mm() {
   Polygon2 outline{{90, -23.1}, {90, -48.1}, {61, -76.1}, {26, -76.1}, {26, -106.1}, {101, -181.1}};
   const double r_bottom = (Eigen::Vector2d(101, -181.1) - arc_centre).norm();  // ~140.4
   append(outline, arc_points(arc_centre, {101, -181.1}, {-101, -181.1}, false, arc_step(r_bottom)));
-  append(outline, Polygon2{{-101, -181.1}, {-26, -106.1}, {-26, -76.1}, {-61, -76.1}, {-90, -48.1}, {-90, -23.1}});
+  append(outline,
+         Polygon2{{-101, -181.1}, {-26, -106.1}, {-26, -76.1}, {-61, -76.1}, {-90, -48.1}, {-90, -23.1}});
 
   std::vector<PlateHole> holes{square_hole({-42.5, -47.6}, 25, 4), square_hole({42.5, -47.6}, 25, 4),
                                round_hole({0, -106.1}, 35, 3), round_hole({-64.5, -181.1}, 25, 4),
@@ -89,8 +90,8 @@ Mesh separator_mm() {
 // Pendulum: x along the length from the pivot (square hole) centre, y across.
 Mesh pendulum_mm() {
   const double r_pivot = 40, r_boss = 25, half_arm = 12.5, boss_x = 171.5;
-  const double x_pivot = std::sqrt(r_pivot * r_pivot - half_arm * half_arm);          // ~38.0
-  const double x_boss = boss_x - std::sqrt(r_boss * r_boss - half_arm * half_arm);    // ~149.8
+  const double x_pivot = std::sqrt(r_pivot * r_pivot - half_arm * half_arm);        // ~38.0
+  const double x_boss = boss_x - std::sqrt(r_boss * r_boss - half_arm * half_arm);  // ~149.8
   const Eigen::Vector2d pivot(0, 0), boss(boss_x, 0);
   Polygon2 outline{{x_pivot, -half_arm}, {x_boss, -half_arm}};
   append(outline, arc_points(boss, {x_boss, -half_arm}, {x_boss, half_arm}, true, arc_step(r_boss)));
@@ -115,8 +116,10 @@ Polygon2 rounded_square(double side, double radius) {
   for (int k = 0; k < 4; ++k) {
     const double a = kPi / 4 + k * kPi / 2;  // the corner's direction
     const Eigen::Vector2d centre = c * std::sqrt(2.0) * Eigen::Vector2d(std::cos(a), std::sin(a));
-    const Eigen::Vector2d from = centre + radius * Eigen::Vector2d(std::cos(a - kPi / 4), std::sin(a - kPi / 4));
-    const Eigen::Vector2d to = centre + radius * Eigen::Vector2d(std::cos(a + kPi / 4), std::sin(a + kPi / 4));
+    const Eigen::Vector2d from =
+        centre + radius * Eigen::Vector2d(std::cos(a - kPi / 4), std::sin(a - kPi / 4));
+    const Eigen::Vector2d to =
+        centre + radius * Eigen::Vector2d(std::cos(a + kPi / 4), std::sin(a + kPi / 4));
     p.push_back(from);
     append(p, arc_points(centre, from, to, true, arc_step(radius)));
     p.push_back(to);
@@ -138,8 +141,8 @@ Mesh shaft_mm() {
 // Peg profile as half-widths: collar 31 x 22 long, 4 mm chamfer to 23, shank 12 long each side,
 // 3 mm tip chamfer to 17; 60 long.
 Polygon2 peg_profile(double scale) {
-  Polygon2 p{{0, -30}, {8.5, -30}, {11.5, -27}, {11.5, -15}, {15.5, -11},
-             {15.5, 11}, {11.5, 15}, {11.5, 27}, {8.5, 30}, {0, 30}};
+  Polygon2 p{{0, -30},   {8.5, -30}, {11.5, -27}, {11.5, -15}, {15.5, -11},
+             {15.5, 11}, {11.5, 15}, {11.5, 27},  {8.5, 30},   {0, 30}};
   for (auto& q : p) q.x() *= scale;
   return p;
 }
@@ -166,8 +169,8 @@ std::vector<PartSpec> make_specs() {
   // Colours: plates in light anodised aluminium, pendulum and its head painted red, the shaft
   // and pegs in steel grey (shared colours, as in the real assembly: colour alone both merges
   // touching parts and cannot tell a peg from the shaft).
-  const std::array<std::uint8_t, 3> aluminium{{178, 182, 188}}, red{{176, 42, 38}},
-      steel{{118, 122, 130}}, steel2{{126, 128, 134}};
+  const std::array<std::uint8_t, 3> aluminium{{178, 182, 188}}, red{{176, 42, 38}}, steel{{118, 122, 130}},
+      steel2{{126, 128, 134}};
   const Pose flip_about_y = rotation(diag(-1, 1, -1));  // turn the plate over about its y axis
   const Pose flip_about_x = rotation(diag(1, -1, -1));  // end-for-end / turn over about x
   const ContinuousSymmetry about_z{};
@@ -177,21 +180,52 @@ std::vector<PartSpec> make_specs() {
     if (k > 0) square_peg.push_back(rotation(rz.array().round().matrix()));
     square_peg.push_back(rotation((rz * diag(1, -1, -1)).array().round().matrix()));
   }
-  const std::string plate = "z = thickness axis (0 at mid-thickness), origin at the centre of the bounding box";
+  const std::string plate =
+      "z = thickness axis (0 at mid-thickness), origin at the centre of the bounding box";
   const std::string turned = "z = axis of revolution, origin at the centre of the bounding box";
   return {
-      {"faceplate", "faceplate.ply", aluminium, {flip_about_y}, {}, {0, -123.55},
+      {"faceplate",
+       "faceplate.ply",
+       aluminium,
+       {flip_about_y},
+       {},
+       {0, -123.55},
        plate + ", y up the drawing (shaft hole at y = +17.45 mm)"},
-      {"separator", "separator.ply", aluminium, {flip_about_y}, {}, {0, 26.5},
+      {"separator",
+       "separator.ply",
+       aluminium,
+       {flip_about_y},
+       {},
+       {0, 26.5},
        plate + ", x along the length, y from the straight edge (-26.5 mm) to the cut-out edge"},
-      {"pendulum", "pendulum.ply", red, {flip_about_x}, {}, {78.25, 0},
+      {"pendulum",
+       "pendulum.ply",
+       red,
+       {flip_about_x},
+       {},
+       {78.25, 0},
        plate + ", x along the length, pivot (square hole) at x = -78.25 mm"},
-      {"shaft", "shaft.ply", steel, square_peg, {}, {0, 0},
+      {"shaft",
+       "shaft.ply",
+       steel,
+       square_peg,
+       {},
+       {0, 0},
        turned + " (square collar, flats parallel to x and y)"},
-      {"bolt angular", "bolt_angular.ply", steel2, square_peg, {}, {0, 0},
+      {"bolt angular",
+       "bolt_angular.ply",
+       steel2,
+       square_peg,
+       {},
+       {0, 0},
        turned + " (square sections, sides parallel to x and y)"},
       {"bolt sensor", "bolt_sensor.ply", steel, {flip_about_x}, {about_z}, {0, 0}, turned},
-      {"pendulum head", "pendulum_head.ply", red, {}, {about_z}, {0, 0},
+      {"pendulum head",
+       "pendulum_head.ply",
+       red,
+       {},
+       {about_z},
+       {0, 0},
        turned + ", disc below (z < 2.5 mm), stub on +z"},
   };
 }
@@ -220,9 +254,9 @@ const PartSpec& part_spec(const std::string& name) {
 Mesh build_part(const std::string& name) {
   const PartSpec& spec = part_spec(name);
   static const std::vector<std::pair<std::string, std::function<Mesh()>>> builders{
-      {"faceplate", faceplate_mm},       {"separator", separator_mm},
-      {"pendulum", pendulum_mm},         {"shaft", shaft_mm},
-      {"bolt angular", bolt_angular_mm}, {"bolt sensor", bolt_sensor_mm},
+      {"faceplate", faceplate_mm},        {"separator", separator_mm},
+      {"pendulum", pendulum_mm},          {"shaft", shaft_mm},
+      {"bolt angular", bolt_angular_mm},  {"bolt sensor", bolt_sensor_mm},
       {"pendulum head", pendulum_head_mm}};
   for (const auto& [n, build] : builders)
     if (n == name) return to_metres(build(), spec.design_origin);

@@ -23,15 +23,15 @@
 namespace modelseg {
 
 struct PartSpec {
-  std::string name;                      ///< as in the paper and models.json
-  std::string file;                      ///< mesh file name in models/
-  std::array<std::uint8_t, 3> color{};   ///< sRGB colour the part has in the scenes
+  std::string name;                     ///< as in the paper and models.json
+  std::string file;                     ///< mesh file name in models/
+  std::array<std::uint8_t, 3> color{};  ///< sRGB colour the part has in the scenes
   /// Non-identity discrete symmetries (BOP's symmetries_discrete), translations in metres.
   std::vector<Pose> symmetries_discrete;
   std::vector<ContinuousSymmetry> symmetries_continuous;
   /// The point of the drawing (x, y) in mm that is the model origin (plates; zero otherwise).
   Eigen::Vector2d design_origin = Eigen::Vector2d::Zero();
-  std::string frame;                     ///< one-line description of the model frame
+  std::string frame;  ///< one-line description of the model frame
 };
 
 /// The seven parts, in the paper's order.

@@ -26,7 +26,8 @@ struct RayCaster::Impl {
 namespace {
 void check_device(RTCDevice device, const char* what) {
   const RTCError e = rtcGetDeviceError(device);
-  if (e != RTC_ERROR_NONE) throw std::runtime_error(std::string("Embree error in ") + what + ": code " + std::to_string(e));
+  if (e != RTC_ERROR_NONE)
+    throw std::runtime_error(std::string("Embree error in ") + what + ": code " + std::to_string(e));
 }
 
 // Moeller-Trumbore in double precision; returns t or NaN if the ray misses the triangle's plane.
@@ -51,7 +52,7 @@ void fill_ray(RTCRay& r, const Eigen::Vector3d& o, const Eigen::Vector3d& d, dou
   r.dir_z = static_cast<float>(d.z());
   r.tnear = static_cast<float>(tnear);
   r.tfar = tfar == std::numeric_limits<double>::infinity() ? std::numeric_limits<float>::infinity()
-                                                            : static_cast<float>(tfar);
+                                                           : static_cast<float>(tfar);
   r.time = 0.0f;
   r.mask = mask;
   r.id = 0;
@@ -73,8 +74,8 @@ RayCaster::~RayCaster() {
   if (impl_->device) rtcReleaseDevice(impl_->device);
 }
 
-int RayCaster::add_mesh(const std::vector<Eigen::Vector3d>& vertices, const std::vector<Eigen::Vector3i>& triangles,
-                        std::uint32_t mask) {
+int RayCaster::add_mesh(const std::vector<Eigen::Vector3d>& vertices,
+                        const std::vector<Eigen::Vector3i>& triangles, std::uint32_t mask) {
   if (impl_->committed) throw std::logic_error("RayCaster::add_mesh after commit");
   RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
   auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,

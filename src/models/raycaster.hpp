@@ -20,8 +20,8 @@ namespace modelseg {
 
 struct RayHit {
   bool hit = false;
-  double t = 0.0;       ///< ray parameter: point = origin + t * direction (direction not normalised)
-  int geometry = -1;    ///< index returned by RayCaster::add_mesh
+  double t = 0.0;     ///< ray parameter: point = origin + t * direction (direction not normalised)
+  int geometry = -1;  ///< index returned by RayCaster::add_mesh
   int triangle = -1;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  ///< unit geometric normal of the triangle (CCW)
 };
@@ -41,11 +41,11 @@ class RayCaster {
   void commit();
 
   /// Closest hit with t in (tnear, tfar) among meshes whose mask shares a bit with `mask`.
-  RayHit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tnear,
-                   double tfar, std::uint32_t mask = 0xffffffffu) const;
+  RayHit intersect(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tnear, double tfar,
+                   std::uint32_t mask = 0xffffffffu) const;
   /// Whether anything (mask) lies on the ray with t in (tnear, tfar).
-  bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tnear,
-                double tfar, std::uint32_t mask = 0xffffffffu) const;
+  bool occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double tnear, double tfar,
+                std::uint32_t mask = 0xffffffffu) const;
   /// Number of surface crossings of geometry `geometry` along the ray with t > tnear.
   int crossings(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, int geometry) const;
 

@@ -75,7 +75,8 @@ ModelCloudPtr to_model_cloud(const std::vector<SurfaceSample>& samples) {
 }
 
 ModelCloudPtr sample_mesh(const Mesh& mesh, const SamplingConfig& config) {
-  return to_model_cloud(sample_surface(mesh, sample_count(mesh, config), static_cast<std::uint64_t>(config.seed)));
+  return to_model_cloud(
+      sample_surface(mesh, sample_count(mesh, config), static_cast<std::uint64_t>(config.seed)));
 }
 
 }  // namespace modelseg

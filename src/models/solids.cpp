@@ -47,11 +47,15 @@ struct MeshBuilder {
     for (std::size_t j = 0; j < n; ++j) {
       const std::size_t jn = (j + 1) % n;
       if (a.size() == 1) {
-        if (downward) tri(a[0], b[j], b[jn]);
-        else tri(a[0], b[jn], b[j]);
+        if (downward)
+          tri(a[0], b[j], b[jn]);
+        else
+          tri(a[0], b[jn], b[j]);
       } else if (b.size() == 1) {
-        if (downward) tri(a[jn], a[j], b[0]);
-        else tri(a[j], a[jn], b[0]);
+        if (downward)
+          tri(a[jn], a[j], b[0]);
+        else
+          tri(a[j], a[jn], b[0]);
       } else if (downward) {
         tri(a[jn], a[j], b[j]);
         tri(a[jn], b[j], b[jn]);
@@ -129,7 +133,8 @@ Mesh extrude_plate(Polygon2 outline, std::vector<PlateHole> holes, double thickn
       std::reverse(h.wall.begin(), h.wall.end());
       std::reverse(h.surface.begin(), h.surface.end());
     }
-    if (h.chamfer * 2 >= thickness) throw std::invalid_argument("extrude_plate: chamfer deeper than half the plate");
+    if (h.chamfer * 2 >= thickness)
+      throw std::invalid_argument("extrude_plate: chamfer deeper than half the plate");
   }
   const double top = thickness / 2, bottom = -thickness / 2;
 
@@ -171,7 +176,8 @@ Mesh prism_with_revolved_ends(Polygon2 outline, double half_length, const Polygo
                               double phase) {
   if (end_profile.size() < 2 || end_profile.front().x() <= 0 || end_profile.back().x() != 0 ||
       end_profile.front().y() != half_length || segments < 3)
-    throw std::invalid_argument("prism_with_revolved_ends: the end profile must run from the face to the axis");
+    throw std::invalid_argument(
+        "prism_with_revolved_ends: the end profile must run from the face to the axis");
   make_ccw(outline);
   auto ring_polygon = [&](double r) {
     Polygon2 p;
@@ -198,8 +204,10 @@ Mesh prism_with_revolved_ends(Polygon2 outline, double half_length, const Polygo
     std::vector<int> face_ids = side > 0 ? outline_top : outline_bottom;
     face_ids.insert(face_ids.end(), rings[0].begin(), rings[0].end());
     for (const auto& t : face) {
-      if (side > 0) b.tri(face_ids[t[0]], face_ids[t[1]], face_ids[t[2]]);
-      else b.tri(face_ids[t[0]], face_ids[t[2]], face_ids[t[1]]);
+      if (side > 0)
+        b.tri(face_ids[t[0]], face_ids[t[1]], face_ids[t[2]]);
+      else
+        b.tri(face_ids[t[0]], face_ids[t[2]], face_ids[t[1]]);
     }
     for (std::size_t k = 0; k + 1 < rings.size(); ++k) b.revolved_band(rings[k], rings[k + 1], side < 0);
   }

@@ -50,7 +50,8 @@ class Tokens {
   void expect(const char* word) {
     const int at = line_ahead();
     const std::string_view t = next(word);
-    if (t != word) fail_at(at, "\"" + quote_cut(std::string(t), 40) + "\" where \"" + word + "\" was expected");
+    if (t != word)
+      fail_at(at, "\"" + quote_cut(std::string(t), 40) + "\" where \"" + word + "\" was expected");
   }
 
   float number(const char* what) {
@@ -111,8 +112,9 @@ bool is_ascii_stl(const std::filesystem::path& file) {
 std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem::path& file) {
   const std::string text = read_all(file);
   if (text.find('\0') != std::string::npos)
-    throw InputError(file, "corrupt ASCII STL: holds a NUL byte (a binary STL whose header starts with "
-                           "\"solid\" but whose size does not match its facet count?)");
+    throw InputError(file,
+                     "corrupt ASCII STL: holds a NUL byte (a binary STL whose header starts with "
+                     "\"solid\" but whose size does not match its facet count?)");
   Tokens tokens(file, text);
   std::vector<std::array<Eigen::Vector3f, 3>> triangles;
   while (!tokens.done()) {
@@ -126,7 +128,8 @@ std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem
         break;
       }
       if (t != "facet")
-        tokens.fail_at(at, "\"" + quote_cut(std::string(t), 40) + "\" where \"facet\" or \"endsolid\" was expected");
+        tokens.fail_at(
+            at, "\"" + quote_cut(std::string(t), 40) + "\" where \"facet\" or \"endsolid\" was expected");
       tokens.expect("normal");
       for (const char* c : {"normal x", "normal y", "normal z"}) tokens.number(c);
       tokens.expect("outer");
@@ -138,7 +141,8 @@ std::vector<std::array<Eigen::Vector3f, 3>> read_ascii_stl(const std::filesystem
         if (w != "vertex")
           tokens.fail_at(vertex_line, "the facet at line " + std::to_string(at) + " has " +
                                           std::to_string(&v - tri.data()) + " vertices, expected 3 (\"" +
-                                          quote_cut(std::string(w), 40) + "\" where \"vertex\" was expected)");
+                                          quote_cut(std::string(w), 40) +
+                                          "\" where \"vertex\" was expected)");
         v = Eigen::Vector3f(tokens.number("vertex x"), tokens.number("vertex y"), tokens.number("vertex z"));
       }
       const int end_line = tokens.line_ahead();

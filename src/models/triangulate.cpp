@@ -18,13 +18,14 @@ struct TessState {
 };
 
 void GLAPIENTRY on_begin(GLenum type, void* data) {
-  if (type != GL_TRIANGLES) static_cast<TessState*>(data)->error = "tessellator emitted a non-triangle primitive";
+  if (type != GL_TRIANGLES)
+    static_cast<TessState*>(data)->error = "tessellator emitted a non-triangle primitive";
 }
 void GLAPIENTRY on_vertex(void* vertex, void* data) {
   static_cast<TessState*>(data)->indices.push_back(*static_cast<const int*>(vertex));
 }
 void GLAPIENTRY on_edge_flag(GLboolean, void*) {}
-void GLAPIENTRY on_combine(GLdouble[3], void*[4], GLfloat[4], void** out, void* data) {
+void GLAPIENTRY on_combine(GLdouble[3], void* [4], GLfloat[4], void** out, void* data) {
   static_cast<TessState*>(data)->error = "contours intersect (the tessellator had to add a vertex)";
   *out = nullptr;
 }

@@ -46,7 +46,8 @@ void write_sealed_cache_file(const fs::path& file, std::string bytes, const std:
 }
 
 void warn_rebuilding(const std::string& what, const fs::path& file, const std::string& problem) {
-  std::cerr << "modelseg: warning: " << what << " file " << file.string() << " " << problem << "; rebuilding it\n";
+  std::cerr << "modelseg: warning: " << what << " file " << file.string() << " " << problem
+            << "; rebuilding it\n";
 }
 
 }  // namespace modelseg::detail

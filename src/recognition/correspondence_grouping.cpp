@@ -131,7 +131,8 @@ bool robust_pose(const std::vector<Eigen::Vector3f>& from, const std::vector<Eig
 
 /// Equation 1 for two correspondences, | ||p_a^m - p_b^m|| - ||p_a^s - p_b^s|| | <= epsilon, and no
 /// keypoint twice.
-bool consistent(const Correspondence& a, const Correspondence& b, const std::vector<Eigen::Vector3f>& model_points,
+bool consistent(const Correspondence& a, const Correspondence& b,
+                const std::vector<Eigen::Vector3f>& model_points,
                 const std::vector<Eigen::Vector3f>& scene_points, float eps) {
   if (a.scene_keypoint == b.scene_keypoint || a.model_keypoint == b.model_keypoint) return false;
   const float dm = (model_points[a.model_keypoint] - model_points[b.model_keypoint]).norm();
@@ -151,8 +152,7 @@ bool consistent(const Correspondence& a, const Correspondence& b, const std::vec
 /// kept, the least of the candidates', the best pose's and the group's sizes; the work stops
 /// where one is below min_size, and `size` is then only an upper bound (`exact` false).
 std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vector<char>& taken, int seed,
-                            const std::vector<int>* agree,
-                            const std::vector<Eigen::Vector3f>& model_points,
+                            const std::vector<int>* agree, const std::vector<Eigen::Vector3f>& model_points,
                             const std::vector<Eigen::Vector3f>& scene_points, int min_size,
                             const GroupingConfig& config, Pose& pose, int& size, bool& exact) {
   exact = false;
@@ -163,7 +163,8 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
       if (!taken[j]) cand.push_back(j);
   } else {
     for (int j = 0; j < static_cast<int>(c.size()); ++j)
-      if (j != seed && !taken[j] && consistent(c[seed], c[j], model_points, scene_points, eps)) cand.push_back(j);
+      if (j != seed && !taken[j] && consistent(c[seed], c[j], model_points, scene_points, eps))
+        cand.push_back(j);
   }
   size = static_cast<int>(cand.size());
   if (size < min_size) return {};
@@ -186,7 +187,8 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
     std::vector<int> in, scene_used, model_used;
     for (int k : set) {
       const Correspondence& x = c[k];
-      if ((r * model_points[x.model_keypoint] + t - scene_points[x.scene_keypoint]).norm() > threshold) continue;
+      if ((r * model_points[x.model_keypoint] + t - scene_points[x.scene_keypoint]).norm() > threshold)
+        continue;
       if (std::find(scene_used.begin(), scene_used.end(), x.scene_keypoint) != scene_used.end() ||
           std::find(model_used.begin(), model_used.end(), x.model_keypoint) != model_used.end())
         continue;
@@ -196,7 +198,8 @@ std::vector<int> pose_group(const std::vector<Correspondence>& c, const std::vec
     }
     return in;
   };
-  auto points = [&](const std::vector<int>& set, std::vector<Eigen::Vector3f>& from, std::vector<Eigen::Vector3f>& to) {
+  auto points = [&](const std::vector<int>& set, std::vector<Eigen::Vector3f>& from,
+                    std::vector<Eigen::Vector3f>& to) {
     from.clear();
     to.clear();
     for (int k : set) {
@@ -283,9 +286,10 @@ bool absolute_orientation(const std::vector<Eigen::Vector3f>& from, const std::v
   return std::abs(pose.linear().determinant() - 1.0) < 1e-6;
 }
 
-std::vector<CorrespondenceGroup> group_correspondences(
-    const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
-    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config) {
+std::vector<CorrespondenceGroup> group_correspondences(const std::vector<Eigen::Vector3f>& model_points,
+                                                       const std::vector<Eigen::Vector3f>& scene_points,
+                                                       const std::vector<Correspondence>& correspondences,
+                                                       int threshold, const GroupingConfig& config) {
   return CorrespondenceGrouper(model_points, scene_points, correspondences, config).groups(threshold);
 }
 
@@ -304,7 +308,8 @@ CorrespondenceGrouper::CorrespondenceGrouper(const std::vector<Eigen::Vector3f>&
   auto key = [](const Correspondence& x) {
     return std::make_tuple(x.distance, x.scene_keypoint, x.model_keypoint);
   };
-  std::sort(c.begin(), c.end(), [&](const Correspondence& a, const Correspondence& b) { return key(a) < key(b); });
+  std::sort(c.begin(), c.end(),
+            [&](const Correspondence& a, const Correspondence& b) { return key(a) < key(b); });
   c.erase(std::unique(c.begin(), c.end(),
                       [](const Correspondence& a, const Correspondence& b) {
                         return a.scene_keypoint == b.scene_keypoint && a.model_keypoint == b.model_keypoint;
@@ -317,9 +322,8 @@ CorrespondenceGrouper::CorrespondenceGrouper(const std::vector<Eigen::Vector3f>&
   formations_.assign(c.size(), 0);
 }
 
-const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(int i, int min_size,
-                                                                          const std::vector<char>& taken,
-                                                                          const std::vector<int>& taken_list) {
+const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(
+    int i, int min_size, const std::vector<char>& taken, const std::vector<int>& taken_list) {
   SeedGroup* slot = nullptr;
   for (SeedGroup& s : memo_[i])
     if (s.taken == taken_list) {
@@ -350,8 +354,8 @@ const CorrespondenceGrouper::SeedGroup& CorrespondenceGrouper::seed_group(int i,
     }
     const std::vector<int>* agree = formations_[i] > 0 ? &agree_[i] : nullptr;
     formations_[i] = char(std::min(2, formations_[i] + 1));
-    s.members = pose_group(c, taken, i, agree, model_points, scene_points, min_size, config_, g.pose,
-                           s.size, s.exact);
+    s.members = pose_group(c, taken, i, agree, model_points, scene_points, min_size, config_, g.pose, s.size,
+                           s.exact);
     if (s.exact) {
       std::vector<Eigen::Vector3f> from, to;
       for (int k : s.members) {
@@ -415,9 +419,10 @@ std::vector<CorrespondenceGroup> CorrespondenceGrouper::groups(int threshold) {
     }
     groups.push_back(s.group);
   }
-  std::stable_sort(groups.begin(), groups.end(), [](const CorrespondenceGroup& a, const CorrespondenceGroup& b) {
-    return a.inliers.size() > b.inliers.size();
-  });
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const CorrespondenceGroup& a, const CorrespondenceGroup& b) {
+                     return a.inliers.size() > b.inliers.size();
+                   });
   return groups;
 }
 

@@ -36,9 +36,10 @@ struct GroupingConfig {
   /// correspondence consistent (equation 1) with all members so far, in descriptor order, then
   /// the pose of the members. "pose": the correspondences consistent with the seed are the
   /// candidates; triplets of the seed and two candidates at the first `pose_candidates` scene
-  /// keypoints (every match there; none at the seed's keypoint) give poses, and the pose with the most candidates within inlier_threshold is the group (then
-  /// refined by least squares). Greedy admission lets the first wrong candidates that agree with
-  /// the seed (equation 1 with one point is a spherical shell) shut out the right ones.
+  /// keypoints (every match there; none at the seed's keypoint) give poses, and the pose with the most
+  /// candidates within inlier_threshold is the group (then refined by least squares). Greedy admission lets
+  /// the first wrong candidates that agree with the seed (equation 1 with one point is a spherical shell)
+  /// shut out the right ones.
   std::string method = "greedy";
   int pose_candidates = 8;  ///< "pose": scene keypoints whose candidates are paired with the seed
   std::string pose_order = "descriptor";  ///< "pose": which candidates first: descriptor | near
@@ -49,14 +50,14 @@ struct GroupingConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("consensus_size", consensus_size, "m", "epsilon of equation 1 (geometric consistency)",
-            0.0001, 0.2);
+    v.field("consensus_size", consensus_size, "m", "epsilon of equation 1 (geometric consistency)", 0.0001,
+            0.2);
     v.field("inlier_threshold", inlier_threshold, "m",
             "absolute orientation: residual of an inlier correspondence", 0.0001, 0.2);
     v.field("min_spread", min_spread, "m",
             "minimum spread of a group's keypoints across their main direction", 0.0, 0.2);
-    v.field("max_groups", max_groups, "", "groups formed per model at most (seeds taken best match first)",
-            1, 100000);
+    v.field("max_groups", max_groups, "", "groups formed per model at most (seeds taken best match first)", 1,
+            100000);
     v.choice("method", method, {"greedy", "pose"},
              "how a seed gathers its group: greedy (PCL: consistent with all members) or pose "
              "(the best pose of the seed and two candidates)");
@@ -81,9 +82,10 @@ struct CorrespondenceGroup {
 /// Groups `correspondences` (model keypoints `model_points`, scene keypoints `scene_points`).
 /// A group needs at least max(3, threshold) members consistent with its pose. Duplicates in
 /// the input are ignored. Returned largest group first, deterministic.
-std::vector<CorrespondenceGroup> group_correspondences(
-    const std::vector<Eigen::Vector3f>& model_points, const std::vector<Eigen::Vector3f>& scene_points,
-    const std::vector<Correspondence>& correspondences, int threshold, const GroupingConfig& config);
+std::vector<CorrespondenceGroup> group_correspondences(const std::vector<Eigen::Vector3f>& model_points,
+                                                       const std::vector<Eigen::Vector3f>& scene_points,
+                                                       const std::vector<Correspondence>& correspondences,
+                                                       int threshold, const GroupingConfig& config);
 
 /// One model's correspondences, grouped at as many thresholds as asked (the adaptive grouping
 /// of section 4.1 asks for 12, 11, ..., 3). groups(t) equals group_correspondences(..., t, ...)
@@ -116,7 +118,7 @@ class CorrespondenceGrouper {
   const std::vector<Eigen::Vector3f>& model_points_;
   const std::vector<Eigen::Vector3f>& scene_points_;
   GroupingConfig config_;
-  std::vector<Correspondence> c_;  ///< valid, best match first, no duplicates
+  std::vector<Correspondence> c_;             ///< valid, best match first, no duplicates
   std::vector<std::vector<SeedGroup>> memo_;  ///< per seed
   /// Per seed (method "pose"): the correspondences that agree with it (equation 1), ascending,
   /// whatever is taken; listed at the seed's second formation and filtered by the taken set at

@@ -13,7 +13,7 @@ struct DescriptorConfig {
   /// its x axis); 0 = support_radius, PCL's SHOT (which has one radius for both). The tuning
   /// study kept 0: no other frame radius scored as well (validation split, docs/tuning-study.md).
   double frame_radius = 0.0;
-  int threads = 0;                ///< OpenMP threads for SHOT, 0 = all cores
+  int threads = 0;  ///< OpenMP threads for SHOT, 0 = all cores
   /// Local reference frame x axis: towards the support's weighted centroid (in the tangent
   /// plane) when it lies at least min_centroid_offset * support_radius from the keypoint, else
   /// SHOT's own (see recognition/detail/shot.hpp).
@@ -36,8 +36,8 @@ struct DescriptorConfig {
   template <class V>
   void visit(V& v) {
     v.field("support_radius", support_radius, "m", "SHOT support radius (its histogram's)", 0.002, 0.5);
-    v.field("frame_radius", frame_radius, "m",
-            "radius of SHOT's local reference frame (0 = support_radius)", 0.0, 0.5);
+    v.field("frame_radius", frame_radius, "m", "radius of SHOT's local reference frame (0 = support_radius)",
+            0.0, 0.5);
     v.field("threads", threads, "", "OpenMP threads for SHOT, 0 = all cores", 0, 256);
     v.field("centroid_axis", centroid_axis, "",
             "reference frame x axis towards the support's centroid where it is off-centre");

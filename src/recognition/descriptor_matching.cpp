@@ -37,8 +37,8 @@ struct SceneColumns {
   Eigen::VectorXf norms2;
 };
 
-SceneColumns scene_columns(const pcl::PointCloud<pcl::SHOT352>& descriptors,
-                           const std::vector<int>& active, bool as_matrix) {
+SceneColumns scene_columns(const pcl::PointCloud<pcl::SHOT352>& descriptors, const std::vector<int>& active,
+                           bool as_matrix) {
   SceneColumns c;
   c.descriptors = &descriptors;
   for (int k : active)  // the second scale has NaN where SHOT gave no descriptor at its radius
@@ -93,7 +93,8 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
     const bool at_small = sd.small_descriptors && model.support_radius != sd.descriptor.support_radius;
     if (at_small && model.support_radius != sd.descriptor.small_support_radius)
       throw std::invalid_argument("match_scene: model \"" + model.info.name + "\" was described at " +
-                                  std::to_string(model.support_radius) + " m, the scene at neither of its radii");
+                                  std::to_string(model.support_radius) +
+                                  " m, the scene at neither of its radii");
     const SceneColumns& cols = at_small ? small : main;
     const int n_active = static_cast<int>(cols.active.size());
     const int n_blocks = (n_active + kBlock - 1) / kBlock;
@@ -122,7 +123,8 @@ SceneMatches match_scene(const SceneFeatures& scene, const ModelLibrary& library
         pcl::Indices idx(k);
         std::vector<float> dist(k);
         for (int a = a0; a < a1; ++a) {
-          if (model.flann_index().nearestKSearch((*cols.descriptors)[cols.active[a]], k, idx, dist) <= 0) continue;
+          if (model.flann_index().nearestKSearch((*cols.descriptors)[cols.active[a]], k, idx, dist) <= 0)
+            continue;
           for (std::size_t j = 0; j < idx.size(); ++j)
             if (dist[j] < cutoff) found[a].push_back({static_cast<int>(idx[j]), cols.active[a], dist[j]});
         }

@@ -25,8 +25,9 @@ struct DescriptorMatchingConfig {
   /// Squared SHOT distance cut-off (SHOT is unit length): 0.3, the choice of both SHOT methods
   /// on the validation split (docs/tuning-study.md).
   double max_squared_distance = 0.3;
-  int neighbours = 2;                  ///< model descriptors tried per scene descriptor
-  std::string method = "projected";    ///< "projected" (default), or "brute_force" / "flann" (exact, same result)
+  int neighbours = 2;  ///< model descriptors tried per scene descriptor
+  std::string method =
+      "projected";  ///< "projected" (default), or "brute_force" / "flann" (exact, same result)
   /// "projected" (recognition/projected_matching.hpp): principal axes per model for the bounds.
   int projected_dimensions = 32;
 

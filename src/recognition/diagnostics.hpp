@@ -19,22 +19,22 @@
 namespace modelseg {
 
 struct DiagnosticCorrespondence {
-  int model = 0;        ///< index into RecognitionDiagnostics::models
-  int scene_point = 0;  ///< organized scene index of the scene keypoint
+  int model = 0;                                          ///< index into RecognitionDiagnostics::models
+  int scene_point = 0;                                    ///< organized scene index of the scene keypoint
   Eigen::Vector3f scene = Eigen::Vector3f::Zero();        ///< scene keypoint, camera frame, m
   Eigen::Vector3f model_point = Eigen::Vector3f::Zero();  ///< model keypoint, model frame, m
 };
 
 /// A hypothesis as the generator made it (before verification).
 struct GeneratedHypothesis {
-  int model = 0;                   ///< index into RecognitionDiagnostics::models
-  Pose initial = Pose::Identity(); ///< absolute orientation of its correspondence group
-  Pose refined = Pose::Identity(); ///< after ICP (= initial when it was not refined)
-  int correspondences = 0;         ///< inliers of its group
+  int model = 0;                    ///< index into RecognitionDiagnostics::models
+  Pose initial = Pose::Identity();  ///< absolute orientation of its correspondence group
+  Pose refined = Pose::Identity();  ///< after ICP (= initial when it was not refined)
+  int correspondences = 0;          ///< inliers of its group
   /// What became of it before verification: -1 it went on; >= 0 merged as a near-duplicate into
   /// generated hypothesis `fate`; -2 not refined (beyond max_hypotheses_per_model).
   int fate = -1;
-  int patch = -1;                  ///< segment-based: the patch that first generated it
+  int patch = -1;  ///< segment-based: the patch that first generated it
 };
 
 /// One verification of one generated hypothesis.
@@ -59,7 +59,7 @@ struct DiagnosticPatch {
 };
 
 struct RecognitionDiagnostics {
-  bool recorded = false;  ///< false: the method kept no diagnostics (nothing to attribute)
+  bool recorded = false;     ///< false: the method kept no diagnostics (nothing to attribute)
   bool patch_based = false;  ///< the method recognises surface patches (segment-based)
   /// The method generates hypotheses from descriptor correspondences (false: ppf, which votes
   /// with point pairs; its misses without a correct pose are no_correct_hypothesis).

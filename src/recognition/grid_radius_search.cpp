@@ -67,10 +67,9 @@ GridRadiusSearch::GridRadiusSearch(const CameraIntrinsics& camera, double margin
     throw std::invalid_argument("GridRadiusSearch: the camera has no pixels");
   if (!pixel_to_surface_.empty() &&
       pixel_to_surface_.size() != std::size_t(camera_.width) * std::size_t(camera_.height))
-    throw std::invalid_argument("GridRadiusSearch: pixel_to_surface has " +
-                                std::to_string(pixel_to_surface_.size()) + " entries for " +
-                                std::to_string(camera_.width) + " x " + std::to_string(camera_.height) +
-                                " pixels");
+    throw std::invalid_argument(
+        "GridRadiusSearch: pixel_to_surface has " + std::to_string(pixel_to_surface_.size()) +
+        " entries for " + std::to_string(camera_.width) + " x " + std::to_string(camera_.height) + " pixels");
 }
 
 void GridRadiusSearch::setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices) {
@@ -162,7 +161,8 @@ std::shared_ptr<GridRadiusSearch> make_grid_search(const SceneData& scene,
   CameraIntrinsics grid = scene.camera;
   grid.width = static_cast<int>(scene.cloud->width);
   grid.height = static_cast<int>(scene.cloud->height);
-  auto search = std::make_shared<GridRadiusSearch>(grid, scene.reprojection_error, std::move(pixel_to_surface));
+  auto search =
+      std::make_shared<GridRadiusSearch>(grid, scene.reprojection_error, std::move(pixel_to_surface));
   search->setInputCloud(surface);
   return search;
 }

@@ -19,14 +19,14 @@ double rotation_angle(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
 
 }  // namespace
 
-std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
-                                                const SceneFeatures& scene,
+std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches, const SceneFeatures& scene,
                                                 const ModelLibrary& library, int grouping_threshold,
                                                 const HypothesisGeneratorConfig& config,
                                                 GenerationStats* stats, GroupingMemo* memo) {
   if (!library.config().descriptor.compatible(scene.descriptor_config()))
-    throw std::invalid_argument("scene features were described with another SHOT radius than the "
-                                "model library");
+    throw std::invalid_argument(
+        "scene features were described with another SHOT radius than the "
+        "model library");
   if (static_cast<int>(matches.per_model.size()) != library.size())
     throw std::invalid_argument("matches are for another model library");
   StageTimer timer;
@@ -56,8 +56,8 @@ std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
     const int keep = std::min<int>(config.max_hypotheses_per_model, static_cast<int>(groups.size()));
     if (stats && stats->record)  // diagnostics: the groups not refined
       for (std::size_t g = keep; g < groups.size(); ++g)
-        stats->generated.push_back({m, groups[g].pose, groups[g].pose,
-                                    static_cast<int>(groups[g].inliers.size()), -2, -1});
+        stats->generated.push_back(
+            {m, groups[g].pose, groups[g].pose, static_cast<int>(groups[g].inliers.size()), -2, -1});
     for (int g = 0; g < keep; ++g) {
       Hypothesis h;
       h.model = library.name(m);

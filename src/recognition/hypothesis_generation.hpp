@@ -9,8 +9,8 @@
 
 #include "core/timer.hpp"
 #include "recognition/correspondence_grouping.hpp"
-#include "recognition/diagnostics.hpp"
 #include "recognition/descriptor_matching.hpp"
+#include "recognition/diagnostics.hpp"
 #include "recognition/hypothesis.hpp"
 #include "recognition/icp_refinement.hpp"
 
@@ -37,11 +37,9 @@ struct HypothesisGeneratorConfig {
     v.field("duplicate_translation", duplicate_translation, "m",
             "hypotheses of one model closer than this (and duplicate_rotation) are merged", 0.0, 1.0);
     v.field("duplicate_rotation", duplicate_rotation, "rad",
-            "hypotheses of one model closer than this (and duplicate_translation) are merged", 0.0,
-            3.2);
+            "hypotheses of one model closer than this (and duplicate_translation) are merged", 0.0, 3.2);
   }
 };
-
 
 struct GenerationStats {
   std::vector<StageTiming> timings;  ///< "matching", "grouping", "icp"
@@ -69,8 +67,7 @@ struct GroupingMemo {
 
 /// Hypotheses (model, pose, correspondences; not yet verified) from already matched features.
 /// The models are grouped in parallel; results do not depend on the thread count or the memo.
-std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches,
-                                                const SceneFeatures& scene,
+std::vector<Hypothesis> hypotheses_from_matches(const SceneMatches& matches, const SceneFeatures& scene,
                                                 const ModelLibrary& library, int grouping_threshold,
                                                 const HypothesisGeneratorConfig& config,
                                                 GenerationStats* stats = nullptr,

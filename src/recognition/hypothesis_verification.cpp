@@ -57,7 +57,6 @@ class PointMarks {
   unsigned round_ = 0;
 };
 
-
 // counts_only: visible, supported and free space only (no explained points, no clutter, no
 // candidate test), stopping at a point's first supporting scene point.
 Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, const ModelCloud& model,
@@ -139,7 +138,8 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
     const float plane = float(config.clutter_plane_distance);
     const float cos_c = float(std::cos(config.clutter_normal_angle));
     for (const auto& s : support) {
-      const int rad = std::clamp(static_cast<int>(std::ceil(cam.fx * config.clutter_radius / s.q.z())), 1, 40);
+      const int rad =
+          std::clamp(static_cast<int>(std::ceil(cam.fx * config.clutter_radius / s.q.z())), 1, 40);
       // Sample pixels with even u and v, so that samples of neighbouring points coincide.
       const int u0 = (std::max(0, s.u - rad) + 1) & ~1, v0 = (std::max(0, s.v - rad) + 1) & ~1;
       for (int vv = v0; vv <= std::min(h - 1, s.v + rad); vv += kClutterStride)
@@ -171,7 +171,11 @@ Evaluation evaluate(const SceneFeatures& scene, const CameraIntrinsics& cam, con
 class Selection {
  public:
   Selection(const std::vector<const Evaluation*>& c, int n_points, const VerificationConfig& config)
-      : c_(c), count_(n_points, 0), clutter_(n_points, 0), in_(c.size(), 0), config_(config),
+      : c_(c),
+        count_(n_points, 0),
+        clutter_(n_points, 0),
+        in_(c.size(), 0),
+        config_(config),
         clutter_cost_(config.clutter_weight * kClutterWeight) {
     // Pairwise overlaps, from (point, candidate) pairs sorted by point.
     const int n = static_cast<int>(c.size());
@@ -312,14 +316,11 @@ EvaluationKey evaluation_key(int model, const Pose& pose) {
 bool same_config(const VerificationConfig& a, const VerificationConfig& b) {
   return a.inlier_distance == b.inlier_distance && a.occlusion_tolerance == b.occlusion_tolerance &&
          a.max_normal_angle == b.max_normal_angle && a.min_supported == b.min_supported &&
-         a.min_inlier_fraction == b.min_inlier_fraction &&
-         a.unsupported_weight == b.unsupported_weight && a.conflict_weight == b.conflict_weight &&
-         a.max_conflict_fraction == b.max_conflict_fraction &&
-         a.clutter_radius == b.clutter_radius &&
-         a.clutter_plane_distance == b.clutter_plane_distance &&
+         a.min_inlier_fraction == b.min_inlier_fraction && a.unsupported_weight == b.unsupported_weight &&
+         a.conflict_weight == b.conflict_weight && a.max_conflict_fraction == b.max_conflict_fraction &&
+         a.clutter_radius == b.clutter_radius && a.clutter_plane_distance == b.clutter_plane_distance &&
          a.clutter_normal_angle == b.clutter_normal_angle && a.clutter_weight == b.clutter_weight &&
-         a.explain_subset_only == b.explain_subset_only &&
-         a.free_space_tolerance == b.free_space_tolerance &&
+         a.explain_subset_only == b.explain_subset_only && a.free_space_tolerance == b.free_space_tolerance &&
          a.max_free_space_fraction == b.max_free_space_fraction;
 }
 
@@ -339,14 +340,12 @@ struct VerificationMemo::State {
   bool same(const SceneFeatures& s, const ModelLibrary& l, const CameraIntrinsics& cam,
             const VerificationConfig& c, const std::vector<char>& m,
             const std::vector<std::uint8_t>* t) const {
-    return scene == &s && library == &l && camera.width == cam.width &&
-           camera.height == cam.height && camera.fx == cam.fx && camera.fy == cam.fy &&
-           camera.cx == cam.cx && camera.cy == cam.cy && same_config(config, c) && mask == m &&
-           has_taken == (t != nullptr) && (!t || taken == *t);
+    return scene == &s && library == &l && camera.width == cam.width && camera.height == cam.height &&
+           camera.fx == cam.fx && camera.fy == cam.fy && camera.cx == cam.cx && camera.cy == cam.cy &&
+           same_config(config, c) && mask == m && has_taken == (t != nullptr) && (!t || taken == *t);
   }
   void reset(const SceneFeatures& s, const ModelLibrary& l, const CameraIntrinsics& cam,
-             const VerificationConfig& c, const std::vector<char>& m,
-             const std::vector<std::uint8_t>* t) {
+             const VerificationConfig& c, const std::vector<char>& m, const std::vector<std::uint8_t>* t) {
     scene = &s;
     library = &l;
     camera = cam;
@@ -377,8 +376,8 @@ std::vector<SurfaceSupport> surface_support(const SceneFeatures& scene, const Ca
   std::vector<SurfaceSupport> out(n);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int i = 0; i < n; ++i) {
-    const Evaluation e = evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose, config,
-                                  nullptr, nullptr, true);
+    const Evaluation e = evaluate(scene, camera, *library.sparse_cloud(model_of[i]), hypotheses[i].pose,
+                                  config, nullptr, nullptr, true);
     out[i] = {e.visible, e.supported};
   }
   return out;
@@ -426,19 +425,17 @@ std::vector<int> penetrating_points(const std::vector<Hypothesis>& hypotheses, c
 }
 
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
-                                     const std::vector<Hypothesis>& hypotheses,
-                                     const ModelLibrary& library, const VerificationConfig& config,
+                                     const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                     const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset,
-                                     const std::vector<std::uint8_t>* taken,
-                                     VerificationMemo* memo, const PlacedSolids* solids) {
+                                     const std::vector<std::uint8_t>* taken, VerificationMemo* memo,
+                                     const PlacedSolids* solids) {
   const SceneCloud& cloud = *scene.cloud();
   const int n_points = static_cast<int>(cloud.size());
-  if (cloud.height <= 1)
-    throw std::invalid_argument("verification needs an organized scene (height > 1)");
+  if (cloud.height <= 1) throw std::invalid_argument("verification needs an organized scene (height > 1)");
   if (taken && int(taken->size()) != n_points)
-    throw std::invalid_argument("verification: the taken mask has " +
-                                std::to_string(taken->size()) + " flags for " +
-                                std::to_string(n_points) + " scene points");
+    throw std::invalid_argument("verification: the taken mask has " + std::to_string(taken->size()) +
+                                " flags for " + std::to_string(n_points) + " scene points");
   std::vector<char> mask;
   if (scene_point_subset && config.explain_subset_only) {
     mask.assign(n_points, 0);
@@ -491,7 +488,8 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
   if (solids && !solids->parts.empty() && solids->max_fraction < 1.0) {
     const std::vector<int> inside = penetrating_points(hypotheses, library, solids->parts, solids->depth);
     for (int i = 0; i < n; ++i)
-      penetrates[i] = double(inside[i]) > solids->max_fraction * double(library.sparse_cloud(model_of[i])->size());
+      penetrates[i] =
+          double(inside[i]) > solids->max_fraction * double(library.sparse_cloud(model_of[i])->size());
   }
   std::vector<const Evaluation*> cand;
   std::vector<int> cand_index;
@@ -516,10 +514,8 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
     h.score = double(h.explained) - e.penalty - config.clutter_weight * h.clutter;
     h.conflicts = 0;
     h.accepted = false;
-    const bool low_fraction =
-        double(e.supported) < config.min_inlier_fraction * double(e.visible);
-    const bool free_space =
-        double(e.free_space) > config.max_free_space_fraction * double(e.visible);
+    const bool low_fraction = double(e.supported) < config.min_inlier_fraction * double(e.visible);
+    const bool free_space = double(e.free_space) > config.max_free_space_fraction * double(e.visible);
     out.verdicts.push_back(e.supported < config.min_supported ? VerificationVerdict::supported
                            : low_fraction                     ? VerificationVerdict::inlier_fraction
                            : free_space                       ? VerificationVerdict::free_space
@@ -538,9 +534,8 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
     } else if (sel.blocked(static_cast<int>(c))) {
       out.verdicts[cand_index[c]] = VerificationVerdict::conflict;
     }
-  std::stable_sort(accepted.begin(), accepted.end(), [&](int a, int b) {
-    return out.evaluated[a].score > out.evaluated[b].score;
-  });
+  std::stable_sort(accepted.begin(), accepted.end(),
+                   [&](int a, int b) { return out.evaluated[a].score > out.evaluated[b].score; });
   for (int i : accepted) {
     out.accepted.push_back(out.evaluated[i]);
     out.explained.push_back(ev(i).explained);

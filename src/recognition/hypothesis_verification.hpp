@@ -28,7 +28,8 @@
 // surface patches; null = none) support no model point and are neither explained nor clutter: a
 // model point lying on them is an unsupported one, a conflict with the earlier hypothesis.
 // A hypothesis is a candidate if supported >= min_supported, supported / visible >=
-// min_inlier_fraction and free space / visible <= max_free_space_fraction. Among candidates, a global selection maximises
+// min_inlier_fraction and free space / visible <= max_free_space_fraction. Among candidates, a global
+// selection maximises
 //   |scene points explained by the set|
 //   - unsupported_weight * sum over the set of unsupported * (explained / supported)
 //   - conflict_weight * (scene points explained more than once, counted per extra hypothesis)
@@ -50,22 +51,22 @@
 namespace modelseg {
 
 struct VerificationConfig {
-  double inlier_distance = 0.005;      ///< m
-  double occlusion_tolerance = 0.01;   ///< m
-  double max_normal_angle = 0.8;       ///< rad; model and scene normals further apart do not support
-  int min_supported = 40;              ///< supported (sparse) model points
-  double min_inlier_fraction = 0.5;    ///< supported / visible
+  double inlier_distance = 0.005;     ///< m
+  double occlusion_tolerance = 0.01;  ///< m
+  double max_normal_angle = 0.8;      ///< rad; model and scene normals further apart do not support
+  int min_supported = 40;             ///< supported (sparse) model points
+  double min_inlier_fraction = 0.5;   ///< supported / visible
   double unsupported_weight = 1.0;
   double conflict_weight = 2.0;
   double max_conflict_fraction = 0.15;
-  double clutter_radius = 0.02;          ///< m
-  double clutter_plane_distance = 0.005; ///< m, from the model point's tangent plane
-  double clutter_normal_angle = 0.35;    ///< rad
-  double clutter_weight = 1.5;           ///< 0 disables the clutter term
+  double clutter_radius = 0.02;           ///< m
+  double clutter_plane_distance = 0.005;  ///< m, from the model point's tangent plane
+  double clutter_normal_angle = 0.35;     ///< rad
+  double clutter_weight = 1.5;            ///< 0 disables the clutter term
   /// With a scene point subset: count only subset points as explained (true) or all (false).
   bool explain_subset_only = true;
-  double free_space_tolerance = 0.01;   ///< m
-  double max_free_space_fraction = 1.0; ///< of the visible points; 1 = no free-space test
+  double free_space_tolerance = 0.01;    ///< m
+  double max_free_space_fraction = 1.0;  ///< of the visible points; 1 = no free-space test
 
   template <class V>
   void visit(V& v) {
@@ -75,8 +76,7 @@ struct VerificationConfig {
             "a model point this far behind the observed depth still counts as visible", 0.0, 0.5);
     v.field("max_normal_angle", max_normal_angle, "rad",
             "largest angle between model and scene normals of a supported point", 0.0, 3.2);
-    v.field("min_supported", min_supported, "", "fewest supported model points to accept", 1,
-            1000000);
+    v.field("min_supported", min_supported, "", "fewest supported model points to accept", 1, 1000000);
     v.field("min_inlier_fraction", min_inlier_fraction, "",
             "fewest supported / visible model points to accept", 0.0, 1.0);
     v.field("unsupported_weight", unsupported_weight, "",
@@ -84,8 +84,7 @@ struct VerificationConfig {
     v.field("conflict_weight", conflict_weight, "",
             "penalty per scene point explained by one more hypothesis", 0.0, 100.0);
     v.field("max_conflict_fraction", max_conflict_fraction, "",
-            "largest share of explained points two accepted hypotheses may have in common", 0.0,
-            1.0);
+            "largest share of explained points two accepted hypotheses may have in common", 0.0, 1.0);
     v.field("clutter_radius", clutter_radius, "m",
             "clutter: unexplained scene points this close to a supported model point", 0.0, 0.5);
     v.field("clutter_plane_distance", clutter_plane_distance, "m",
@@ -93,8 +92,7 @@ struct VerificationConfig {
     v.field("clutter_normal_angle", clutter_normal_angle, "rad",
             "clutter: largest angle between scene and model normals", 0.0, 3.2);
     v.field("clutter_weight", clutter_weight, "",
-            "penalty per clutter point no accepted hypothesis explains (0 = no clutter term)", 0.0,
-            100.0);
+            "penalty per clutter point no accepted hypothesis explains (0 = no clutter term)", 0.0, 100.0);
     v.field("explain_subset_only", explain_subset_only, "",
             "with a point subset, only its points count as explained");
     v.field("free_space_tolerance", free_space_tolerance, "m",
@@ -109,8 +107,8 @@ struct VerificationConfig {
 };
 
 struct VerificationResult {
-  std::vector<Hypothesis> accepted;   ///< best score first
-  std::vector<Hypothesis> evaluated;  ///< every input hypothesis, in input order, counts filled
+  std::vector<Hypothesis> accepted;           ///< best score first
+  std::vector<Hypothesis> evaluated;          ///< every input hypothesis, in input order, counts filled
   std::vector<VerificationVerdict> verdicts;  ///< per evaluated hypothesis: why (not) accepted
   /// Scene point indices explained by accepted[i].
   std::vector<std::vector<int>> explained;
@@ -128,10 +126,10 @@ struct VerificationMemo {
   ~VerificationMemo();
   VerificationMemo(const VerificationMemo&) = delete;
   VerificationMemo& operator=(const VerificationMemo&) = delete;
-  struct State;                  ///< hypothesis_verification.cpp
+  struct State;  ///< hypothesis_verification.cpp
   std::unique_ptr<State> state;
-  std::int64_t computed = 0;     ///< evaluations computed through this memo
-  std::int64_t reused = 0;       ///< evaluations served from it
+  std::int64_t computed = 0;  ///< evaluations computed through this memo
+  std::int64_t reused = 0;    ///< evaluations served from it
 };
 
 /// A pose's visible and supported model points (sparse copy), as verification counts them.
@@ -175,11 +173,10 @@ std::vector<int> penetrating_points(const std::vector<Hypothesis>& hypotheses, c
 /// = none) are the parts placed before, which a candidate may not penetrate (PlacedSolids;
 /// verdict interpenetration).
 VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraIntrinsics& camera,
-                                     const std::vector<Hypothesis>& hypotheses,
-                                     const ModelLibrary& library, const VerificationConfig& config,
+                                     const std::vector<Hypothesis>& hypotheses, const ModelLibrary& library,
+                                     const VerificationConfig& config,
                                      const std::vector<int>* scene_point_subset = nullptr,
                                      const std::vector<std::uint8_t>* taken = nullptr,
-                                     VerificationMemo* memo = nullptr,
-                                     const PlacedSolids* solids = nullptr);
+                                     VerificationMemo* memo = nullptr, const PlacedSolids* solids = nullptr);
 
 }  // namespace modelseg

@@ -6,23 +6,21 @@
 #include <stdexcept>
 #include <string>
 
-#include <Eigen/Dense>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Dense>
 
 #include "recognition/detail/library_data.hpp"
 
 namespace modelseg {
 
-Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model,
-                     const Pose& pose, const IcpConfig& config,
-                     const std::vector<std::uint8_t>* partners) {
+Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model, const Pose& pose,
+                     const IcpConfig& config, const std::vector<std::uint8_t>* partners) {
   if (!config.enabled) return pose;
   const SceneCloud& cloud = *scene.cloud();
   if (partners && partners->size() != cloud.size())
-    throw std::invalid_argument("refine_pose_icp: the partner mask has " +
-                                std::to_string(partners->size()) + " flags for " +
-                                std::to_string(cloud.size()) + " scene points");
+    throw std::invalid_argument("refine_pose_icp: the partner mask has " + std::to_string(partners->size()) +
+                                " flags for " + std::to_string(cloud.size()) + " scene points");
   if (config.plane_normals != "scene" && config.plane_normals != "model")
     throw std::invalid_argument("refine_pose_icp: plane_normals is \"" + config.plane_normals +
                                 "\" (known: scene, model)");

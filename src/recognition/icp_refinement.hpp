@@ -26,7 +26,7 @@ struct IcpConfig {
   bool enabled = true;
   int max_iterations = 5;
   double max_correspondence_distance = 0.015;  ///< m
-  double max_normal_angle = 1.0;  ///< rad; pairs whose normals differ more are not used
+  double max_normal_angle = 1.0;               ///< rad; pairs whose normals differ more are not used
   /// A model point more than this behind the observed depth at its pixel is hidden by the scene
   /// surface in front of it and pairs with nothing (occlusion-aware association, as the global
   /// hypothesis verification of Aldoma et al. 2012 treats occluded model points); 0 = off: only
@@ -62,8 +62,7 @@ struct IcpConfig {
 /// `partners` (one flag per scene point, null = every point) restricts the scene points a model
 /// point may pair with: the segment-based method's pose estimation restricted to a surface patch
 /// (paper section 4.1).
-Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model,
-                     const Pose& pose, const IcpConfig& config,
-                     const std::vector<std::uint8_t>* partners = nullptr);
+Pose refine_pose_icp(const SceneFeatures& scene, const ModelLibrary& library, int model, const Pose& pose,
+                     const IcpConfig& config, const std::vector<std::uint8_t>* partners = nullptr);
 
 }  // namespace modelseg

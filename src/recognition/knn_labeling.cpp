@@ -11,16 +11,14 @@ namespace modelseg {
 
 std::vector<std::uint32_t> label_points_knn(const SceneFeatures& scene,
                                             const std::vector<Hypothesis>& hypotheses,
-                                            const ModelLibrary& library,
-                                            const LabelingConfig& config) {
+                                            const ModelLibrary& library, const LabelingConfig& config) {
   const auto& sd = scene.data();
   std::vector<std::uint32_t> labels(sd.cloud->size(), 0);
   if (!sd.tree || sd.finite->empty()) return labels;
   std::vector<float> best(sd.cloud->size(), std::numeric_limits<float>::infinity());
   const int k = std::min<int>(config.k, static_cast<int>(sd.finite->size()));
-  const float max_d2 = config.max_distance > 0
-                           ? static_cast<float>(config.max_distance * config.max_distance)
-                           : std::numeric_limits<float>::infinity();
+  const float max_d2 = config.max_distance > 0 ? static_cast<float>(config.max_distance * config.max_distance)
+                                               : std::numeric_limits<float>::infinity();
   for (std::size_t h = 0; h < hypotheses.size(); ++h) {
     const int m = library.find(hypotheses[h].model);
     if (m < 0)

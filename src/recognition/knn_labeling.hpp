@@ -27,8 +27,8 @@ struct LabelingConfig {
   template <class V>
   void visit(V& v) {
     v.field("k", k, "", "scene points labelled per model point (k nearest)", 1, 1000);
-    v.field("max_distance", max_distance, "m",
-            "farthest labelled neighbour of a model point (0 = no limit)", 0.0, 1.0);
+    v.field("max_distance", max_distance, "m", "farthest labelled neighbour of a model point (0 = no limit)",
+            0.0, 1.0);
     v.field("visible_only", visible_only, "", "only model points facing the camera label");
     v.choice("model_points", model_points, {"dense", "sparse"},
              "model points that label: the dense surface samples or the sparse copy");
@@ -40,7 +40,6 @@ struct LabelingConfig {
 /// with the nearest model point (ties: the earlier hypothesis).
 std::vector<std::uint32_t> label_points_knn(const SceneFeatures& scene,
                                             const std::vector<Hypothesis>& hypotheses,
-                                            const ModelLibrary& library,
-                                            const LabelingConfig& config);
+                                            const ModelLibrary& library, const LabelingConfig& config);
 
 }  // namespace modelseg

@@ -57,7 +57,8 @@ CacheEntry cache_entry(const ModelInfo& info, const ModelLibraryConfig& config) 
   k["keypoint_spacing"] = config.keypoint_spacing;
   k["sparse_spacing"] = config.sparse_spacing;
   k["support_radius"] = config.descriptor.radius_for(info.diameter);
-  if (config.descriptor.frame_radius > 0) k["frame_radius"] = config.descriptor.frame();  // absent: the old keys stay valid
+  if (config.descriptor.frame_radius > 0)
+    k["frame_radius"] = config.descriptor.frame();  // absent: the old keys stay valid
   k["centroid_axis"] = config.descriptor.centroid_axis;
   k["min_centroid_offset"] = config.descriptor.min_centroid_offset;
   k["views"] = config.views;
@@ -84,8 +85,7 @@ std::shared_ptr<LibraryModel> read_cached_model(const CacheEntry& entry, const M
     return nullptr;
   };
   const std::size_t head = sizeof(kMagic) - 1;
-  if (bytes.size() < head + 65 + 64 || bytes.compare(0, head, kMagic) != 0)
-    return corrupt("bad header");
+  if (bytes.size() < head + 65 + 64 || bytes.compare(0, head, kMagic) != 0) return corrupt("bad header");
   const std::string key = bytes.substr(head, 64);
   if (key != entry.key) return nullptr;  // stale: another file content or configuration
   if (!sealed(bytes)) return corrupt("checksum mismatch");

@@ -13,13 +13,13 @@
 
 #include "core/error.hpp"
 #include "models/mesh_io.hpp"
-#include "recognition/detail/scene_data.hpp"
-#include "recognition/scene_features.hpp"
 #include "models/model_cloud.hpp"
 #include "recognition/detail/library_data.hpp"
 #include "recognition/detail/model_views.hpp"
+#include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/shot.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
+#include "recognition/scene_features.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -54,9 +54,7 @@ int ModelLibrary::find(const std::string& name) const {
 ModelCloudConstPtr ModelLibrary::cloud(int i) const { return models_.at(i)->cloud; }
 ModelCloudConstPtr ModelLibrary::sparse_cloud(int i) const { return models_.at(i)->sparse; }
 bool ModelLibrary::solid(int i) const { return models_.at(i)->solid; }
-int ModelLibrary::keypoint_count(int i) const {
-  return static_cast<int>(models_.at(i)->keypoints.size());
-}
+int ModelLibrary::keypoint_count(int i) const { return static_cast<int>(models_.at(i)->keypoints.size()); }
 bool ModelLibrary::from_cache(int i) const { return models_.at(i)->from_cache; }
 const detail::LibraryModel& ModelLibrary::model(int i) const { return *models_.at(i); }
 
@@ -112,7 +110,8 @@ void describe_views(const Mesh& mesh, const ModelLibraryConfig& config,
   const double cell = config.merge_distance;
   std::unordered_map<std::int64_t, std::vector<int>> grid;
   auto key = [&](const Eigen::Vector3f& p, int dx, int dy, int dz) {
-    const std::int64_t x = std::int64_t(std::floor(p.x() / cell)) + dx, y = std::int64_t(std::floor(p.y() / cell)) + dy,
+    const std::int64_t x = std::int64_t(std::floor(p.x() / cell)) + dx,
+                       y = std::int64_t(std::floor(p.y() / cell)) + dy,
                        z = std::int64_t(std::floor(p.z() / cell)) + dz;
     return (x & 0x1FFFFF) | ((y & 0x1FFFFF) << 21) | ((z & 0x1FFFFF) << 42);
   };
@@ -173,8 +172,7 @@ void index_descriptors(LibraryModel& model) {
 }
 
 std::shared_ptr<LibraryModel> describe_model(ModelInfo info, ModelCloudPtr dense, const Mesh* mesh,
-                                             const ModelLibraryConfig& config,
-                                             const std::string& source) {
+                                             const ModelLibraryConfig& config, const std::string& source) {
   // Drop points that are not finite or have no normal.
   auto clean = std::make_shared<ModelCloud>();
   for (const auto& p : *dense)
@@ -249,8 +247,7 @@ ModelCloudPtr with_normals(const ModelCloudInput& in, int neighbours) {
 
 }  // namespace
 
-ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
-                                    const ModelLibraryConfig& config) {
+ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models, const ModelLibraryConfig& config) {
   std::vector<std::shared_ptr<const detail::LibraryModel>> out(models.size());
   std::vector<std::string> errors(models.size());
   // Models are independent: build them in parallel (SHOT itself then runs on one thread each).

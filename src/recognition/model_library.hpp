@@ -29,7 +29,8 @@ namespace modelseg {
 struct ModelLibraryConfig {
   /// Dense sampling of meshes (models/sampling.hpp); point-file models are used as they are.
   SamplingConfig sampling;
-  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the model keypoints (validation split, docs/tuning-study.md)
+  double keypoint_spacing =
+      0.004;  ///< m, uniform-sampling leaf of the model keypoints (validation split, docs/tuning-study.md)
   DescriptorConfig descriptor;
   double sparse_spacing = 0.004;  ///< m, voxel leaf of the sparse copy used by ICP and verification
   /// Meshes are described as the sensor sees them (the local pipeline of Aldoma et al., IEEE
@@ -64,16 +65,16 @@ struct ModelLibraryConfig {
   template <class V>
   void visit(V& v) {
     v.section("sampling", sampling, "dense model clouds (mesh sampling, point-model normals)");
-    v.field("keypoint_spacing", keypoint_spacing, "m", "uniform-sampling leaf of model keypoints",
-            0.0005, 0.2);
+    v.field("keypoint_spacing", keypoint_spacing, "m", "uniform-sampling leaf of model keypoints", 0.0005,
+            0.2);
     v.section("descriptor", descriptor, "SHOT descriptor (the scene uses the library's)");
     v.field("sparse_spacing", sparse_spacing, "m",
             "voxel leaf of the sparse model copy used by ICP and verification", 0.0005, 0.05);
     v.field("views", views, "", "rendered views a mesh is described from", 1, 1000);
     v.field("view_distance", view_distance, "m", "camera distance of the rendered views", 0.1, 10.0);
     v.field("merge_distance", merge_distance, "m",
-            "views: drop a keypoint this close to a kept one with a similar descriptor (0 = keep all)",
-            0.0, 0.1);
+            "views: drop a keypoint this close to a kept one with a similar descriptor (0 = keep all)", 0.0,
+            0.1);
     v.field("merge_descriptor", merge_descriptor, "",
             "views: squared SHOT distance under which two nearby descriptors are one", 0.0, 4.0);
     v.field("normal_max_depth_change", normal_max_depth_change, "m",
@@ -84,7 +85,8 @@ struct ModelLibraryConfig {
             "views: flat-keypoint test distance (as the scene's; 0 = keep all)", 0.0, 0.1);
     v.field("min_relief_fraction", min_relief_fraction, "",
             "views: flat-keypoint test share (as the scene's)", 0.0, 1.0);
-    v.field("use_cache", use_cache, "", "read and write the on-disk caches (descriptors, ppf's point pair tables)");
+    v.field("use_cache", use_cache, "",
+            "read and write the on-disk caches (descriptors, ppf's point pair tables)");
     v.field("cache_dir", cache_dir, "",
             "cache folder; empty = $MODELSEG_CACHE_DIR, else <repo>/.cache/modelseg");
   }
@@ -138,8 +140,7 @@ ModelLibraryPtr build_model_library(const Catalog& catalog, const std::vector<st
                                     const ModelLibraryConfig& config);
 
 /// Models given by their ModelInfo (file, units, name, symmetries).
-ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
-                                    const ModelLibraryConfig& config);
+ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models, const ModelLibraryConfig& config);
 
 /// A model given directly as a cloud in metres (e.g. a partial view such as PCL's milk
 /// carton). Normals that are all zero or NaN are estimated (sampling.normal_neighbours nearest
@@ -147,7 +148,7 @@ ModelLibraryPtr build_model_library(const std::vector<ModelInfo>& models,
 struct ModelCloudInput {
   ModelInfo info;  ///< name, symmetries; diameter computed when 0
   ModelCloudConstPtr cloud;
-  bool has_normals = true;  ///< false: estimate them
+  bool has_normals = true;                              ///< false: estimate them
   Eigen::Vector3d viewpoint = Eigen::Vector3d::Zero();  ///< model frame, for normal orientation
   /// Describe in rendered views of this mesh (model frame, metres), or whole when null (the
   /// cloud is a partial view already).

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <limits>
 
-#include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Geometry>
 
 namespace modelseg::detail {
 
@@ -32,7 +32,8 @@ RenderedView render_view(const Mesh& mesh, const Eigen::Vector3d& direction, dou
   const Eigen::Vector3d centre = 0.5 * (lo + hi);
   // Camera frame: z along the viewing direction, x and y across it.
   const Eigen::Vector3d z = direction.normalized();
-  const Eigen::Vector3d x = (std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(z).normalized();
+  const Eigen::Vector3d x =
+      (std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY()).cross(z).normalized();
   const Eigen::Vector3d y = z.cross(x);
   RenderedView out;
   out.camera_to_model.linear().col(0) = x;

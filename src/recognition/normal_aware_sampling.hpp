@@ -13,8 +13,8 @@
 
 namespace modelseg {
 
-/// Indices of the kept points, ascending. Points or normals that are not finite, and zero normals, are skipped.
-/// `leaf` in m, `min_normal_angle` in rad (0: one point per cell whatever the normals).
+/// Indices of the kept points, ascending. Points or normals that are not finite, and zero normals, are
+/// skipped. `leaf` in m, `min_normal_angle` in rad (0: one point per cell whatever the normals).
 std::vector<int> normal_aware_sample(const std::vector<Eigen::Vector3f>& points,
                                      const std::vector<Eigen::Vector3f>& normals, double leaf,
                                      double min_normal_angle);

@@ -51,10 +51,12 @@ PointPairCacheEntry point_pair_cache_entry(const fs::path& dir, const std::strin
   k["config"] = to_json(config);
   const std::string setting = sha256_text(k.dump());  // the file's name: one file per setting
   k["format"] = kFormat;
-  return {dir / ("ppf-" + detail::file_safe(name) + "-" + setting.substr(0, 16) + ".bin"), sha256_text(k.dump())};
+  return {dir / ("ppf-" + detail::file_safe(name) + "-" + setting.substr(0, 16) + ".bin"),
+          sha256_text(k.dump())};
 }
 
-std::optional<PointPairModel> read_point_pair_cache(const PointPairCacheEntry& entry, const std::string& name) {
+std::optional<PointPairModel> read_point_pair_cache(const PointPairCacheEntry& entry,
+                                                    const std::string& name) {
   const std::optional<std::string> file = detail::read_cache_file(entry.file);
   if (!file) return std::nullopt;
   const std::string& bytes = *file;

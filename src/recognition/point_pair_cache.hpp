@@ -44,7 +44,8 @@ PointPairCacheEntry point_pair_cache_entry(const std::filesystem::path& dir, con
 /// The cached model (named `name`, from_cache set); nullopt when the file is absent or holds
 /// another key, or, with a warning on stderr naming the file, when it is corrupt, truncated or
 /// of another format version.
-std::optional<PointPairModel> read_point_pair_cache(const PointPairCacheEntry& entry, const std::string& name);
+std::optional<PointPairModel> read_point_pair_cache(const PointPairCacheEntry& entry,
+                                                    const std::string& name);
 
 /// Writes the model's tables atomically (temp file + rename); a failure is a warning on stderr.
 void write_point_pair_cache(const PointPairCacheEntry& entry, const PointPairModel& model);

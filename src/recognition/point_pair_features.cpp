@@ -81,7 +81,8 @@ int neighbour_feature_keys(const PointPairFeature& f, const FeatureQuantisation&
 
 Eigen::Isometry3f reference_frame(const Eigen::Vector3f& p, const Eigen::Vector3f& n) {
   Eigen::Isometry3f t = Eigen::Isometry3f::Identity();
-  t.linear() = Eigen::Quaternionf::FromTwoVectors(n.normalized(), Eigen::Vector3f::UnitX()).toRotationMatrix();
+  t.linear() =
+      Eigen::Quaternionf::FromTwoVectors(n.normalized(), Eigen::Vector3f::UnitX()).toRotationMatrix();
   t.translation() = -(t.linear() * p);
   return t;
 }

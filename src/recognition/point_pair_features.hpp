@@ -30,10 +30,10 @@ namespace modelseg {
 
 /// The feature of a pair of oriented points (positions in m, unit normals).
 struct PointPairFeature {
-  double distance = 0.0;   ///< |d|, m
-  double angle_n1_d = 0.0; ///< rad, [0, pi]
-  double angle_n2_d = 0.0; ///< rad, [0, pi]
-  double angle_n1_n2 = 0.0;///< rad, [0, pi]
+  double distance = 0.0;     ///< |d|, m
+  double angle_n1_d = 0.0;   ///< rad, [0, pi]
+  double angle_n2_d = 0.0;   ///< rad, [0, pi]
+  double angle_n1_n2 = 0.0;  ///< rad, [0, pi]
 };
 
 /// F(m1, n1, m2, n2). A zero-length d gives angles to d of 0.

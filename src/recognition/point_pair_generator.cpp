@@ -16,8 +16,7 @@ namespace modelseg {
 std::vector<Hypothesis> point_pair_hypotheses(const SceneFeatures& scene, const ModelLibrary& library,
                                               const PointPairModels& models,
                                               const PointPairVotingConfig& voting,
-                                              const PoseClusteringConfig& clustering,
-                                              PointPairStats* stats) {
+                                              const PoseClusteringConfig& clustering, PointPairStats* stats) {
   const auto& sd = scene.data();
   std::vector<Eigen::Vector3f> points, normals;
   if (sd.usable && sd.normals && sd.normals->size() == sd.cloud->size())
@@ -35,8 +34,7 @@ std::vector<Hypothesis> point_pair_hypotheses(const std::vector<Eigen::Vector3f>
                                               const std::vector<Eigen::Vector3f>& normals,
                                               const ModelLibrary& library, const PointPairModels& models,
                                               const PointPairVotingConfig& voting,
-                                              const PoseClusteringConfig& clustering,
-                                              PointPairStats* stats) {
+                                              const PoseClusteringConfig& clustering, PointPairStats* stats) {
   const int n_models = static_cast<int>(models.models.size());
   if (n_models != library.size())
     throw std::invalid_argument("point_pair_hypotheses: models were trained on another model library");
@@ -91,7 +89,8 @@ std::vector<Hypothesis> point_pair_hypotheses(const std::vector<Eigen::Vector3f>
 }
 
 std::vector<Hypothesis> keep_best_supported(const SceneFeatures& scene, const CameraIntrinsics& camera,
-                                            const ModelLibrary& library, const std::vector<Hypothesis>& hypotheses,
+                                            const ModelLibrary& library,
+                                            const std::vector<Hypothesis>& hypotheses,
                                             const VerificationConfig& support, int keep, bool fit) {
   const std::vector<SurfaceSupport> counts = surface_support(scene, camera, hypotheses, library, support);
   std::vector<int> score(counts.size());
@@ -104,8 +103,7 @@ std::vector<Hypothesis> keep_best_supported(const SceneFeatures& scene, const Ca
     while (end < n && hypotheses[end].model == hypotheses[begin].model) ++end;
     std::vector<int> order(end - begin);
     std::iota(order.begin(), order.end(), begin);
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return score[a] > score[b]; });
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return score[a] > score[b]; });
     if (keep > 0 && static_cast<int>(order.size()) > keep) order.resize(keep);
     for (int i : order) {
       out.push_back(hypotheses[i]);

@@ -25,12 +25,12 @@
 namespace modelseg {
 
 struct PointPairStats {
-  int scene_points = 0;              ///< points voting (off the plane, finite normal)
-  std::vector<VotingStats> voting;   ///< per model
-  std::vector<int> poses;            ///< accumulator peaks, per model
-  std::vector<int> clusters;         ///< clusters kept, per model
+  int scene_points = 0;                            ///< points voting (off the plane, finite normal)
+  std::vector<VotingStats> voting;                 ///< per model
+  std::vector<int> poses;                          ///< accumulator peaks, per model
+  std::vector<int> clusters;                       ///< clusters kept, per model
   StageTiming voting_time{"point pair voting"};    ///< summed over models
-  StageTiming clustering_time{"pose clustering"}; ///< summed over models
+  StageTiming clustering_time{"pose clustering"};  ///< summed over models
 };
 
 /// Pose hypotheses (not refined, not verified; `correspondences` holds the cluster's summed
@@ -57,7 +57,8 @@ std::vector<Hypothesis> point_pair_hypotheses(const std::vector<Eigen::Vector3f>
 /// unsupported visible points. `correspondences` (votes) unchanged; `visible` and `supported`
 /// hold the counts.
 std::vector<Hypothesis> keep_best_supported(const SceneFeatures& scene, const CameraIntrinsics& camera,
-                                            const ModelLibrary& library, const std::vector<Hypothesis>& hypotheses,
+                                            const ModelLibrary& library,
+                                            const std::vector<Hypothesis>& hypotheses,
                                             const VerificationConfig& support, int keep, bool fit = false);
 
 }  // namespace modelseg

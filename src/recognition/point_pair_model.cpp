@@ -62,7 +62,8 @@ int PointPairTable::key_index(std::uint64_t key) const {
 PointPairModel train_point_pair_model(const std::string& name, const std::vector<Eigen::Vector3f>& points,
                                       const std::vector<Eigen::Vector3f>& normals, double diameter,
                                       const PointPairModelConfig& config) {
-  if (!(diameter > 0)) throw std::invalid_argument("train_point_pair_model: model \"" + name + "\" has no diameter");
+  if (!(diameter > 0))
+    throw std::invalid_argument("train_point_pair_model: model \"" + name + "\" has no diameter");
   PointPairModel m;
   m.name = name;
   m.diameter = diameter;
@@ -119,11 +120,10 @@ PointPairModelsPtr train_point_pair_models(const ModelLibrary& library, const Po
     // Parallel inside (over reference points); the table is sorted, so the thread count does not
     // change it.
     const double diameter = library.info(k).diameter;
-    out->models[k] =
-        library.config().use_cache
-            ? cached_point_pair_model(model_cache_dir(library.config()), library.name(k), points, normals, diameter,
-                                      config)
-            : train_point_pair_model(library.name(k), points, normals, diameter, config);
+    out->models[k] = library.config().use_cache
+                         ? cached_point_pair_model(model_cache_dir(library.config()), library.name(k), points,
+                                                   normals, diameter, config)
+                         : train_point_pair_model(library.name(k), points, normals, diameter, config);
   }
   return out;
 }

@@ -49,12 +49,13 @@ struct PointPairModelConfig {
     v.field("distance_step", distance_step, "diameter fraction",
             "quantisation step of the pair distance (Drost tau_d)", 0.005, 0.5);
     v.field("angle_bins", angle_bins, "", "angle bins over 2 pi (Drost n_angle; also alpha's bins)", 4, 360);
-    v.field("sampling_normal_angle", sampling_normal_angle, "rad",
-            "normal-aware subsampling: keep points of a voxel whose normals differ by more (0 = one per voxel)",
-            0.0, 3.2);
+    v.field(
+        "sampling_normal_angle", sampling_normal_angle, "rad",
+        "normal-aware subsampling: keep points of a voxel whose normals differ by more (0 = one per voxel)",
+        0.0, 3.2);
     v.field("min_sampling_leaf", min_sampling_leaf, "m",
-            "smallest voxel leaf of the subsampling of model and scene (0 = sampling_distance x diameter)", 0.0,
-            0.1);
+            "smallest voxel leaf of the subsampling of model and scene (0 = sampling_distance x diameter)",
+            0.0, 0.1);
   }
 };
 
@@ -93,18 +94,18 @@ class PointPairTable {
                                    std::vector<PointPairEntry> entries, std::size_t points);
 
  private:
-  std::vector<std::uint64_t> keys_;      ///< distinct keys, ascending
-  std::vector<std::uint32_t> offsets_;   ///< keys_.size() + 1 run starts into entries_
+  std::vector<std::uint64_t> keys_;     ///< distinct keys, ascending
+  std::vector<std::uint32_t> offsets_;  ///< keys_.size() + 1 run starts into entries_
   std::vector<PointPairEntry> entries_;
 };
 
 /// A trained model: its subsampled oriented points (model frame, m) and the table.
 struct PointPairModel {
   std::string name;
-  double diameter = 0.0;                 ///< m, pairs farther apart are not stored
-  FeatureQuantisation quantisation;      ///< distance step in m
-  double sampling_leaf = 0.0;            ///< m, leaf of the normal-aware subsampling of model and scene
-  double sampling_normal_angle = 0.0;    ///< rad
+  double diameter = 0.0;               ///< m, pairs farther apart are not stored
+  FeatureQuantisation quantisation;    ///< distance step in m
+  double sampling_leaf = 0.0;          ///< m, leaf of the normal-aware subsampling of model and scene
+  double sampling_normal_angle = 0.0;  ///< rad
   std::vector<Eigen::Vector3f> points;
   std::vector<Eigen::Vector3f> normals;  ///< unit, outward
   PointPairTable table;

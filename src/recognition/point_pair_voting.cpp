@@ -25,7 +25,8 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
   if (points.size() != normals.size())
     throw std::invalid_argument("vote_poses: points and normals differ in number");
   if (stats) *stats = VotingStats{};
-  const std::vector<int> keep = normal_aware_sample(points, normals, model.sampling_leaf, model.sampling_normal_angle);
+  const std::vector<int> keep =
+      normal_aware_sample(points, normals, model.sampling_leaf, model.sampling_normal_angle);
   const int n = static_cast<int>(keep.size());
   if (stats) stats->sampled_points = n;
   if (n < 2 || model.points.empty()) return {};
@@ -105,7 +106,10 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
           for (std::int64_t c = 0; c < count; ++c) {
             const PointPairEntry* e = range.first + (count == length ? c : c * length / count);
             float u = us - e->alpha * inv_step;
-            if (u < 0.0f) u += bins; else if (u >= bins) u -= bins;
+            if (u < 0.0f)
+              u += bins;
+            else if (u >= bins)
+              u -= bins;
             const int b = std::min(static_cast<int>(u), bins - 1);
             const int base = e->reference * bins;
             vote(base + b);
@@ -126,8 +130,8 @@ std::vector<VotedPose> vote_poses(const PointPairModel& model, const std::vector
       }
       if (best >= 0) {
         const int m = best / bins, b = best % bins;
-        peak[r].pose = vote_pose(frame, reference_frame(model.points[m], model.normals[m]),
-                                 alpha_bin_centre(b, bins));
+        peak[r].pose =
+            vote_pose(frame, reference_frame(model.points[m], model.normals[m]), alpha_bin_centre(b, bins));
         peak[r].votes = acc[best];
         peak[r].reference = i;
         has_peak[r] = 1;

@@ -74,10 +74,10 @@ struct VotedPose {
 };
 
 struct VotingStats {
-  int sampled_points = 0;    ///< scene points after the normal-aware subsampling
+  int sampled_points = 0;  ///< scene points after the normal-aware subsampling
   int reference_points = 0;
-  std::int64_t pairs = 0;    ///< scene point pairs within the diameter
-  std::int64_t votes = 0;    ///< accumulator increments
+  std::int64_t pairs = 0;  ///< scene point pairs within the diameter
+  std::int64_t votes = 0;  ///< accumulator increments
 };
 
 /// Votes the scene's oriented points (m; unit normals, oriented as the model's: outwards, i.e.

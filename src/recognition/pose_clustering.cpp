@@ -15,7 +15,8 @@ double rotation_distance(const Eigen::Matrix3d& r1, const Eigen::Matrix3d& r2) {
   return 2.0 * std::atan2(q.vec().norm(), std::abs(q.w()));
 }
 
-Eigen::Quaterniond average_rotation(const std::vector<Eigen::Quaterniond>& q, const std::vector<double>& weights) {
+Eigen::Quaterniond average_rotation(const std::vector<Eigen::Quaterniond>& q,
+                                    const std::vector<double>& weights) {
   if (q.empty()) return Eigen::Quaterniond::Identity();
   Eigen::Vector4d sum = Eigen::Vector4d::Zero();
   const Eigen::Vector4d first = q[0].coeffs();
@@ -107,7 +108,8 @@ std::vector<PoseCluster> cluster_poses(const std::vector<WeightedPose>& poses, d
     pc.members = c.members;
     out.push_back(std::move(pc));
   }
-  std::stable_sort(out.begin(), out.end(), [](const PoseCluster& a, const PoseCluster& b) { return a.votes > b.votes; });
+  std::stable_sort(out.begin(), out.end(),
+                   [](const PoseCluster& a, const PoseCluster& b) { return a.votes > b.votes; });
   if (max_clusters > 0 && static_cast<int>(out.size()) > max_clusters) out.resize(max_clusters);
   return out;
 }
@@ -121,7 +123,8 @@ std::vector<Pose> clustering_symmetries(const ModelInfo& model, int continuous_s
   std::vector<Pose> out;
   for (int k = 0; k < continuous_steps; ++k) {
     Pose ck = Pose::Identity();
-    ck.linear() = Eigen::AngleAxisd(2.0 * M_PI * k / continuous_steps, c.axis.normalized()).toRotationMatrix();
+    ck.linear() =
+        Eigen::AngleAxisd(2.0 * M_PI * k / continuous_steps, c.axis.normalized()).toRotationMatrix();
     ck.translation() = c.offset - ck.linear() * c.offset;
     for (const Pose& d : discrete) out.push_back(ck * d);
   }

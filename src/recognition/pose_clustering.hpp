@@ -93,7 +93,8 @@ double rotation_distance(const Eigen::Matrix3d& r1, const Eigen::Matrix3d& r2);
 
 /// Weighted mean rotation of nearby quaternions: each sign-aligned with the first (q and -q are
 /// one rotation), summed with its weight, normalised. Empty input: identity.
-Eigen::Quaterniond average_rotation(const std::vector<Eigen::Quaterniond>& q, const std::vector<double>& weights);
+Eigen::Quaterniond average_rotation(const std::vector<Eigen::Quaterniond>& q,
+                                    const std::vector<double>& weights);
 
 /// Clusters `poses` (see the file comment). `max_translation` in m, `max_rotation` in rad;
 /// `symmetries` in the model frame, identity first (empty = the identity only).

@@ -7,12 +7,12 @@
 #include <mutex>
 #include <stdexcept>
 
-#include <Eigen/SVD>
-#include <Eigen/Geometry>
-#include <opencv2/core.hpp>
-#include <opencv2/surface_matching.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <opencv2/core.hpp>
+#include <opencv2/surface_matching.hpp>
 
 #include "recognition/detail/scene_data.hpp"
 #include "recognition/detail/uniform_sampling.hpp"
@@ -89,7 +89,7 @@ PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorCon
   impl->detectors.resize(n);
   impl->diameters.resize(n);
   for (int m = 0; m < n; ++m) impl->locks.push_back(std::make_unique<std::mutex>());
-  // One detector per thread; OpenCV's training itself is serial (see the header).
+    // One detector per thread; OpenCV's training itself is serial (see the header).
 #pragma omp parallel for schedule(dynamic, 1)
   for (int m = 0; m < n; ++m) {
     auto det = std::make_unique<Detector>(config.sampling_step, config.distance_step,
@@ -147,8 +147,8 @@ std::vector<Hypothesis> ppf_hypotheses(const SceneFeatures& scene, const ModelLi
   for (int m = 0; m < n_models; ++m) {
     // scene_distance is relative to the model diameter; OpenCV's step is relative to the scene
     // box (see the header), capped so that the grid stays small.
-    const double step = std::clamp(config.scene_distance * impl.diameters[m] / extent,
-                                   1.0 / config.max_scene_cells, 1.0);
+    const double step =
+        std::clamp(config.scene_distance * impl.diameters[m] / extent, 1.0 / config.max_scene_cells, 1.0);
     std::vector<cv::ppf_match_3d::Pose3DPtr> results;
     {
       std::lock_guard<std::mutex> lock(*impl.locks[m]);

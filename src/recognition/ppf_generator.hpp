@@ -73,23 +73,23 @@ struct PpfGeneratorConfig {
   template <class V>
   void visit(V& v) {
     v.field("sampling_step", sampling_step, "diameter fraction",
-            "model sampling step relative to the model's box diagonal (OpenCV relativeSamplingStep)",
-            0.005, 0.5);
+            "model sampling step relative to the model's box diagonal (OpenCV relativeSamplingStep)", 0.005,
+            0.5);
     v.field("distance_step", distance_step, "diameter fraction",
-            "OpenCV relativeDistanceStep (OpenCV 4.6 quantises distances by sampling_step instead)",
-            0.005, 0.5);
+            "OpenCV relativeDistanceStep (OpenCV 4.6 quantises distances by sampling_step instead)", 0.005,
+            0.5);
     v.field("angles", angles, "", "angle subdivisions (OpenCV numAngles)", 4, 360);
     v.field("scene_sample_step", scene_sample_step, "",
-            "share of sampled scene points used as reference points (OpenCV relativeSceneSampleStep)",
-            0.001, 1.0);
+            "share of sampled scene points used as reference points (OpenCV relativeSceneSampleStep)", 0.001,
+            1.0);
     v.field("scene_distance", scene_distance, "diameter fraction",
             "scene sampling step relative to the model diameter", 0.005, 0.5);
     v.field("max_scene_cells", max_scene_cells, "",
             "scene sampling grid: at most this many cells per axis of the scene box", 10, 400);
     v.field("cluster_translation", cluster_translation, "diameter fraction",
             "pose clustering: largest translation difference", 0.0, 1.0);
-    v.field("cluster_rotation", cluster_rotation, "rad", "pose clustering: largest rotation difference",
-            0.0, 3.2);
+    v.field("cluster_rotation", cluster_rotation, "rad", "pose clustering: largest rotation difference", 0.0,
+            3.2);
     v.field("max_hypotheses_per_model", max_hypotheses_per_model, "",
             "clustered poses per model (most votes first) refined by ICP", 1, 10000);
   }
@@ -123,8 +123,8 @@ using PpfModelsPtr = std::shared_ptr<const PpfModels>;
 PpfModelsPtr train_ppf_models(const ModelLibrary& library, const PpfGeneratorConfig& config);
 
 struct PpfStats {
-  int scene_points = 0;  ///< points handed to OpenCV (off the plane, finite normal)
-  int poses = 0;         ///< clustered poses kept (at most max_hypotheses_per_model per model)
+  int scene_points = 0;       ///< points handed to OpenCV (off the plane, finite normal)
+  int poses = 0;              ///< clustered poses kept (at most max_hypotheses_per_model per model)
   double scene_extent = 0.0;  ///< m, longest side of the box of the points handed to OpenCV
 };
 

@@ -52,9 +52,9 @@ const DescriptorProjection& LibraryModel::projection(int dimensions) const {
   return *slot;
 }
 
-void match_projected(const LibraryModel& model, const DescriptorProjection& pr,
-                     const Eigen::MatrixXf& scene, const std::vector<int>& keypoints, int k,
-                     float cutoff, int a0, int a1, std::vector<std::vector<Correspondence>>& found) {
+void match_projected(const LibraryModel& model, const DescriptorProjection& pr, const Eigen::MatrixXf& scene,
+                     const std::vector<int>& keypoints, int k, float cutoff, int a0, int a1,
+                     std::vector<std::vector<Correspondence>>& found) {
   const int n_model = int(model.descriptor_matrix.cols());
   if (n_model == 0 || k <= 0) return;
   const Eigen::MatrixXf centred = scene.middleCols(a0, a1 - a0).colwise() - pr.mean;

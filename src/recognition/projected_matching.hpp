@@ -32,9 +32,9 @@ struct LibraryModel;
 
 /// A model's descriptors projected on its principal axes.
 struct DescriptorProjection {
-  Eigen::VectorXf mean;        ///< 352
-  Eigen::MatrixXf axes;        ///< p x 352, rows = principal axes (largest variance first)
-  Eigen::MatrixXf projected;   ///< p x n, column i = axes * (m_i - mean)
+  Eigen::VectorXf mean;              ///< 352
+  Eigen::MatrixXf axes;              ///< p x 352, rows = principal axes (largest variance first)
+  Eigen::MatrixXf projected;         ///< p x n, column i = axes * (m_i - mean)
   Eigen::VectorXf projected_norms2;  ///< |column i|^2
   Eigen::VectorXf residual_norms;    ///< |m_i - mean - axes^T column i|
 };
@@ -46,8 +46,8 @@ const DescriptorProjection& descriptor_projection(const LibraryModel& model, int
 /// squared distance below `cutoff`, appended to found[a] for column a as (model index, scene
 /// keypoint keypoints[a], distance), ascending distance, ties by index: brute force's answer.
 void match_projected(const LibraryModel& model, const DescriptorProjection& projection,
-                     const Eigen::MatrixXf& scene, const std::vector<int>& keypoints, int k,
-                     float cutoff, int a0, int a1, std::vector<std::vector<Correspondence>>& found);
+                     const Eigen::MatrixXf& scene, const std::vector<int>& keypoints, int k, float cutoff,
+                     int a0, int a1, std::vector<std::vector<Correspondence>>& found);
 
 }  // namespace detail
 }  // namespace modelseg

@@ -16,8 +16,8 @@ std::string exact(double x) {
 }
 
 std::string normals_key(const SceneFeatureConfig& c) {
-  return "normals:" + exact(c.normal_max_depth_change) + exact(c.normal_smoothing) +
-         exact(c.normal_radius) + std::to_string(c.normal_neighbours) + ";";
+  return "normals:" + exact(c.normal_max_depth_change) + exact(c.normal_smoothing) + exact(c.normal_radius) +
+         std::to_string(c.normal_neighbours) + ";";
 }
 
 std::string plane_key(const SceneFeatureConfig& c, double min_extent) {
@@ -26,9 +26,9 @@ std::string plane_key(const SceneFeatureConfig& c, double min_extent) {
 }
 
 std::string described_key(const SceneFeatureConfig& c, const DescriptorConfig& d, double min_extent) {
-  return plane_key(c, min_extent) + "described:" + exact(c.keypoint_spacing) +
-         exact(c.max_keypoint_depth) + exact(c.relief_distance) + exact(c.min_relief_fraction) +
-         exact(d.support_radius) + exact(d.frame()) + (d.centroid_axis ? "1;" : "0;") + exact(d.min_centroid_offset) +
+  return plane_key(c, min_extent) + "described:" + exact(c.keypoint_spacing) + exact(c.max_keypoint_depth) +
+         exact(c.relief_distance) + exact(c.min_relief_fraction) + exact(d.support_radius) +
+         exact(d.frame()) + (d.centroid_axis ? "1;" : "0;") + exact(d.min_centroid_offset) +
          (d.two_scales() ? "small:" + exact(d.small_model_diameter) + exact(d.small_support_radius) : "") +
          c.neighbour_search + ";";
 }
@@ -68,8 +68,7 @@ SceneFeaturesPtr SceneFeatureCache::normals(const SceneFeatureConfig& config,
 }
 
 SceneFeaturesPtr SceneFeatureCache::features(const SceneFeatureConfig& config,
-                                             const DescriptorConfig& descriptor,
-                                             double min_plane_extent) {
+                                             const DescriptorConfig& descriptor, double min_plane_extent) {
   std::lock_guard<std::mutex> lock(mutex_);
   const std::string key = described_key(config, descriptor, min_plane_extent);
   if (auto it = layers_.find(key); it != layers_.end()) {
@@ -99,8 +98,8 @@ SceneFeatureCachePtr CurrentSceneFeatures::for_cloud(const SceneCloudConstPtr& c
 }
 
 SceneFeaturesPtr shared_scene_features(const SceneFeatureCachePtr& cache, SceneCloudConstPtr cloud,
-                                       const SceneFeatureConfig& config,
-                                       const DescriptorConfig& descriptor, double min_plane_extent) {
+                                       const SceneFeatureConfig& config, const DescriptorConfig& descriptor,
+                                       double min_plane_extent) {
   if (cache && cache->cloud() == cloud) return cache->features(config, descriptor, min_plane_extent);
   return compute_scene_features(std::move(cloud), config, descriptor, min_plane_extent);
 }

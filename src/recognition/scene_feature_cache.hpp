@@ -68,8 +68,8 @@ class CurrentSceneFeatures {
 
 /// The scene features of `cloud`: from `cache` when it is for that cloud, else computed.
 SceneFeaturesPtr shared_scene_features(const SceneFeatureCachePtr& cache, SceneCloudConstPtr cloud,
-                                       const SceneFeatureConfig& config,
-                                       const DescriptorConfig& descriptor, double min_plane_extent);
+                                       const SceneFeatureConfig& config, const DescriptorConfig& descriptor,
+                                       double min_plane_extent);
 /// Its normals layer only (what the segment-based method needs of the whole scene).
 SceneFeaturesPtr shared_scene_normals(const SceneFeatureCachePtr& cache, SceneCloudConstPtr cloud,
                                       const SceneFeatureConfig& config, const DescriptorConfig& descriptor);

@@ -4,10 +4,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include <Eigen/Eigenvalues>
-#include <pcl/features/integral_image_normal.h>
 #include <pcl/ModelCoefficients.h>
+#include <pcl/features/integral_image_normal.h>
 #include <pcl/segmentation/sac_segmentation.h>
+#include <Eigen/Eigenvalues>
 
 #include "core/knn_normals.hpp"
 #include "dataset/scene_io.hpp"
@@ -177,8 +177,9 @@ SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeat
     }
   }
   if (scene->height <= 1 && usable) {
-    d->warnings.push_back("scene is not organized (height 1): project it into a virtual camera "
-                          "first (recognition/virtual_camera.hpp); nothing recognised");
+    d->warnings.push_back(
+        "scene is not organized (height 1): project it into a virtual camera "
+        "first (recognition/virtual_camera.hpp); nothing recognised");
     usable = false;
   }
   d->usable = usable;
@@ -199,7 +200,8 @@ SceneFeaturesPtr compute_scene_normals(SceneCloudConstPtr scene, const SceneFeat
     // The neighbourhood spans normal_radius, or normal_neighbours grid spacings where the
     // points are sparser: a few nearest neighbours of a dense, noisy scan give noise, not normals.
     const double spacing = double(depths[depths.size() / 2]) / std::max(1.0, d->camera.fx);
-    const double radius = std::max(config.normal_radius, std::sqrt(double(config.normal_neighbours)) * spacing);
+    const double radius =
+        std::max(config.normal_radius, std::sqrt(double(config.normal_neighbours)) * spacing);
     knn_normals(*scene, config.normal_neighbours, radius, descriptor.threads, *d->normals);
   } else if (usable) {
     pcl::IntegralImageNormalEstimation<ScenePoint, pcl::Normal> ne;
@@ -255,8 +257,7 @@ SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureCo
     // Uniform sampling over the finite points (NaN pixels are skipped).
     for (int o : detail::uniform_sample_indices(*surface, config.keypoint_spacing)) {
       const auto& n = (*d->normals)[o];
-      if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z))
-        continue;
+      if (!std::isfinite(n.normal_x) || !std::isfinite(n.normal_y) || !std::isfinite(n.normal_z)) continue;
       if (config.max_keypoint_depth > 0 && (*scene)[o].z > config.max_keypoint_depth) continue;
       candidates.push_back(o);
     }
@@ -266,8 +267,8 @@ SceneFeaturesPtr describe_scene(const SceneFeatures& plane, const SceneFeatureCo
       const int nc = static_cast<int>(candidates.size());
 #pragma omp parallel for schedule(static)
       for (int c = 0; c < nc; ++c)
-        keep[c] = has_relief(*surface, *d->normals, d->camera, candidates[c], descriptor.support_radius,
-                             config);
+        keep[c] =
+            has_relief(*surface, *d->normals, d->camera, candidates[c], descriptor.support_radius, config);
       std::vector<int> kept;
       for (int c = 0; c < nc; ++c)
         if (keep[c]) kept.push_back(candidates[c]);

@@ -22,7 +22,8 @@
 namespace modelseg {
 
 struct SceneFeatureConfig {
-  double keypoint_spacing = 0.004;  ///< m, uniform-sampling leaf of the scene keypoints (validation split, docs/tuning-study.md)
+  double keypoint_spacing =
+      0.004;  ///< m, uniform-sampling leaf of the scene keypoints (validation split, docs/tuning-study.md)
   /// Integral-image normals: depth change (m) that marks an edge, and smoothing window (pixels).
   double normal_max_depth_change = 0.02;
   double normal_smoothing = 10.0;
@@ -34,8 +35,9 @@ struct SceneFeatureConfig {
   double max_keypoint_depth = 0.0;
   /// Flat keypoints are dropped: a keypoint is flat when fewer than min_relief_fraction of the
   /// scene points within the SHOT support radius lie farther than relief_distance (times the
-  /// squared depth in metres beyond 1 m, as Kinect noise grows) from its tangent plane. A plane's SHOT descriptor is the same everywhere (it matches any flat model
-  /// region), and the table alone would hold most keypoints. relief_distance 0 keeps all.
+  /// squared depth in metres beyond 1 m, as Kinect noise grows) from its tangent plane. A plane's SHOT
+  /// descriptor is the same everywhere (it matches any flat model region), and the table alone would hold
+  /// most keypoints. relief_distance 0 keeps all.
   double relief_distance = 0.006;
   double min_relief_fraction = 0.05;
   /// The supporting plane (the table) is no model: the largest plane (RANSAC over a 1 cm
@@ -57,14 +59,13 @@ struct SceneFeatureConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("keypoint_spacing", keypoint_spacing, "m", "uniform-sampling leaf of scene keypoints",
-            0.0005, 0.2);
+    v.field("keypoint_spacing", keypoint_spacing, "m", "uniform-sampling leaf of scene keypoints", 0.0005,
+            0.2);
     v.field("normal_max_depth_change", normal_max_depth_change, "m",
             "integral-image normals: depth change treated as an edge", 0.001, 1.0);
-    v.field("normal_smoothing", normal_smoothing, "px", "integral-image normals: smoothing size",
-            1.0, 100.0);
-    v.field("normal_radius", normal_radius, "m",
-            "unorganized scenes: neighbourhood radius of the normals", 0.0005, 0.1);
+    v.field("normal_smoothing", normal_smoothing, "px", "integral-image normals: smoothing size", 1.0, 100.0);
+    v.field("normal_radius", normal_radius, "m", "unorganized scenes: neighbourhood radius of the normals",
+            0.0005, 0.1);
     v.field("normal_neighbours", normal_neighbours, "points",
             "unorganized scenes: the normals' neighbourhood spans at least sqrt(this) grid "
             "spacings",
@@ -72,14 +73,14 @@ struct SceneFeatureConfig {
     v.field("max_keypoint_depth", max_keypoint_depth, "m",
             "no keypoints beyond this distance from the camera (0 = no limit)", 0.0, 100.0);
     v.field("relief_distance", relief_distance, "m",
-            "flat-keypoint test: distance from the tangent plane that counts as relief (0 = keep all)",
-            0.0, 0.1);
+            "flat-keypoint test: distance from the tangent plane that counts as relief (0 = keep all)", 0.0,
+            0.1);
     v.field("min_relief_fraction", min_relief_fraction, "",
             "flat-keypoint test: share of support points with relief a keypoint needs", 0.0, 1.0);
     v.field("remove_plane", remove_plane, "",
             "leave the supporting plane (table) out of the descriptors and keypoints");
-    v.field("plane_distance", plane_distance, "m", "points this close to the plane belong to it",
-            0.0005, 0.1);
+    v.field("plane_distance", plane_distance, "m", "points this close to the plane belong to it", 0.0005,
+            0.1);
     v.field("plane_min_fraction", plane_min_fraction, "",
             "the plane must hold this share of the points to be removed", 0.0, 1.0);
     v.choice("neighbour_search", neighbour_search, {"grid", "kdtree"},

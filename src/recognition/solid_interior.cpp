@@ -56,12 +56,14 @@ SolidInterior solid_interior(const ModelCloud& surface, double depth) {
     for (std::ptrdiff_t z = 0; z < layers; ++z)
       for (int y = 0; y < out.ny; ++y)
         for (int x = 0; x < out.nx; ++x) {
-          const Eigen::Vector3f c = out.origin + out.voxel * Eigen::Vector3f(x + 0.5f, y + 0.5f, float(z) + 0.5f);
+          const Eigen::Vector3f c =
+              out.origin + out.voxel * Eigen::Vector3f(x + 0.5f, y + 0.5f, float(z) + 0.5f);
           if (tree.nearestKSearch(pcl::PointXYZ(c.x(), c.y(), c.z()), 1, index, d2) != 1) continue;
           if (d2[0] <= depth2) continue;
           const Eigen::Vector3f p = (*points)[index[0]].getVector3fMap();
           if ((c - p).dot(normals[index[0]]) < 0.0f)
-            out.deep[(std::size_t(z) * std::size_t(out.ny) + std::size_t(y)) * std::size_t(out.nx) + std::size_t(x)] = 1;
+            out.deep[(std::size_t(z) * std::size_t(out.ny) + std::size_t(y)) * std::size_t(out.nx) +
+                     std::size_t(x)] = 1;
         }
   }
   return out;

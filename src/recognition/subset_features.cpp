@@ -38,8 +38,7 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
   pcl::PointCloud<pcl::Normal>::Ptr normals(new pcl::PointCloud<pcl::Normal>);
   std::vector<int> packed_to_organized;
   for (int i : organized) {
-    if (i < 0 || i >= int(cloud.size()) || !base.normals || base.normals->size() != cloud.size())
-      continue;
+    if (i < 0 || i >= int(cloud.size()) || !base.normals || base.normals->size() != cloud.size()) continue;
     const auto& p = cloud[i];
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     surface->push_back(p);
@@ -66,7 +65,8 @@ SceneFeaturesPtr compute_subset_features(const SceneFeatures& scene, const std::
   pcl::search::Search<ScenePoint>::Ptr tree;
   if (config.neighbour_search == "grid" && !candidates.empty()) {
     std::vector<int> pixel_to_surface(cloud.size(), -1);
-    for (std::size_t i = 0; i < packed_to_organized.size(); ++i) pixel_to_surface[packed_to_organized[i]] = int(i);
+    for (std::size_t i = 0; i < packed_to_organized.size(); ++i)
+      pixel_to_surface[packed_to_organized[i]] = int(i);
     tree = detail::make_grid_search(base, surface, std::move(pixel_to_surface));
   }
   if (!tree && !candidates.empty()) {

@@ -6,10 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include <Eigen/Geometry>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <Eigen/Geometry>
 
 namespace modelseg {
 
@@ -44,7 +44,8 @@ VirtualCamera make_virtual_camera(const SceneCloud& scene, const Eigen::Vector3f
   centroid /= double(pts.size());
   Eigen::Vector3d axis = centroid - vp;
   if (axis.norm() < 1e-9) axis = Eigen::Vector3d::UnitZ();
-  const Eigen::Quaterniond to_axis = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized());
+  const Eigen::Quaterniond to_axis =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized());
   Pose scene_from_camera = Pose::Identity();
   scene_from_camera.linear() = to_axis.toRotationMatrix();
   scene_from_camera.translation() = vp;
@@ -133,8 +134,8 @@ std::vector<std::uint32_t> labels_to_scene(const SceneCloud& scene, const Virtua
                                            const std::vector<std::uint32_t>& pixel_labels,
                                            const VirtualCameraConfig& config) {
   if (pixel_labels.size() != camera.pixel_point.size())
-    throw std::invalid_argument("labels_to_scene: " + std::to_string(pixel_labels.size()) +
-                                " labels for " + std::to_string(camera.pixel_point.size()) + " pixels");
+    throw std::invalid_argument("labels_to_scene: " + std::to_string(pixel_labels.size()) + " labels for " +
+                                std::to_string(camera.pixel_point.size()) + " pixels");
   std::vector<std::uint32_t> out(scene.size(), 0);
   pcl::PointCloud<pcl::PointXYZ>::Ptr shown(new pcl::PointCloud<pcl::PointXYZ>);
   std::vector<std::uint32_t> shown_label;

@@ -33,13 +33,10 @@ struct VirtualCameraConfig {
   template <class V>
   void visit(V& v) {
     v.field("pixel_spacing", pixel_spacing, "point spacings",
-            "unorganized scenes: pixel footprint of the virtual camera at the median depth", 0.25,
-            10.0);
-    v.field("max_size", max_size, "px", "unorganized scenes: largest side of the virtual image",
-            64, 8192);
+            "unorganized scenes: pixel footprint of the virtual camera at the median depth", 0.25, 10.0);
+    v.field("max_size", max_size, "px", "unorganized scenes: largest side of the virtual image", 64, 8192);
     v.field("label_distance", label_distance, "point spacings",
-            "unorganized scenes: farthest image point a scene point takes its label from", 0.5,
-            100.0);
+            "unorganized scenes: farthest image point a scene point takes its label from", 0.5, 100.0);
   }
 };
 

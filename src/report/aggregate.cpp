@@ -95,8 +95,7 @@ std::vector<std::string> record_methods(const std::vector<SceneRecord>& records)
   return methods;
 }
 
-Aggregates aggregate(const std::vector<SceneRecord>& records,
-                     const std::vector<std::string>& categories,
+Aggregates aggregate(const std::vector<SceneRecord>& records, const std::vector<std::string>& categories,
                      const std::vector<std::string>& models) {
   Aggregates a;
   a.categories = categories;
@@ -127,8 +126,8 @@ Aggregates aggregate(const std::vector<SceneRecord>& records,
 }
 
 json to_json(const Aggregates& a) {
-  json rr = json::object(), counts = json::object(), det = json::object(),
-       conf = json::object(), seg = json::object(), tim = json::object();
+  json rr = json::object(), counts = json::object(), det = json::object(), conf = json::object(),
+       seg = json::object(), tim = json::object();
   for (const auto& [m, s] : a.recognition) {
     rr[m] = json::object();
     for (const auto& [model, byCat] : s.rate)
@@ -159,9 +158,8 @@ json to_json(const Aggregates& a) {
               {"total", timing_json(t.total_mean)},
               {"per_category_wall_s", t.category_wall_mean},
               {"scoring", timing_json(t.scoring_mean)},
-              {"scoring_share", t.wall_sum + t.scoring_sum > 0.0
-                                    ? t.scoring_sum / (t.wall_sum + t.scoring_sum)
-                                    : 0.0}};
+              {"scoring_share",
+               t.wall_sum + t.scoring_sum > 0.0 ? t.scoring_sum / (t.wall_sum + t.scoring_sum) : 0.0}};
   }
   json errors = json::array();
   for (const auto& e : a.errors)

@@ -33,9 +33,9 @@ inline constexpr const char* kAllCategories = "all";
 inline constexpr const char* kAverageModel = "average";
 
 struct MethodTiming {
-  int scenes = 0;                                ///< scenes with timings (ok records)
-  std::map<std::string, StageTiming> stage_mean; ///< per stage, mean over scenes
-  StageTiming total_mean{"total", 0.0, 0.0};     ///< mean of the per-scene sums of stages
+  int scenes = 0;                                    ///< scenes with timings (ok records)
+  std::map<std::string, StageTiming> stage_mean;     ///< per stage, mean over scenes
+  StageTiming total_mean{"total", 0.0, 0.0};         ///< mean of the per-scene sums of stages
   std::map<std::string, double> category_wall_mean;  ///< mean total wall per scene, per category
   StageTiming scoring_mean{"scoring", 0.0, 0.0};
   double wall_sum = 0.0;     ///< sum over scenes of the total wall time
@@ -51,11 +51,11 @@ using ByMethod = std::map<std::string, T>;
 using Table2 = std::map<std::string, std::map<std::string, double>>;
 
 struct Aggregates {
-  std::vector<std::string> methods;     ///< in run order, "model-free" last if present
-  std::vector<std::string> models;      ///< in catalogue order
-  std::vector<std::string> categories;  ///< in dataset order (without "all")
+  std::vector<std::string> methods;          ///< in run order, "model-free" last if present
+  std::vector<std::string> models;           ///< in catalogue order
+  std::vector<std::string> categories;       ///< in dataset order (without "all")
   ByMethod<RecognitionSummary> recognition;  ///< rates are fractions here, as evaluation gives
-  ByMethod<Table2> segmentation;        ///< [method][category][metric]
+  ByMethod<Table2> segmentation;             ///< [method][category][metric]
   ByMethod<MethodTiming> timing;
   std::vector<RunError> errors;
   AttributionCounts attribution;  ///< why instances were missed (report/attribution_table.hpp)
@@ -66,8 +66,7 @@ struct Aggregates {
 
 /// `categories` and `models` give the order of the tables (and which ones appear: a model or
 /// category with no ground-truth instance gets no recognition rate).
-Aggregates aggregate(const std::vector<SceneRecord>& records,
-                     const std::vector<std::string>& categories,
+Aggregates aggregate(const std::vector<SceneRecord>& records, const std::vector<std::string>& categories,
                      const std::vector<std::string>& models);
 
 nlohmann::json to_json(const Aggregates& a);

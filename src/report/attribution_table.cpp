@@ -17,9 +17,10 @@ const char* kAll = kAllCategories;  // "all", for models and categories alike
 
 /// "<lead>: c1 n1, c2 n2." over all categories of `method` (`empty` names the "" criterion);
 /// nothing when the method has no such instances.
-void criteria_sentence(std::ostringstream& md,
-                       const std::map<std::string, std::map<std::string, std::map<std::string, int>>>& criteria,
-                       const std::string& method, const char* lead, const char* empty) {
+void criteria_sentence(
+    std::ostringstream& md,
+    const std::map<std::string, std::map<std::string, std::map<std::string, int>>>& criteria,
+    const std::string& method, const char* lead, const char* empty) {
   auto crit = criteria.find(method);
   if (crit == criteria.end()) return;
   md << lead << ": ";
@@ -30,7 +31,7 @@ void criteria_sentence(std::ostringstream& md,
   }
   md << ".\n\n";
 }
-}
+}  // namespace
 
 AttributionCounts attribution_counts(const std::vector<SceneRecord>& records) {
   AttributionCounts a;
@@ -89,8 +90,8 @@ std::string attribution_markdown(const AttributionCounts& a, const std::vector<s
     std::vector<std::string> header{"stage"};
     header.insert(header.end(), cats.begin(), cats.end());
     md << md_header(header);
-    auto count = [&](const std::map<std::string, std::map<std::string, int>>& byCat,
-                     const std::string& cat, const std::string& key) {
+    auto count = [&](const std::map<std::string, std::map<std::string, int>>& byCat, const std::string& cat,
+                     const std::string& key) {
       auto c = byCat.find(cat);
       if (c == byCat.end()) return 0;
       auto s = c->second.find(key);

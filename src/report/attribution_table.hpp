@@ -20,8 +20,7 @@
 namespace modelseg {
 
 struct AttributionCounts {
-  std::map<std::string, std::map<std::string, std::map<std::string, std::map<std::string, int>>>>
-      counts;
+  std::map<std::string, std::map<std::string, std::map<std::string, std::map<std::string, int>>>> counts;
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> criteria;
   std::map<std::string, std::map<std::string, std::map<std::string, int>>> wrong_pose_criteria;
 };

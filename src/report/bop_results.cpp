@@ -18,18 +18,22 @@ namespace modelseg {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::string& method, const BopIds& ids) {
+std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::string& method,
+                            const BopIds& ids) {
   std::string out = "scene_id,im_id,obj_id,score,R,t,time\n";
   char buf[512];
   for (const auto& r : records) {
     if (r.method != method) continue;
     const BopIds::Image* im = ids.image(r.scene);
-    if (!im) throw InputError("BOP mapping of dataset " + ids.dataset + ": scene " + r.scene + " has no scene_id/im_id");
+    if (!im)
+      throw InputError("BOP mapping of dataset " + ids.dataset + ": scene " + r.scene +
+                       " has no scene_id/im_id");
     const double time = r.timings.empty() ? -1.0 : r.total().wall_s;
     for (const auto& h : r.hypotheses) {
       const Eigen::Matrix3d R = h.pose.linear();
       const Eigen::Vector3d t = h.pose.translation() * 1000.0;
-      std::snprintf(buf, sizeof buf, "%d,%d,%d,%.6f,%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f,%.6f %.6f %.6f,%.6f\n",
+      std::snprintf(buf, sizeof buf,
+                    "%d,%d,%d,%.6f,%.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f %.9f,%.6f %.6f %.6f,%.6f\n",
                     im->scene_id, im->im_id, ids.object(h.model), h.score, R(0, 0), R(0, 1), R(0, 2), R(1, 0),
                     R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2), t.x(), t.y(), t.z(), time);
       out += buf;
@@ -38,7 +42,8 @@ std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::
   return out;
 }
 
-std::vector<fs::path> export_bop_results(const fs::path& results_dir, const fs::path& out, const fs::path& dataset) {
+std::vector<fs::path> export_bop_results(const fs::path& results_dir, const fs::path& out,
+                                         const fs::path& dataset) {
   const fs::path file = results_dir / "results.json";
   const json results = read_results(results_dir);  // as compare reads it: complete and well-formed
   if (!results.contains("scenes") || !results["scenes"].is_array())
@@ -48,7 +53,8 @@ std::vector<fs::path> export_bop_results(const fs::path& results_dir, const fs::
   for (const auto& s : results["scenes"]) {
     records.push_back(scene_record_from_json(s, file.string()));
     const std::string& m = records.back().method;
-    if (m != kModelFreeMethod && std::find(methods.begin(), methods.end(), m) == methods.end()) methods.push_back(m);
+    if (m != kModelFreeMethod && std::find(methods.begin(), methods.end(), m) == methods.end())
+      methods.push_back(m);
   }
   fs::path root = dataset;
   if (root.empty()) {
@@ -59,13 +65,15 @@ std::vector<fs::path> export_bop_results(const fs::path& results_dir, const fs::
   const Catalog catalog = load_catalog(catalog_file);
   const BopIds ids = bop_ids_for(load_dataset(root, catalog), catalog);
   if (ids.dataset.find('_') != std::string::npos || ids.dataset.empty())
-    throw InputError(root / "bop.json", "dataset name \"" + ids.dataset +
-                                           "\" is empty or has an underscore, which BOP file names cannot hold");
+    throw InputError(root / "bop.json",
+                     "dataset name \"" + ids.dataset +
+                         "\" is empty or has an underscore, which BOP file names cannot hold");
   fs::create_directories(out);
   std::vector<fs::path> written;
   for (const auto& m : methods) {
     if (m.find('_') != std::string::npos)
-      throw InputError("export-bop: method name \"" + m + "\" has an underscore, which BOP file names cannot hold");
+      throw InputError("export-bop: method name \"" + m +
+                       "\" has an underscore, which BOP file names cannot hold");
     const fs::path target = out / (m + "_" + ids.dataset + "-" + ids.split + ".csv");
     write_text_atomic(target, bop_results_csv(records, m, ids));
     written.push_back(target);

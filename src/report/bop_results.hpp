@@ -21,7 +21,8 @@ namespace modelseg {
 
 /// The CSV text of one method's records (rows in record order, then hypothesis order). Scenes
 /// the mapping does not know are an InputError.
-std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::string& method, const BopIds& ids);
+std::string bop_results_csv(const std::vector<SceneRecord>& records, const std::string& method,
+                            const BopIds& ids);
 
 /// `modelseg export-bop RESULTS_DIR --out DIR`: reads RESULTS_DIR/results.json, finds the
 /// dataset (`dataset` if given, else the run's configured one, else the bundled one) for the

@@ -127,8 +127,9 @@ Comparison compare_results(const nlohmann::json& baseline, const nlohmann::json&
                            const Tolerances& tolerances = {});
 
 /// DIR/results.json, or the file itself when `dir_or_file` is a file: the one reader of a
-/// results folder (`compare`, `export-bop`). InputError naming the file for a malformed one (a gated rate or score that is not a finite number, e.g. null) or
-/// for a folder whose outputs were left incomplete (core/output_set.hpp).
+/// results folder (`compare`, `export-bop`). InputError naming the file for a malformed one (a gated rate or
+/// score that is not a finite number, e.g. null) or for a folder whose outputs were left incomplete
+/// (core/output_set.hpp).
 nlohmann::json read_results(const std::filesystem::path& dir_or_file);
 
 /// The dotted keys in which two configurations differ, "key: before -> after", sorted.

@@ -77,13 +77,13 @@ std::string console_summary(const Aggregates& a, const PaperResults* paper, cons
     s << left(m, 16) << pad(format_fixed(t->second.total_mean.wall_s, 3), 10) << " / "
       << format_fixed(t->second.total_mean.cpu_s, 3) << "  (" << t->second.scenes << " scenes)\n";
   }
-  s << "\n" << run.scenes << " scenes, " << run.records << " records ("
-    << run.resumed << " resumed, " << run.failed << " failed)\n";
+  s << "\n"
+    << run.scenes << " scenes, " << run.records << " records (" << run.resumed << " resumed, " << run.failed
+    << " failed)\n";
   for (const auto& e : a.errors) s << "  FAILED " << e.scene << " " << e.method << ": " << e.error << "\n";
   for (const auto& w : warnings) s << "  warning: " << w << "\n";
   s << "scoring: " << format_fixed(run.scoring_wall_s, 2) << " s, "
-    << format_fixed(run.wall_s > 0 ? 100.0 * run.scoring_wall_s / run.wall_s : 0.0, 2)
-    << " % of the run\n";
+    << format_fixed(run.wall_s > 0 ? 100.0 * run.scoring_wall_s / run.wall_s : 0.0, 2) << " % of the run\n";
   s << "wall time: " << format_fixed(run.wall_s, 1) << " s (" << clock_text(run.wall_s) << ")\n";
   s << "results: " << out << "/results.json, report.md\n";
   return s.str();

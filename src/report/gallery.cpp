@@ -10,13 +10,12 @@
 
 namespace modelseg {
 
-std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken,
-                               int per_stage, const std::function<bool(int)>& shown) {
+std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken, int per_stage,
+                               const std::function<bool(int)>& shown) {
   std::vector<int> picks;
   for (int id : record.matching.missed) {
     const auto a = record.attribution.find(id);
-    if (a == record.attribution.end() || a->second.stage.empty() || a->second.stage == "found")
-      continue;
+    if (a == record.attribution.end() || a->second.stage.empty() || a->second.stage == "found") continue;
     if (shown && !shown(id)) continue;
     int& n = taken[a->second.stage];
     if (n >= per_stage) continue;
@@ -83,15 +82,15 @@ RgbImage gallery_crop(const RgbImage& colour, const LabelImage& truth, int id,
 }
 
 void add_gallery_entries(const std::filesystem::path& out_dir, const SceneRecord& record,
-                         const RecognitionDiagnostics& diagnostics,
-                         const std::vector<std::uint8_t>& colour, const GroundTruth& truth,
-                         const LabelImage& truth_labels, const ScoringModels& models,
-                         std::map<std::string, int>& taken, std::vector<GalleryEntry>& entries) {
+                         const RecognitionDiagnostics& diagnostics, const std::vector<std::uint8_t>& colour,
+                         const GroundTruth& truth, const LabelImage& truth_labels,
+                         const ScoringModels& models, std::map<std::string, int>& taken,
+                         std::vector<GalleryEntry>& entries) {
   std::set<int> labelled;
   for (std::uint32_t l : truth_labels)
     if (l != 0) labelled.insert(int(l));
-  const std::vector<int> picks = gallery_picks(record, taken, kGalleryPerStage,
-                                               [&](int id) { return labelled.count(id) > 0; });
+  const std::vector<int> picks =
+      gallery_picks(record, taken, kGalleryPerStage, [&](int id) { return labelled.count(id) > 0; });
   if (picks.empty()) return;
   const auto& cam = truth.camera;
   const RgbImage image{cam.width, cam.height, colour};
@@ -153,15 +152,14 @@ std::string gallery_markdown(const std::vector<GalleryEntry>& entries,
         if (!header) md << "### " << m << "\n\n";
         header = true;
         std::ostringstream caption;
-        caption << "`" << e.stage << "`" << (e.criterion.empty() ? "" : " (" + e.criterion + ")")
-                << ": " << e.scene << ", instance " << e.instance << " (" << e.model << "); ";
+        caption << "`" << e.stage << "`" << (e.criterion.empty() ? "" : " (" + e.criterion + ")") << ": "
+                << e.scene << ", instance " << e.instance << " (" << e.model << "); ";
         if (e.nearest_model.empty())
           caption << "no hypothesis";
         else
           caption << "nearest hypothesis: " << e.nearest_model << ", centre "
                   << std::lround(1000.0 * e.nearest_distance) << " mm away";
-        md << "![" << e.scene << " " << e.instance << "](" << e.file << ") " << caption.str()
-           << "\n\n";
+        md << "![" << e.scene << " " << e.instance << "](" << e.file << ") " << caption.str() << "\n\n";
       }
   }
   return md.str();

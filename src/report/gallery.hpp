@@ -27,18 +27,18 @@ inline constexpr int kGalleryMargin = 12;   ///< pixels around the instance
 
 struct GalleryEntry {
   std::string method, scene, model, stage, criterion;
-  int instance = 0;            ///< ground-truth instance id
-  std::string nearest_model;   ///< model of the hypothesis drawn ("" when the method made none)
-  double nearest_distance = 0; ///< m, its model centre to the instance's
-  std::string file;            ///< the crop, relative to the output folder
+  int instance = 0;             ///< ground-truth instance id
+  std::string nearest_model;    ///< model of the hypothesis drawn ("" when the method made none)
+  double nearest_distance = 0;  ///< m, its model centre to the instance's
+  std::string file;             ///< the crop, relative to the output folder
 };
 
 /// The missed instances of `record` to show: ids in record.matching.missed whose attribution
 /// stage is known and not "found", ascending, while taken[stage] < per_stage (updated); with
 /// `shown`, only the ids it accepts (the runner: instances with at least one labelled pixel,
 /// since a fully hidden one has nothing to crop).
-std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken,
-                               int per_stage, const std::function<bool(int)>& shown = {});
+std::vector<int> gallery_picks(const SceneRecord& record, std::map<std::string, int>& taken, int per_stage,
+                               const std::function<bool(int)>& shown = {});
 
 struct PosedModel {
   std::string model;
@@ -68,10 +68,10 @@ RgbImage gallery_crop(const RgbImage& colour, const LabelImage& truth, int id,
 /// Picks, draws and writes (DIR/gallery/<scene>.<method>.<id>.png) the crops of one scored
 /// record, appending their entries. `colour` is the scene's colour image (3 bytes per pixel).
 void add_gallery_entries(const std::filesystem::path& out_dir, const SceneRecord& record,
-                         const RecognitionDiagnostics& diagnostics,
-                         const std::vector<std::uint8_t>& colour, const GroundTruth& truth,
-                         const LabelImage& truth_labels, const ScoringModels& models,
-                         std::map<std::string, int>& taken, std::vector<GalleryEntry>& entries);
+                         const RecognitionDiagnostics& diagnostics, const std::vector<std::uint8_t>& colour,
+                         const GroundTruth& truth, const LabelImage& truth_labels,
+                         const ScoringModels& models, std::map<std::string, int>& taken,
+                         std::vector<GalleryEntry>& entries);
 
 /// Removes the files in DIR/gallery/ that no entry names (crops of an earlier run into the same
 /// folder, which a run that draws fewer or other crops would otherwise leave behind), so that

@@ -13,12 +13,18 @@ namespace {
 Rgb hsv(double h, double s, double v) {
   const double c = v * s, hp = std::fmod(h, 1.0) * 6.0, x = c * (1.0 - std::fabs(std::fmod(hp, 2.0) - 1.0));
   double r = 0, g = 0, b = 0;
-  if (hp < 1) r = c, g = x;
-  else if (hp < 2) r = x, g = c;
-  else if (hp < 3) g = c, b = x;
-  else if (hp < 4) g = x, b = c;
-  else if (hp < 5) r = x, b = c;
-  else r = c, b = x;
+  if (hp < 1)
+    r = c, g = x;
+  else if (hp < 2)
+    r = x, g = c;
+  else if (hp < 3)
+    g = c, b = x;
+  else if (hp < 4)
+    g = x, b = c;
+  else if (hp < 5)
+    r = x, b = c;
+  else
+    r = c, b = x;
   const double m = v - c;
   auto byte = [&](double u) { return std::uint8_t(std::lround(255.0 * (u + m))); };
   return {byte(r), byte(g), byte(b)};
@@ -33,9 +39,8 @@ Rgb palette_colour(std::uint32_t i) {
 }
 
 Rgb model_colour(int model_index, int ordinal) {
-  static const Rgb base[] = {{230, 25, 75},  {60, 180, 75},  {255, 225, 25}, {0, 130, 200},
-                             {245, 130, 48}, {145, 30, 180}, {70, 240, 240}, {240, 50, 230},
-                             {210, 245, 60}, {250, 190, 212}};
+  static const Rgb base[] = {{230, 25, 75},  {60, 180, 75},  {255, 225, 25}, {0, 130, 200},  {245, 130, 48},
+                             {145, 30, 180}, {70, 240, 240}, {240, 50, 230}, {210, 245, 60}, {250, 190, 212}};
   const Rgb c = base[std::size_t(model_index) % (sizeof base / sizeof base[0])];
   const double scale = 1.0 - 0.3 * (ordinal % 3) / 2.0;  // 1, 0.85, 0.7
   return {std::uint8_t(c[0] * scale), std::uint8_t(c[1] * scale), std::uint8_t(c[2] * scale)};
@@ -102,13 +107,13 @@ PixelBox label_box(const std::vector<std::uint32_t>& labels, int width, int heig
       b.x1 = std::max(b.x1, x + 1), b.y1 = std::max(b.y1, y + 1);
     }
   if (b.x1 <= b.x0) return PixelBox{0, 0, width, height};
-  return PixelBox{std::max(0, b.x0 - margin), std::max(0, b.y0 - margin),
-                  std::min(width, b.x1 + margin), std::min(height, b.y1 + margin)};
+  return PixelBox{std::max(0, b.x0 - margin), std::max(0, b.y0 - margin), std::min(width, b.x1 + margin),
+                  std::min(height, b.y1 + margin)};
 }
 
 RgbImage crop(const RgbImage& image, const PixelBox& box) {
-  if (box.x0 < 0 || box.y0 < 0 || box.x1 > image.width || box.y1 > image.height ||
-      box.width() <= 0 || box.height() <= 0)
+  if (box.x0 < 0 || box.y0 < 0 || box.x1 > image.width || box.y1 > image.height || box.width() <= 0 ||
+      box.height() <= 0)
     throw std::invalid_argument("crop: box outside the image");
   RgbImage out{box.width(), box.height(), {}};
   out.rgb.resize(3 * std::size_t(out.width) * out.height);
@@ -118,8 +123,7 @@ RgbImage crop(const RgbImage& image, const PixelBox& box) {
   return out;
 }
 
-std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth, int width,
-                                         int height) {
+std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth, int width, int height) {
   if (truth.size() != std::size_t(width) * std::size_t(height))
     throw std::invalid_argument("truth_boundary: labels size is not width x height");
   std::vector<std::uint8_t> edge(truth.size(), 0);
@@ -129,15 +133,14 @@ std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth
       const std::uint32_t i = truth[p];
       if (i == 0) continue;
       const bool border = x == 0 || y == 0 || x == width - 1 || y == height - 1;
-      edge[p] = border || truth[p - 1] != i || truth[p + 1] != i || truth[p - width] != i ||
-                truth[p + width] != i;
+      edge[p] =
+          border || truth[p - 1] != i || truth[p + 1] != i || truth[p - width] != i || truth[p + width] != i;
     }
   return edge;
 }
 
 std::vector<std::uint8_t> miss_outline(const std::vector<std::uint32_t>& truth,
-                                       const std::vector<std::uint32_t>& explained, int width,
-                                       int height) {
+                                       const std::vector<std::uint32_t>& explained, int width, int height) {
   if (explained.size() != truth.size())
     throw std::invalid_argument("miss_outline: truth and explained differ in size");
   std::vector<std::uint8_t> out = truth_boundary(truth, width, height);
@@ -176,8 +179,8 @@ std::string panel_legend_markdown(const std::vector<std::string>& models, const 
     md += "| " + models[m] + " |";
     for (int k = 0; k < kLegendShades; ++k) {
       const std::string hex = hex_colour(model_colour(int(m), k));
-      md += " ![" + hex + "](" + swatch_dir + "/" + file_safe(models[m]) + "-" +
-            std::to_string(k + 1) + ".png) `" + hex + "` |";
+      md += " ![" + hex + "](" + swatch_dir + "/" + file_safe(models[m]) + "-" + std::to_string(k + 1) +
+            ".png) `" + hex + "` |";
     }
     md += "\n";
   }
@@ -192,13 +195,11 @@ void write_legend_swatches(const std::filesystem::path& dir, const std::vector<s
       const Rgb c = model_colour(int(m), k);
       std::vector<std::uint8_t> rgb(3 * kSide * kSide);
       for (std::size_t p = 0; p < rgb.size(); p += 3) std::copy(c.begin(), c.end(), rgb.begin() + p);
-      write_png_rgb8(dir / (file_safe(models[m]) + "-" + std::to_string(k + 1) + ".png"), kSide,
-                     kSide, rgb);
+      write_png_rgb8(dir / (file_safe(models[m]) + "-" + std::to_string(k + 1) + ".png"), kSide, kSide, rgb);
     }
 }
 
-void write_panel_png(const std::filesystem::path& file, const std::vector<RgbImage>& panels,
-                     int factor) {
+void write_panel_png(const std::filesystem::path& file, const std::vector<RgbImage>& panels, int factor) {
   std::vector<RgbImage> small;
   for (const auto& p : panels) small.push_back(factor > 1 ? subsample(p, factor) : p);
   const RgbImage all = side_by_side(small, 4);

@@ -37,9 +37,8 @@ Rgb model_colour(int model_index, int ordinal);
 
 /// Colours a labelling: 0 -> black, else colour_of(label); `valid` (may be empty) blacks out
 /// invalid points. std::invalid_argument if sizes do not match.
-RgbImage colour_labels(const std::vector<std::uint32_t>& labels,
-                       const std::vector<std::uint8_t>& valid, int width, int height,
-                       const std::function<Rgb(std::uint32_t)>& colour_of);
+RgbImage colour_labels(const std::vector<std::uint32_t>& labels, const std::vector<std::uint8_t>& valid,
+                       int width, int height, const std::function<Rgb(std::uint32_t)>& colour_of);
 
 /// Every `factor`-th pixel in both directions (factor >= 1).
 RgbImage subsample(const RgbImage& image, int factor);
@@ -69,8 +68,7 @@ RgbImage crop(const RgbImage& image, const PixelBox& box);
 
 /// Boundary pixels of ground-truth instances: pixel p with truth[p] = i != 0 where a
 /// 4-neighbour has a truth label other than i, or p is on the image border.
-std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth, int width,
-                                         int height);
+std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth, int width, int height);
 
 /// The miss outline of a method column: the boundary pixels p of instance i = truth[p] (see
 /// truth_boundary) where the method did not explain p as i, i.e. explained[p] != i, with
@@ -78,8 +76,7 @@ std::vector<std::uint8_t> truth_boundary(const std::vector<std::uint32_t>& truth
 /// point is unexplained or its hypothesis matched no instance). A perfect labelling
 /// (explained == truth) has no outline pixel; a missed instance has its whole boundary.
 std::vector<std::uint8_t> miss_outline(const std::vector<std::uint32_t>& truth,
-                                       const std::vector<std::uint32_t>& explained, int width,
-                                       int height);
+                                       const std::vector<std::uint32_t>& explained, int width, int height);
 
 /// Paints `colour` where mask[p] != 0 (mask is width x height of the image).
 void paint_mask(RgbImage& image, const std::vector<std::uint8_t>& mask, Rgb colour);
@@ -99,7 +96,6 @@ void write_legend_swatches(const std::filesystem::path& dir, const std::vector<s
 std::string file_safe(const std::string& name);
 
 /// Writes the panels side by side, each subsampled by `factor`, as a PNG, atomically.
-void write_panel_png(const std::filesystem::path& file, const std::vector<RgbImage>& panels,
-                     int factor);
+void write_panel_png(const std::filesystem::path& file, const std::vector<RgbImage>& panels, int factor);
 
 }  // namespace modelseg

@@ -32,8 +32,7 @@ PaperResults load_paper_results(const fs::path& file) {
         const auto v = values.get<std::vector<double>>();
         if (v.size() != p.categories.size())
           throw bad("figure6." + method + "." + model + " has " + std::to_string(v.size()) +
-                    " values, expected one per category (" + std::to_string(p.categories.size()) +
-                    ")");
+                    " values, expected one per category (" + std::to_string(p.categories.size()) + ")");
         for (std::size_t c = 0; c < v.size(); ++c) p.figure6[method][model][p.categories[c]] = v[c];
       }
     for (const auto& [method, models] : j.at("table1").items())

@@ -128,18 +128,21 @@ std::string table1_csv(const Aggregates& a, const PaperResults* paper) {
     if (any) t.add(row);  // a model neither the run nor the paper has
   };
   for (const auto& model : a.models)
-    add(model, [&](const std::string& m) { return rate(a, m, model, kAllCategories); },
+    add(
+        model, [&](const std::string& m) { return rate(a, m, model, kAllCategories); },
         [&](const std::string& m) {
           const auto* rows = paper_table1(paper, m);
           return rows ? paper_value(*rows, model) : kNaN;
         });
-  add(kAverageModel, [&](const std::string& m) { return rate(a, m, kAverageModel, kAllCategories); },
+  add(
+      kAverageModel, [&](const std::string& m) { return rate(a, m, kAverageModel, kAllCategories); },
       [&](const std::string& m) {
         const auto* rows = paper_table1(paper, m);
         return rows ? paper_mean_of_rows(*rows) : kNaN;
       });
   if (paper)
-    add(kPrintedAverageRow, [&](const std::string&) { return kNaN; },
+    add(
+        kPrintedAverageRow, [&](const std::string&) { return kNaN; },
         [&](const std::string& m) {
           const auto* rows = paper_table1(paper, m);
           return rows ? paper_value(*rows, kAverageModel) : kNaN;
@@ -182,13 +185,12 @@ std::string run_section(const Aggregates& a, const PaperResults* paper, const js
   md << md_row({"version", text_of(run, "version") + " (commit " + text_of(run, "git_commit") + ")"});
   md << md_row({"date", text_of(run, "date")});
   if (run.contains("machine"))
-    md << md_row({"machine", text_of(run["machine"], "hostname") + ", " +
-                                 text_of(run["machine"], "cores") + " cores, " +
-                                 text_of(run, "threads") + " threads"});
+    md << md_row({"machine", text_of(run["machine"], "hostname") + ", " + text_of(run["machine"], "cores") +
+                                 " cores, " + text_of(run, "threads") + " threads"});
   if (run.contains("dataset"))
-    md << md_row({"dataset", text_of(run["dataset"], "path") + " (" +
-                                 text_of(run["dataset"], "scenes") + " scenes, sha256 " +
-                                 text_of(run["dataset"], "checksum").substr(0, 16) + "...)"});
+    md << md_row({"dataset", text_of(run["dataset"], "path") + " (" + text_of(run["dataset"], "scenes") +
+                                 " scenes, sha256 " + text_of(run["dataset"], "checksum").substr(0, 16) +
+                                 "...)"});
   std::string mlist;
   for (const auto& m : a.methods) mlist += (mlist.empty() ? "" : ", ") + m;
   md << md_row({"methods", mlist});
@@ -200,8 +202,8 @@ std::string run_section(const Aggregates& a, const PaperResults* paper, const js
               " scene records resumed from an earlier run; the timings below are theirs)";
     md << md_row({"wall time of this run", wall});
   }
-  std::string share = format_fixed(100.0 * a.scoring_share, 2) +
-                      " % of the methods', segmentation's and scoring's time";
+  std::string share =
+      format_fixed(100.0 * a.scoring_share, 2) + " % of the methods', segmentation's and scoring's time";
   if (run.contains("scoring_share_of_wall") && run["scoring_share_of_wall"].is_number())
     share += "; " + format_fixed(100.0 * run["scoring_share_of_wall"].get<double>(), 2) +
              " % of this run's wall time";
@@ -246,9 +248,9 @@ std::string table1_section(const Aggregates& a, const PaperResults* paper) {
           const auto* rows = paper_table1(paper, m);
           double p = kNaN;
           if (rows)
-            p = printed ? paper_value(*rows, kAverageModel)
-                        : model == kAverageModel ? paper_mean_of_rows(*rows)
-                                                 : paper_value(*rows, model);
+            p = printed                  ? paper_value(*rows, kAverageModel)
+                : model == kAverageModel ? paper_mean_of_rows(*rows)
+                                         : paper_value(*rows, model);
           cells.push_back(pct(p));
           cells.push_back(diff(v, p));
         }
@@ -272,7 +274,8 @@ std::string table1_section(const Aggregates& a, const PaperResults* paper) {
 }
 
 /// The paper's Figure 6: recognition rate per model and category, per method.
-std::string figure6_section(const Aggregates& a, const PaperResults* paper, const std::vector<std::string>& figures) {
+std::string figure6_section(const Aggregates& a, const PaperResults* paper,
+                            const std::vector<std::string>& figures) {
   std::ostringstream md;
   const auto methods = real_methods(a);
   md << "## Recognition rate per model and category (the paper's Figure 6)\n\n";
@@ -310,8 +313,8 @@ std::string detections_section(const Aggregates& a) {
   std::ostringstream md;
   const auto methods = real_methods(a);
   md << "## Detections\n\n";
-  md << md_header({"method", "category", "scenes", "hypotheses", "true positives",
-                   "false positives", "false positives / scene", "precision", "confusions"});
+  md << md_header({"method", "category", "scenes", "hypotheses", "true positives", "false positives",
+                   "false positives / scene", "precision", "confusions"});
   for (const auto& m : methods) {
     std::vector<std::string> cats = a.categories;
     cats.push_back(kAllCategories);
@@ -352,16 +355,13 @@ std::string segmentation_section(const Aggregates& a) {
     for (const auto& [m, byCat] : a.segmentation)
       for (const auto& [c, byMetric] : byCat)
         for (const auto& [metric, v] : byMetric)
-          if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end())
-            metrics.push_back(metric);
+          if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) metrics.push_back(metric);
     // evaluation's order where it knows the metric.
     std::vector<std::string> ordered;
     for (const auto& mv : metric_values(SegmentationScores{}))
-      if (std::find(metrics.begin(), metrics.end(), mv.name) != metrics.end())
-        ordered.push_back(mv.name);
+      if (std::find(metrics.begin(), metrics.end(), mv.name) != metrics.end()) ordered.push_back(mv.name);
     for (const auto& metric : metrics)
-      if (std::find(ordered.begin(), ordered.end(), metric) == ordered.end())
-        ordered.push_back(metric);
+      if (std::find(ordered.begin(), ordered.end(), metric) == ordered.end()) ordered.push_back(metric);
     if (ordered.empty()) {
       md << "No segmentation scores.\n\n";
     } else {
@@ -465,7 +465,8 @@ std::string errors_section(const Aggregates& a) {
 }
 
 /// The paper's Figure 7: the per-scene panels with their legend.
-std::string panels_section(const Aggregates& a, const std::vector<std::string>& figures, const std::string& legend) {
+std::string panels_section(const Aggregates& a, const std::vector<std::string>& figures,
+                           const std::string& legend) {
   std::ostringstream md;
   const auto methods = real_methods(a);
   bool panels = false;
@@ -496,15 +497,9 @@ std::string panels_section(const Aggregates& a, const std::vector<std::string>& 
 
 std::string report_markdown(const Aggregates& a, const PaperResults* paper, const json& run,
                             const std::vector<std::string>& figures, const std::string& legend) {
-  return run_section(a, paper, run) +
-         table1_section(a, paper) +
-         figure6_section(a, paper, figures) +
-         detections_section(a) +
-         segmentation_section(a) +
-         timings_section(a, paper) +
-         diagnostics_sections(a) +
-         errors_section(a) +
-         panels_section(a, figures, legend);
+  return run_section(a, paper, run) + table1_section(a, paper) + figure6_section(a, paper, figures) +
+         detections_section(a) + segmentation_section(a) + timings_section(a, paper) +
+         diagnostics_sections(a) + errors_section(a) + panels_section(a, figures, legend);
 }
 
 }  // namespace modelseg

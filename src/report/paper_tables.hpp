@@ -30,9 +30,8 @@ std::string figure6_csv(const Aggregates& a, const PaperResults* paper);
 /// `run` is results.json's "run" block (version, git_commit, date, machine, dataset, wall_s,
 /// ...); `figures` lists the figure files written beside report.md (relative paths); `legend`
 /// (markdown, may be empty) is the panels' colour legend (panel_legend_markdown).
-std::string report_markdown(const Aggregates& a, const PaperResults* paper,
-                            const nlohmann::json& run, const std::vector<std::string>& figures,
-                            const std::string& legend = "");
+std::string report_markdown(const Aggregates& a, const PaperResults* paper, const nlohmann::json& run,
+                            const std::vector<std::string>& figures, const std::string& legend = "");
 
 /// The paper's value for a model (name matched loosely) or NaN.
 double paper_value(const std::map<std::string, double>& by_model, const std::string& model);

@@ -15,8 +15,8 @@ class Progress {
   /// A step of scene number `index` (0-based) starts.
   void start(int index, const std::string& scene, const std::string& step);
   /// The step finished (status "ok", "failed: ...", "resumed").
-  void done(int index, const std::string& scene, const std::string& step,
-            const std::string& status, double seconds);
+  void done(int index, const std::string& scene, const std::string& step, const std::string& status,
+            double seconds);
   /// Every step of scene `index` is done.
   void scene_finished(int index);
   /// Ends the bar (a newline on a terminal).

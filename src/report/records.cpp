@@ -84,14 +84,11 @@ struct Fields {
   Fields sub(const json& e, const std::string& name) const { return {e, source, where + "." + name}; }
 };
 
-StageTiming timing_from(const Fields& f) {
-  return {f.str("stage"), f.num("wall_s"), f.num("cpu_s")};
-}
-
+StageTiming timing_from(const Fields& f) { return {f.str("stage"), f.num("wall_s"), f.num("cpu_s")}; }
 
 json errors_json(const PoseErrors& e) {
-  return {{"te", e.te}, {"re", e.re}, {"add", e.add}, {"adds", e.adds}, {"mssd", e.mssd},
-          {"te_at_best_re", e.te_at_best_re}};
+  return {{"te", e.te},     {"re", e.re},     {"add", e.add},
+          {"adds", e.adds}, {"mssd", e.mssd}, {"te_at_best_re", e.te_at_best_re}};
 }
 
 PoseErrors errors_from(const Fields& f) {
@@ -154,8 +151,7 @@ std::vector<std::string> strings_from(const Fields& f, const char* key) {
 }
 
 json matching_json(const SceneMatching& m) {
-  json instances = json::array(), matches = json::array(), confusions = json::array(),
-       pairs = json::array();
+  json instances = json::array(), matches = json::array(), confusions = json::array(), pairs = json::array();
   for (const auto& i : m.instances) instances.push_back({{"id", i.id}, {"model", i.model}});
   for (const auto& x : m.matches)
     matches.push_back({{"hypothesis", x.hypothesis},
@@ -169,15 +165,11 @@ json matching_json(const SceneMatching& m) {
                           {"instance_model", c.instance_model},
                           {"centre_distance", c.centre_distance}});
   for (const auto& p : m.pairs)
-    pairs.push_back({{"hypothesis", p.hypothesis},
-                     {"instance_id", p.instance_id},
-                     {"errors", errors_json(p.errors)}});
-  return {{"instances", instances},
-          {"hypothesis_models", m.hypothesis_models},
-          {"matches", matches},
-          {"false_positives", m.false_positives},
-          {"missed", m.missed},
-          {"confusions", confusions},
+    pairs.push_back(
+        {{"hypothesis", p.hypothesis}, {"instance_id", p.instance_id}, {"errors", errors_json(p.errors)}});
+  return {{"instances", instances}, {"hypothesis_models", m.hypothesis_models},
+          {"matches", matches},     {"false_positives", m.false_positives},
+          {"missed", m.missed},     {"confusions", confusions},
           {"pairs", pairs}};
 }
 
@@ -203,7 +195,6 @@ SceneMatching matching_from(const Fields& f) {
   });
   return m;
 }
-
 
 Hypothesis hypothesis_from(const Fields& h) {
   Hypothesis out;
@@ -254,16 +245,11 @@ std::map<int, InstanceAttribution> attribution_from(const Fields& f) {
 }  // namespace
 
 json hypothesis_json(const Hypothesis& h) {
-  return {{"model", h.model},
-          {"pose", pose_to_json(h.pose)},
-          {"score", h.score},
-          {"correspondences", h.correspondences},
-          {"supported", h.supported},
-          {"unsupported", h.unsupported},
-          {"conflicts", h.conflicts},
-          {"visible", h.visible},
-          {"explained", h.explained},
-          {"accepted", h.accepted}};
+  return {{"model", h.model},         {"pose", pose_to_json(h.pose)},
+          {"score", h.score},         {"correspondences", h.correspondences},
+          {"supported", h.supported}, {"unsupported", h.unsupported},
+          {"conflicts", h.conflicts}, {"visible", h.visible},
+          {"explained", h.explained}, {"accepted", h.accepted}};
 }
 
 json to_json(const SceneRecord& r) {

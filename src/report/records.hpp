@@ -29,20 +29,20 @@ inline constexpr const char* kModelFreeMethod = "model-free";
 struct SceneRecord {
   std::string scene, category, method;
   bool ok = true;
-  std::string error;                       ///< what went wrong when !ok
-  std::string config_hash;                 ///< sha256 of the effective config (for --resume)
+  std::string error;        ///< what went wrong when !ok
+  std::string config_hash;  ///< sha256 of the effective config (for --resume)
   std::vector<std::string> warnings;
-  std::vector<Hypothesis> hypotheses;      ///< the method's accepted hypotheses
+  std::vector<Hypothesis> hypotheses;  ///< the method's accepted hypotheses
   /// Every ground-truth instance, match, false positive, confusion and same-model pair error.
   /// For a failed scene: the instances (all missed) when the ground truth could be read.
   SceneMatching matching;
-  std::map<int, double> visible_fraction;  ///< ground-truth instance id -> visible fraction
+  std::map<int, double> visible_fraction;      ///< ground-truth instance id -> visible fraction
   std::map<std::string, double> segmentation;  ///< segmentation metric -> value (this scene)
-  std::map<int, double> instance_iou;      ///< ground-truth instance id -> IoU with the method
+  std::map<int, double> instance_iou;          ///< ground-truth instance id -> IoU with the method
   /// Ground-truth instance id -> the stage where the method lost it (evaluation/attribution.hpp);
   /// empty for the model-free segmentation, a failed scene, or a record written before it existed.
   std::map<int, InstanceAttribution> attribution;
-  std::vector<StageTiming> timings;        ///< the method's own stages
+  std::vector<StageTiming> timings;          ///< the method's own stages
   StageTiming scoring{"scoring", 0.0, 0.0};  ///< time the harness spent scoring it
 
   /// Sum of the method's stage timings (wall, cpu).

@@ -64,11 +64,10 @@ void draw_scene_panel(const ScenePanel& scene, const fs::path& file, int subsamp
     const bool has_record = r != records.end();
     panels.push_back(colour_labels(
         l->second, valid, w, h,
-        hypothesis_colours(has_record ? r->second->hypotheses : std::vector<Hypothesis>{},
-                           scene.models)));
+        hypothesis_colours(has_record ? r->second->hypotheses : std::vector<Hypothesis>{}, scene.models)));
     // The instance each point was explained as (0: unexplained or by an unmatched hypothesis).
-    const auto assignment = has_record ? label_assignment(r->second->matching)
-                                       : std::map<std::uint32_t, std::uint32_t>{};
+    const auto assignment =
+        has_record ? label_assignment(r->second->matching) : std::map<std::uint32_t, std::uint32_t>{};
     std::vector<std::uint32_t> explained(l->second.size(), 0);
     for (std::size_t p = 0; p < explained.size(); ++p)
       if (auto a = assignment.find(l->second[p]); a != assignment.end()) explained[p] = a->second;

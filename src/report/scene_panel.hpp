@@ -17,11 +17,11 @@ namespace modelseg {
 
 struct ScenePanel {
   const GroundTruth* truth = nullptr;
-  const LabelImage* truth_labels = nullptr;     ///< instance id per pixel
+  const LabelImage* truth_labels = nullptr;          ///< instance id per pixel
   const std::vector<std::uint8_t>* valid = nullptr;  ///< 1 = finite point
   const std::vector<std::uint8_t>* rgb = nullptr;    ///< colour image, 3 bytes per pixel
-  std::vector<std::string> models;   ///< catalogue order (decides the colours)
-  std::vector<std::string> methods;  ///< the columns after the model-free segments, run order
+  std::vector<std::string> models;                   ///< catalogue order (decides the colours)
+  std::vector<std::string> methods;                  ///< the columns after the model-free segments, run order
   /// Labels per pixel by method (kModelFreeMethod: the segments); a missing one is drawn black.
   std::map<std::string, std::vector<std::uint32_t>> labels;
   std::map<std::string, const SceneRecord*> records;  ///< by method (the hypotheses' models)

@@ -39,7 +39,10 @@ const Confusion* confusion_of_hypothesis(const SceneMatching& m, int h) {
 }  // namespace
 
 std::vector<MetricValue> pose_error_values(const PoseErrors& e) {
-  return {{"te", e.te, "m"}, {"re", e.re, "rad"}, {"add", e.add, "m"}, {"adds", e.adds, "m"},
+  return {{"te", e.te, "m"},
+          {"re", e.re, "rad"},
+          {"add", e.add, "m"},
+          {"adds", e.adds, "m"},
           {"mssd", e.mssd, "m"}};
 }
 
@@ -51,8 +54,8 @@ std::string segmentation_unit(const std::string& metric) {
 }
 
 std::string instances_csv(const std::vector<SceneRecord>& records) {
-  CsvTable t({"method", "category", "scene", "instance", "model", "metric", "value", "unit",
-              "stage", "criterion"});
+  CsvTable t(
+      {"method", "category", "scene", "instance", "model", "metric", "value", "unit", "stage", "criterion"});
   for_each_record(records, [&](const SceneRecord& r) {
     if (r.method == kModelFreeMethod) return;
     for (const auto& inst : r.matching.instances) {
@@ -60,8 +63,8 @@ std::string instances_csv(const std::vector<SceneRecord>& records) {
       const std::string stage = at == r.attribution.end() ? "" : at->second.stage;
       const std::string criterion = at == r.attribution.end() ? "" : at->second.criterion;
       auto row = [&](const std::string& metric, const std::string& value, const std::string& unit) {
-        t.add({r.method, r.category, r.scene, std::to_string(inst.id), inst.model, metric, value,
-               unit, stage, criterion});
+        t.add({r.method, r.category, r.scene, std::to_string(inst.id), inst.model, metric, value, unit, stage,
+               criterion});
       };
       if (auto v = r.visible_fraction.find(inst.id); v != r.visible_fraction.end())
         row("visible_fraction", num(v->second), "");
@@ -148,8 +151,8 @@ std::string detection_csv(const Aggregates& a) {
       t.add({method, cat, "false_positives", num(c.false_positives), "hypotheses"});
       t.add({method, cat, "missed", num(c.missed), "instances"});
       t.add({method, cat, "confusions", num(c.confusions), "hypotheses"});
-      t.add({method, cat, "false_positives_per_scene", num(c.false_positives_per_scene()),
-             "hypotheses/scene"});
+      t.add(
+          {method, cat, "false_positives_per_scene", num(c.false_positives_per_scene()), "hypotheses/scene"});
       t.add({method, cat, "precision", num(c.precision()), ""});
     }
   }

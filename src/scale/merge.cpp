@@ -4,11 +4,11 @@
 #include <map>
 #include <set>
 
-#include "scale/sweep.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/timer.hpp"
+#include "scale/sweep.hpp"
 
 namespace modelseg {
 namespace fs = std::filesystem;
@@ -54,13 +54,15 @@ void check_compatible(const std::vector<fs::path>& dirs, const std::vector<Shard
   }
   std::string missing;
   for (int k = 1; k <= first.shard.n; ++k)
-    if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(first.shard.n);
+    if (!seen.count(k))
+      missing += (missing.empty() ? "" : ", ") + std::to_string(k) + "/" + std::to_string(first.shard.n);
   if (!missing.empty()) fail(f0, "shards missing from the merge: " + missing);
 }
 
 /// Copies a file through a temporary and a rename (nothing half-written).
 void copy_atomic(const fs::path& from, const fs::path& to) {
-  write_file_atomic(to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
+  write_file_atomic(
+      to, [&](const fs::path& tmp) { fs::copy_file(from, tmp, fs::copy_options::overwrite_existing); });
 }
 
 }  // namespace
@@ -116,8 +118,9 @@ int merge_into(const std::vector<fs::path>& dirs, const fs::path& out, std::ostr
       }
     }
   if (any_panel && !panels_missing.empty())
-    throw InputError(panels_missing.front(), "missing, while other shards drew their scenes' panels; rerun the "
-                                             "shard with --resume");
+    throw InputError(panels_missing.front(),
+                     "missing, while other shards drew their scenes' panels; rerun the "
+                     "shard with --resume");
 
   // Plan every setting (checks the dataset is still the one the shards ran on).
   std::vector<RunUnit> units;
@@ -179,7 +182,8 @@ int merge_into(const std::vector<fs::path>& dirs, const fs::path& out, std::ostr
   } else {
     summary_out << bench_summary(units.front().plan, runs.front());
   }
-  progress_out << "merge: " << dirs.size() << " shards of " << first.shard.n << " into " << out.string() << "\n";
+  progress_out << "merge: " << dirs.size() << " shards of " << first.shard.n << " into " << out.string()
+               << "\n";
   summary_out << std::flush;
   return failed > 0 ? 1 : 0;
 }

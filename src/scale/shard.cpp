@@ -31,8 +31,7 @@ Shard parse_shard(const std::string& text, const std::string& option) {
   s.k = std::stoi(text.substr(0, slash));
   s.n = std::stoi(text.substr(slash + 1));
   if (s.n < 1) throw ConfigError(where + ": N (the number of shards) must be at least 1");
-  if (s.k < 1 || s.k > s.n)
-    throw ConfigError(where + ": K must be from 1 to N = " + std::to_string(s.n));
+  if (s.k < 1 || s.k > s.n) throw ConfigError(where + ": K must be from 1 to N = " + std::to_string(s.n));
   return s;
 }
 
@@ -59,8 +58,8 @@ json to_json(const ShardManifest& m) {
 ShardManifest read_shard_manifest(const fs::path& dir) {
   const fs::path file = dir / kShardManifest;
   if (!fs::exists(file))
-    throw InputError(file, "not found: " + dir.string() +
-                               " is not the output of a finished `--shard K/N` run");
+    throw InputError(file,
+                     "not found: " + dir.string() + " is not the output of a finished `--shard K/N` run");
   const json j = read_json(file);
   ShardManifest m;
   try {

@@ -26,23 +26,23 @@ Shard parse_shard(const std::string& text, const std::string& option = "--shard"
 
 /// One setting of a run as its manifest records it.
 struct ShardUnit {
-  std::string folder;          ///< relative to the run's --out ("" for bench)
-  std::string hash;            ///< the setting's hash ("" for bench)
-  nlohmann::json overrides;    ///< the setting's partial config ({} for bench)
-  nlohmann::json config;       ///< the setting's effective configuration
-  std::string config_hash;     ///< BenchPlan::config_hash (config and dataset)
+  std::string folder;        ///< relative to the run's --out ("" for bench)
+  std::string hash;          ///< the setting's hash ("" for bench)
+  nlohmann::json overrides;  ///< the setting's partial config ({} for bench)
+  nlohmann::json config;     ///< the setting's effective configuration
+  std::string config_hash;   ///< BenchPlan::config_hash (config and dataset)
 };
 
 struct ShardManifest {
-  std::string kind;                   ///< "bench" or "sweep"
+  std::string kind;  ///< "bench" or "sweep"
   Shard shard;
   std::string dataset_checksum;
-  std::vector<std::string> scenes;    ///< every scene of the run, dataset order
-  nlohmann::json grid;                ///< the sweep's grid (null for bench)
+  std::vector<std::string> scenes;  ///< every scene of the run, dataset order
+  nlohmann::json grid;              ///< the sweep's grid (null for bench)
   std::string grid_file;
   std::vector<ShardUnit> units;
-  std::vector<std::size_t> items;     ///< the items this shard ran
-  nlohmann::json run;                 ///< wall time, failures, stage reuse (not compared)
+  std::vector<std::size_t> items;  ///< the items this shard ran
+  nlohmann::json run;              ///< wall time, failures, stage reuse (not compared)
 };
 
 inline constexpr const char* kShardManifest = "shard.json";

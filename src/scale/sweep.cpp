@@ -86,9 +86,8 @@ std::vector<RunUnit> plan_bench_units(const BenchConfig& config, const fs::path&
 }
 
 std::vector<BenchRun> run_units(std::vector<RunUnit>& units, const std::optional<Shard>& shard,
-                                std::vector<std::size_t>& items, json& run_info,
-                                std::ostream& progress_out, bool terminal,
-                                const PipelineFactory& factory) {
+                                std::vector<std::size_t>& items, json& run_info, std::ostream& progress_out,
+                                bool terminal, const PipelineFactory& factory) {
   const double t0 = wall_seconds();
   StageCache cache;
   std::vector<BenchRun> runs(units.size());
@@ -176,10 +175,9 @@ json write_sweep_outputs(const fs::path& out, const std::string& grid_file, cons
   std::vector<json> values(units.size());
   for (std::size_t j = 0; j < units.size(); ++j) {
     const ShardUnit& u = units[j].info;
-    write_json_atomic(out / u.folder / "setting.json", {{"hash", u.hash},
-                                                        {"overrides", u.overrides},
-                                                        {"config", u.config},
-                                                        {"config_hash", u.config_hash}});
+    write_json_atomic(
+        out / u.folder / "setting.json",
+        {{"hash", u.hash}, {"overrides", u.overrides}, {"config", u.config}, {"config_hash", u.config_hash}});
     values[j] = json::object();
     for (const auto& p : parameters) values[j][p] = setting_value(u.overrides, u.config, p);
   }
@@ -196,7 +194,8 @@ json write_sweep_outputs(const fs::path& out, const std::string& grid_file, cons
       std::string prefix = csv_field(units[j].info.hash);
       for (const auto& p : parameters) prefix += "," + csv_field(parameter_cell(values[j][p]));
       std::string h;
-      for (const auto& row : csv_rows(out / units[j].info.folder / from, h)) body += prefix + "," + row + "\n";
+      for (const auto& row : csv_rows(out / units[j].info.folder / from, h))
+        body += prefix + "," + row + "\n";
       if (header.empty()) header = h;
     }
     write_text_atomic(out / to, lead + "," + header + "\n" + body);
@@ -210,9 +209,8 @@ json write_sweep_outputs(const fs::path& out, const std::string& grid_file, cons
       const double r = average_rate(runs[j], m);
       rates[m] = number_or_null(r);
       if (std::isfinite(r) && (!best.contains(m) || r > best[m]["average_recognition_rate"].get<double>()))
-        best[m] = {{"setting", units[j].info.hash},
-                   {"parameters", values[j]},
-                   {"average_recognition_rate", r}};
+        best[m] = {
+            {"setting", units[j].info.hash}, {"parameters", values[j]}, {"average_recognition_rate", r}};
     }
     settings.push_back({{"hash", units[j].info.hash},
                         {"folder", units[j].info.folder},
@@ -222,15 +220,17 @@ json write_sweep_outputs(const fs::path& out, const std::string& grid_file, cons
                         {"average_recognition_rate", rates},
                         {"failed_records", runs[j].failed}});
   }
-  const json sweep = {{"grid_file", grid_file},
-                      {"grid", grid},
-                      {"parameters", parameters},
-                      {"methods", methods},
-                      {"scenes", units.front().plan.scenes.size()},
-                      {"units", {{"recognition_rate", "percent, mean over categories (model \"average\", category \"all\")"}}},
-                      {"settings", settings},
-                      {"best", best},
-                      {"run", run_info}};
+  const json sweep = {
+      {"grid_file", grid_file},
+      {"grid", grid},
+      {"parameters", parameters},
+      {"methods", methods},
+      {"scenes", units.front().plan.scenes.size()},
+      {"units",
+       {{"recognition_rate", "percent, mean over categories (model \"average\", category \"all\")"}}},
+      {"settings", settings},
+      {"best", best},
+      {"run", run_info}};
   write_json_atomic(out / "sweep.json", sweep);
   return sweep;
 }
@@ -271,9 +271,8 @@ std::string sweep_summary(const json& sweep) {
 }
 
 int sweep_command(const BenchConfig& base, const fs::path& grid_file, const fs::path& out, bool resume,
-                  const std::optional<Shard>& shard, std::ostream& summary_out,
-                  std::ostream& progress_out, bool terminal, const PipelineFactory& factory,
-                  std::size_t max_settings) {
+                  const std::optional<Shard>& shard, std::ostream& summary_out, std::ostream& progress_out,
+                  bool terminal, const PipelineFactory& factory, std::size_t max_settings) {
   const double t0 = wall_seconds();
   {
     // The grid's size up front, before anything is expanded or planned.
@@ -284,12 +283,12 @@ int sweep_command(const BenchConfig& base, const fs::path& grid_file, const fs::
                  << std::flush;
   }
   const SweepGrid grid = load_sweep_grid(grid_file, base, max_settings);
-  std::vector<RunUnit> units = plan_sweep_units(grid, out, resume, &progress_out);  // all checks before any work
+  std::vector<RunUnit> units =
+      plan_sweep_units(grid, out, resume, &progress_out);  // all checks before any work
   forget_manifest(out);
   if (base.threads > 0) omp_set_num_threads(base.threads);
-  progress_out << "sweep: " << units.size() << " settings x " << units.front().plan.scenes.size()
-               << " scenes" << (shard ? ", shard " + shard->str() : std::string()) << ", output "
-               << out.string() << "\n";
+  progress_out << "sweep: " << units.size() << " settings x " << units.front().plan.scenes.size() << " scenes"
+               << (shard ? ", shard " + shard->str() : std::string()) << ", output " << out.string() << "\n";
   std::vector<std::size_t> items;
   json run_info;
   std::vector<BenchRun> runs = run_units(units, shard, items, run_info, progress_out, terminal, factory);
@@ -302,7 +301,8 @@ int sweep_command(const BenchConfig& base, const fs::path& grid_file, const fs::
                 << format_fixed(wall_seconds() - t0, 1) << " s; combine the shards with "
                 << "`modelseg merge DIR... --out DIR`\n";
   } else {
-    for (std::size_t j = 0; j < units.size(); ++j) write_bench_outputs(units[j].plan, units[j].config, runs[j]);
+    for (std::size_t j = 0; j < units.size(); ++j)
+      write_bench_outputs(units[j].plan, units[j].config, runs[j]);
     run_info["wall_s"] = wall_seconds() - t0;
     const json sweep = write_sweep_outputs(out, grid.source, grid.json, units, runs, run_info);
     summary_out << sweep_summary(sweep) << "results: " << out.string() << "/sweep.json\n";
@@ -321,7 +321,8 @@ int bench_shard_command(const BenchConfig& config, const fs::path& out, bool res
   std::vector<std::size_t> items;
   json run_info;
   std::vector<BenchRun> runs = run_units(units, shard, items, run_info, progress_out, terminal, factory);
-  write_json_atomic(out / kShardManifest, to_json(shard_manifest("bench", shard, nullptr, units, items, run_info)));
+  write_json_atomic(out / kShardManifest,
+                    to_json(shard_manifest("bench", shard, nullptr, units, items, run_info)));
   summary_out << "bench shard " << shard.str() << ": " << items.size() << " of "
               << units.front().plan.scenes.size() << " scenes, " << format_fixed(wall_seconds() - t0, 1)
               << " s, " << runs.front().failed << " failed records; combine the shards with "

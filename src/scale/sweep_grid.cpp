@@ -29,7 +29,8 @@ std::vector<std::string> path_of(const std::string& dotted, const std::string& s
   while (true) {
     const std::size_t dot = dotted.find('.', start);
     parts.push_back(dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
-    if (parts.back().empty()) fail(source, "product parameter \"" + dotted + "\" is not a dotted config path");
+    if (parts.back().empty())
+      fail(source, "product parameter \"" + dotted + "\" is not a dotted config path");
     if (dot == std::string::npos) break;
     start = dot + 1;
   }
@@ -46,7 +47,8 @@ void set_path(json& j, const std::vector<std::string>& path, const json& value) 
 
 /// Whether dotted path `a` is `b` or lies inside it ("x.y" inside "x").
 bool within(const std::string& a, const std::string& b) {
-  return a.size() >= b.size() && a.compare(0, b.size(), b) == 0 && (a.size() == b.size() || a[b.size()] == '.');
+  return a.size() >= b.size() && a.compare(0, b.size(), b) == 0 &&
+         (a.size() == b.size() || a[b.size()] == '.');
 }
 
 /// Dotted paths of the leaves of a nested partial config.
@@ -63,8 +65,9 @@ BenchConfig checked(const json& overrides, const std::string& source, const Benc
   if (!overrides.is_object()) fail(source, "must be a JSON object (a partial configuration)");
   for (const char* k : kUnsweepable)
     if (overrides.contains(k))
-      fail(source, std::string(k) + " cannot be swept (it chooses the run's scenes and methods; "
-                   "set it in the base --config)");
+      fail(source, std::string(k) +
+                       " cannot be swept (it chooses the run's scenes and methods; "
+                       "set it in the base --config)");
   BenchConfig c = base;
   apply_config(overrides, source, c);
   return c;
@@ -105,7 +108,8 @@ SweepSetting SweepGrid::setting(std::size_t k) const {
   }
   if (k >= explicit_settings.size()) throw std::out_of_range("sweep setting beyond the grid");
   nlohmann::json point = nlohmann::json::object();
-  for (std::size_t a = 0; a < product.size(); ++a) set_path(point, product[a].path, product[a].values[digit[a]]);
+  for (std::size_t a = 0; a < product.size(); ++a)
+    set_path(point, product[a].path, product[a].values[digit[a]]);
   SweepSetting s;
   s.overrides = explicit_settings[k];
   s.overrides.merge_patch(point);
@@ -132,8 +136,9 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
   std::string shape;
   const std::size_t size = sweep_grid_size(grid, source, &shape);
   if (size > max_settings)
-    fail(source, "the grid has " + (size == SIZE_MAX ? std::string("more than ") + std::to_string(SIZE_MAX)
-                                                      : std::to_string(size)) +
+    fail(source, "the grid has " +
+                     (size == SIZE_MAX ? std::string("more than ") + std::to_string(SIZE_MAX)
+                                       : std::to_string(size)) +
                      " settings (" + shape + "), more than --max-settings " + std::to_string(max_settings) +
                      "; every setting is a whole benchmark run, planned and held in memory: make the "
                      "grid smaller, or give --max-settings " +
@@ -188,10 +193,12 @@ SweepGrid sweep_grid_from_json(const json& grid, const std::string& source, cons
           for (const auto& mine : setting_leaves[i])
             for (const auto& k : theirs)
               if (within(mine, k) || within(k, mine))
-                fail(source + " settings[" + std::to_string(i) + "]",
-                     mine + (mine == k ? " is also a product parameter"
-                                       : " and product parameter " + k + " overlap (one lies inside the other)") +
-                         "; give it in one place only");
+                fail(
+                    source + " settings[" + std::to_string(i) + "]",
+                    mine +
+                        (mine == k ? " is also a product parameter"
+                                   : " and product parameter " + k + " overlap (one lies inside the other)") +
+                        "; give it in one place only");
         parameters.insert(theirs.begin(), theirs.end());
       }
       keys.push_back(it.key());

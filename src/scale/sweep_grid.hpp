@@ -25,25 +25,25 @@
 namespace modelseg {
 
 struct SweepSetting {
-  std::string hash;            ///< first 10 hex digits of sha256(overrides), the folder name
-  nlohmann::json overrides;    ///< the partial configuration, nested
-  BenchConfig config;          ///< base + overrides
+  std::string hash;          ///< first 10 hex digits of sha256(overrides), the folder name
+  nlohmann::json overrides;  ///< the partial configuration, nested
+  BenchConfig config;        ///< base + overrides
 };
 
 /// A grid, checked, whose settings are made one at a time: setting k is decoded from k (explicit
 /// setting k / P, then the product's point k % P in mixed radix, the last key varying fastest),
 /// so a grid's memory is its lists', whatever its size.
 struct SweepGrid {
-  std::string source;                    ///< the grid file (for messages and sweep.json)
-  nlohmann::json json;                   ///< the grid as read
-  std::vector<std::string> parameters;   ///< dotted paths of every swept key, sorted
-  BenchConfig base;                      ///< the configuration the overrides apply to
+  std::string source;                             ///< the grid file (for messages and sweep.json)
+  nlohmann::json json;                            ///< the grid as read
+  std::vector<std::string> parameters;            ///< dotted paths of every swept key, sorted
+  BenchConfig base;                               ///< the configuration the overrides apply to
   std::vector<nlohmann::json> explicit_settings;  ///< "settings", or {} alone without it
   struct Axis {
-    std::vector<std::string> path;       ///< the dotted key's parts
-    nlohmann::json values;               ///< the key's list of values
+    std::vector<std::string> path;  ///< the dotted key's parts
+    nlohmann::json values;          ///< the key's list of values
   };
-  std::vector<Axis> product;             ///< "product"'s keys in sorted order
+  std::vector<Axis> product;  ///< "product"'s keys in sorted order
 
   /// The number of settings (explicit settings x the product's points).
   std::size_t size() const;
@@ -60,7 +60,8 @@ inline constexpr std::size_t kDefaultMaxSettings = 1000;
 /// counted without expanding it, saturating at SIZE_MAX; `shape` receives how it is made
 /// ("point_based.labeling.k 10 x library.descriptor.support_radius 10 x 2 settings").
 /// ConfigError naming `source` for a grid without the lists it needs.
-std::size_t sweep_grid_size(const nlohmann::json& grid, const std::string& source, std::string* shape = nullptr);
+std::size_t sweep_grid_size(const nlohmann::json& grid, const std::string& source,
+                            std::string* shape = nullptr);
 
 /// Reads and checks a grid file; ConfigError / InputError naming the file and the problem. A
 /// grid of more than `max_settings` settings is refused first (the message says its size and
@@ -69,8 +70,8 @@ std::size_t sweep_grid_size(const nlohmann::json& grid, const std::string& sourc
 /// are made by SweepGrid::setting, and check_sweep_setting_hash finds two that are the same.
 SweepGrid load_sweep_grid(const std::filesystem::path& file, const BenchConfig& base,
                           std::size_t max_settings = kDefaultMaxSettings);
-SweepGrid sweep_grid_from_json(const nlohmann::json& grid, const std::string& source,
-                               const BenchConfig& base, std::size_t max_settings = kDefaultMaxSettings);
+SweepGrid sweep_grid_from_json(const nlohmann::json& grid, const std::string& source, const BenchConfig& base,
+                               std::size_t max_settings = kDefaultMaxSettings);
 
 /// Records `s`'s hash among `seen`; ConfigError naming the grid when a setting had it already
 /// (the same setting twice, e.g. a value repeated in a list).

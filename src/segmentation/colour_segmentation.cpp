@@ -68,8 +68,10 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
   const bool depth_only = !scene_has_colour(cloud);
   if (depth_only) {
     if (warnings)
-      warnings->push_back("the scene has no colour: depth-only segmentation (depth continuity and "
-                          "normals within " + std::to_string(config.depth_only_normal_angle) + " rad)");
+      warnings->push_back(
+          "the scene has no colour: depth-only segmentation (depth continuity and "
+          "normals within " +
+          std::to_string(config.depth_only_normal_angle) + " rad)");
   }
 
   // Step 1: CIELAB colour, median-filtered over depth-continuous neighbours.
@@ -161,8 +163,7 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
     const auto& a = normals[i];
     const auto& b = normals[j];
     if (!std::isfinite(a.normal_x) || !std::isfinite(b.normal_x)) return true;  // no evidence
-    return a.normal_x * b.normal_x + a.normal_y * b.normal_y + a.normal_z * b.normal_z >=
-           cos_normal;
+    return a.normal_x * b.normal_x + a.normal_y * b.normal_y + a.normal_z * b.normal_z >= cos_normal;
   };
   std::vector<int> region(n, -1);
   int region_count = 0;
@@ -178,8 +179,8 @@ std::vector<std::uint32_t> segment_scene(const SceneCloud& cloud, const Segmenta
       const int p = queue.front();
       queue.pop_front();
       const int px = p % w, py = p / w;
-      const int neighbours[4] = {px > 0 ? p - 1 : -1, px + 1 < w ? p + 1 : -1,
-                                 py > 0 ? p - w : -1, py + 1 < h ? p + w : -1};
+      const int neighbours[4] = {px > 0 ? p - 1 : -1, px + 1 < w ? p + 1 : -1, py > 0 ? p - w : -1,
+                                 py + 1 < h ? p + w : -1};
       for (const int q : neighbours) {
         if (q < 0 || region[q] >= 0 || !std::isfinite(z[q])) continue;
         if (!config.depth.continuous(z[p], z[q]) || distance2(lab[p], lab[q]) > pixel2) continue;

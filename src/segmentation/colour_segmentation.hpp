@@ -37,14 +37,14 @@ struct SegmentationConfig {
   /// "colour" (this file, the paper's), "lccp" (supervoxels + LCCP, lccp_segmentation.hpp) or
   /// "file" (labels read per scene, label_file.hpp).
   std::string method = "colour";
-  int smoothing_radius = 1;  ///< pixels; colour median over a (2r+1)^2 window
-  double pixel_colour_threshold = 4.0;   ///< CIELAB distance between neighbouring pixels
-  double region_colour_threshold = 12.0; ///< CIELAB distance to a region's mean colour
-  double lightness_weight = 0.5;  ///< weight of L* against a*, b* (1 = plain CIE76 distance)
-  double max_normal_angle = 0.0;  ///< radians between neighbouring normals; 0 = not used
-  int min_boundary_pixels = 3;    ///< shared depth-continuous border needed to merge regions
-  int min_segment_size = 150;     ///< points; smaller regions are merged or dropped
-  std::string small_segments = "merge";  ///< "merge" into a neighbour, or "drop" (label 0)
+  int smoothing_radius = 1;               ///< pixels; colour median over a (2r+1)^2 window
+  double pixel_colour_threshold = 4.0;    ///< CIELAB distance between neighbouring pixels
+  double region_colour_threshold = 12.0;  ///< CIELAB distance to a region's mean colour
+  double lightness_weight = 0.5;          ///< weight of L* against a*, b* (1 = plain CIE76 distance)
+  double max_normal_angle = 0.0;          ///< radians between neighbouring normals; 0 = not used
+  int min_boundary_pixels = 3;            ///< shared depth-continuous border needed to merge regions
+  int min_segment_size = 150;             ///< points; smaller regions are merged or dropped
+  std::string small_segments = "merge";   ///< "merge" into a neighbour, or "drop" (label 0)
   /// A scene without colour (every valid point black, as a file with x y z only reads) is
   /// segmented by depth and normals: the normal takes the colour's place, scaled so that this
   /// angle (rad) is region_colour_threshold, so that parts come apart from the table where
@@ -87,7 +87,8 @@ struct SegmentationConfig {
             "scenes without colour: angle between a normal and its region's mean normal that "
             "counts as region_colour_threshold (depth-only segmentation)",
             0.01, 3.2);
-    v.section("depth", depth, "depth discontinuity test between neighbouring pixels (colour; lccp's small-segment merge)");
+    v.section("depth", depth,
+              "depth discontinuity test between neighbouring pixels (colour; lccp's small-segment merge)");
     v.section("lccp", lccp, "method lccp: PCL supervoxels + LCCP");
     v.section("file", file, "method file: segment labels read per scene");
   }

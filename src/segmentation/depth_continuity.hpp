@@ -24,8 +24,7 @@ struct DepthContinuity {
             "largest depth step between neighbouring pixels of one surface at 1 m range; scaled by "
             "z^2 (Kinect depth resolution)",
             0.0, 1.0);
-    v.field("min_step", min_step, "m", "floor of the allowed depth step for near surfaces", 0.0,
-            1.0);
+    v.field("min_step", min_step, "m", "floor of the allowed depth step for near surfaces", 0.0, 1.0);
   }
 
   /// True when two finite depths (metres) can be neighbours on one surface.

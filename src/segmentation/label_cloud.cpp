@@ -19,8 +19,8 @@ namespace modelseg {
 void save_label_cloud(const std::filesystem::path& pcd_file, const SceneCloud& scene,
                       const std::vector<std::uint32_t>& labels) {
   if (labels.size() != scene.size())
-    throw std::invalid_argument("save_label_cloud: " + std::to_string(labels.size()) +
-                                " labels for " + std::to_string(scene.size()) + " points");
+    throw std::invalid_argument("save_label_cloud: " + std::to_string(labels.size()) + " labels for " +
+                                std::to_string(scene.size()) + " points");
   pcl::PointCloud<pcl::PointXYZL> out;
   out.resize(scene.size());
   out.width = scene.width;
@@ -43,8 +43,7 @@ LabelCloud load_label_cloud(const std::filesystem::path& pcd_file) {
   check_pcd_header_sizes(pcd_file);  // before PCL allocates what the header claims
   pcl::PCLPointCloud2 blob;
   pcl::PCDReader reader;
-  if (reader.read(pcd_file.string(), blob) != 0)
-    throw InputError(pcd_file, "is not a readable PCD file");
+  if (reader.read(pcd_file.string(), blob) != 0) throw InputError(pcd_file, "is not a readable PCD file");
   const pcl::PCLPointField* label = find_point_field(blob, "label");
   if (!label) throw InputError(pcd_file, "has no 'label' field");
   if (blob.width == 0 || blob.height == 0) throw InputError(pcd_file, "has no points");
@@ -62,7 +61,8 @@ LabelCloud load_label_cloud(const std::filesystem::path& pcd_file) {
     if (!(v >= 0.0 && v <= 4294967295.0 && v == std::floor(v))) {
       std::ostringstream value;
       value << v;
-      throw InputError(pcd_file, "field \"label\" holds " + value.str() + " at point " + std::to_string(i + 1) +
+      throw InputError(pcd_file, "field \"label\" holds " + value.str() + " at point " +
+                                     std::to_string(i + 1) +
                                      " (a segment label is a whole number, 0 to 4294967295)");
     }
     out.labels.push_back(static_cast<std::uint32_t>(v));

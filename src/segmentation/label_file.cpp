@@ -50,7 +50,8 @@ std::vector<std::uint32_t> read_label_file(const fs::path& file, int width, int 
   return labels;
 }
 
-void write_label_file(const fs::path& file, const SceneCloud& grid, const std::vector<std::uint32_t>& labels) {
+void write_label_file(const fs::path& file, const SceneCloud& grid,
+                      const std::vector<std::uint32_t>& labels) {
   if (labels.size() != grid.size())
     throw std::invalid_argument("write_label_file: " + std::to_string(labels.size()) + " labels for " +
                                 std::to_string(grid.size()) + " points");

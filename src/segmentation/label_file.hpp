@@ -22,7 +22,7 @@
 namespace modelseg {
 
 struct LabelFileConfig {
-  std::string folder;                   ///< "" = beside the scene file
+  std::string folder;                    ///< "" = beside the scene file
   std::string suffix = ".segments.png";  ///< file name = scene file's stem + suffix
 
   template <class V>
@@ -36,8 +36,7 @@ struct LabelFileConfig {
 };
 
 /// Where the labels of the scene read from `scene_file` are.
-std::filesystem::path label_file_path(const std::filesystem::path& scene_file,
-                                      const LabelFileConfig& config);
+std::filesystem::path label_file_path(const std::filesystem::path& scene_file, const LabelFileConfig& config);
 
 /// Reads a label file (format by extension, see the file comment) and checks its size:
 /// InputError naming the file when it is missing, unreadable, of an unknown format, or not
@@ -51,8 +50,7 @@ void write_label_file(const std::filesystem::path& file, const SceneCloud& grid,
 
 /// The file segmenter: the labels of `scene_file` for `grid` (the cloud the methods see),
 /// invalid points set to 0 and ids renumbered 1..N by first pixel.
-std::vector<std::uint32_t> segment_from_file(const SceneCloud& grid,
-                                             const std::filesystem::path& scene_file,
+std::vector<std::uint32_t> segment_from_file(const SceneCloud& grid, const std::filesystem::path& scene_file,
                                              const LabelFileConfig& config);
 
 }  // namespace modelseg

@@ -95,7 +95,8 @@ std::vector<std::uint32_t> segment_lccp(const SceneCloud& cloud, const LccpConfi
   std::map<std::uint32_t, int> region_of;
   std::vector<int> pixel_region(n, -1);
   for (std::size_t i = 0; i < n; ++i)
-    if (lccp_label[i]) pixel_region[i] = region_of.emplace(lccp_label[i], int(region_of.size())).first->second;
+    if (lccp_label[i])
+      pixel_region[i] = region_of.emplace(lccp_label[i], int(region_of.size())).first->second;
   std::vector<std::array<float, 3>> colour(n, {0.0f, 0.0f, 0.0f});
   for (std::size_t i = 0; i < n; ++i)
     if (pixel_region[i] >= 0) colour[i] = {float(cloud[i].r), float(cloud[i].g), float(cloud[i].b)};

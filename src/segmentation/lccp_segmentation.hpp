@@ -46,41 +46,37 @@ namespace modelseg {
 /// real mOSD frames the objects merged with the table (object-level F_us 6.4, 9.2 and 12.5 on
 /// test24, test31, test43; mean 4.7 against 0.006 with it).
 struct LccpConfig {
-  double voxel_resolution = 0.0075;  ///< m, octree voxel edge
-  double seed_resolution = 0.03;     ///< m, spacing of the supervoxel seeds
-  double colour_importance = 0.0;    ///< weight of colour in the supervoxel distance
-  double spatial_importance = 1.0;   ///< weight of distance from the seed
-  double normal_importance = 4.0;    ///< weight of the normal difference
-  int refine_iterations = 0;         ///< SupervoxelClustering::refineSupervoxels passes
+  double voxel_resolution = 0.0075;                  ///< m, octree voxel edge
+  double seed_resolution = 0.03;                     ///< m, spacing of the supervoxel seeds
+  double colour_importance = 0.0;                    ///< weight of colour in the supervoxel distance
+  double spatial_importance = 1.0;                   ///< weight of distance from the seed
+  double normal_importance = 4.0;                    ///< weight of the normal difference
+  int refine_iterations = 0;                         ///< SupervoxelClustering::refineSupervoxels passes
   double concavity_tolerance = 0.17453292519943295;  ///< rad (10 degrees)
-  bool smoothness_check = true;      ///< invalidate steps between parallel supervoxels
-  double smoothness_threshold = 0.1; ///< of the voxel resolution (PCL's unit)
-  bool extended_convexity = false;   ///< k = 1: a convex edge needs a common convex neighbour
-  bool sanity_check = true;          ///< steps (undefined convexity) do not join
-  int min_segment_size = 150;        ///< points; smaller segments are merged or dropped
-  std::string small_segments = "merge";  ///< "merge" into a neighbour, or "drop" (label 0)
+  bool smoothness_check = true;                      ///< invalidate steps between parallel supervoxels
+  double smoothness_threshold = 0.1;                 ///< of the voxel resolution (PCL's unit)
+  bool extended_convexity = false;                   ///< k = 1: a convex edge needs a common convex neighbour
+  bool sanity_check = true;                          ///< steps (undefined convexity) do not join
+  int min_segment_size = 150;                        ///< points; smaller segments are merged or dropped
+  std::string small_segments = "merge";              ///< "merge" into a neighbour, or "drop" (label 0)
 
   template <class V>
   void visit(V& v) {
-    v.field("voxel_resolution", voxel_resolution, "m", "supervoxels: octree voxel edge", 0.0005,
-            0.1);
+    v.field("voxel_resolution", voxel_resolution, "m", "supervoxels: octree voxel edge", 0.0005, 0.1);
     v.field("seed_resolution", seed_resolution, "m",
-            "supervoxels: spacing of the seeds (about the supervoxel size); at least 2 voxels",
-            0.001, 1.0);
+            "supervoxels: spacing of the seeds (about the supervoxel size); at least 2 voxels", 0.001, 1.0);
     v.field("colour_importance", colour_importance, "",
             "supervoxels: weight of colour (CIELAB-like distance of PCL) in the clustering "
             "distance",
             0.0, 100.0);
-    v.field("spatial_importance", spatial_importance, "",
-            "supervoxels: weight of the distance from the seed", 0.0, 100.0);
-    v.field("normal_importance", normal_importance, "",
-            "supervoxels: weight of the normal difference", 0.0, 100.0);
+    v.field("spatial_importance", spatial_importance, "", "supervoxels: weight of the distance from the seed",
+            0.0, 100.0);
+    v.field("normal_importance", normal_importance, "", "supervoxels: weight of the normal difference", 0.0,
+            100.0);
     v.field("refine_iterations", refine_iterations, "",
-            "supervoxels: refinement passes (reseed at the centroids and grow again); 0 = none", 0,
-            10);
+            "supervoxels: refinement passes (reseed at the centroids and grow again); 0 = none", 0, 10);
     v.field("concavity_tolerance", concavity_tolerance, "rad",
-            "LCCP: a concave connection whose normals differ by less than this still joins",
-            0.0, 3.2);
+            "LCCP: a concave connection whose normals differ by less than this still joins", 0.0, 3.2);
     v.field("smoothness_check", smoothness_check, "",
             "LCCP: cut connections between supervoxels with a step (plane-to-plane distance "
             "above smoothness_threshold voxels)");

@@ -44,7 +44,8 @@ std::vector<const SceneModel*> shuffled_parts(const SceneModels& models, int cop
   std::vector<const SceneModel*> parts;
   for (const auto& name : cranfield_part_names())
     for (int c = 0; c < copies; ++c) parts.push_back(&models.at(name, "generator", "scene"));
-  for (std::size_t i = parts.size(); i > 1; --i) std::swap(parts[i - 1], parts[static_cast<std::size_t>(rng.index(static_cast<int>(i)))]);
+  for (std::size_t i = parts.size(); i > 1; --i)
+    std::swap(parts[i - 1], parts[static_cast<std::size_t>(rng.index(static_cast<int>(i)))]);
   return parts;
 }
 
@@ -54,7 +55,8 @@ double footprint(const SceneModel* m) {
 }
 
 // simple: parts apart (>= 2 cm), random resting poses.
-std::vector<Placed> layout_simple(const SceneModels& models, const RestingLibrary& rest, int copies, Rng& rng) {
+std::vector<Placed> layout_simple(const SceneModels& models, const RestingLibrary& rest, int copies,
+                                  Rng& rng) {
   auto parts = shuffled_parts(models, copies, rng);
   std::stable_sort(parts.begin(), parts.end(), [](auto a, auto b) { return footprint(a) > footprint(b); });
   std::vector<Placed> placed;
@@ -64,12 +66,13 @@ std::vector<Placed> layout_simple(const SceneModels& models, const RestingLibrar
     bool ok = false;
     for (int t = 0; t < 400 && !ok; ++t) {
       const Eigen::Vector2d xy(rng.uniform(-1, 1) * half.x(), rng.uniform(-1, 1) * half.y());
-      const Pose p = rest_pose(m->mesh(), orientations[static_cast<std::size_t>(rng.index(static_cast<int>(orientations.size())))],
-                               rng.uniform(0, 2 * kPi), xy);
+      const Pose p = rest_pose(
+          m->mesh(), orientations[static_cast<std::size_t>(rng.index(static_cast<int>(orientations.size())))],
+          rng.uniform(0, 2 * kPi), xy);
       Eigen::Vector3d lo, hi;
       world_box(m->mesh(), p, lo, hi);
-      if (std::abs(lo.x()) > half.x() + 0.05 || std::abs(hi.x()) > half.x() + 0.05 || std::abs(lo.y()) > half.y() + 0.05 ||
-          std::abs(hi.y()) > half.y() + 0.05)
+      if (std::abs(lo.x()) > half.x() + 0.05 || std::abs(hi.x()) > half.x() + 0.05 ||
+          std::abs(lo.y()) > half.y() + 0.05 || std::abs(hi.y()) > half.y() + 0.05)
         continue;
       if (clearance(*m, p, placed, false, 0.02, 0.0199) < 0.02) continue;
       placed.push_back({m, p});
@@ -82,7 +85,8 @@ std::vector<Placed> layout_simple(const SceneModels& models, const RestingLibrar
 
 // dense: flat resting poses, each part pushed towards the others until it touches them or
 // lies a few millimetres away.
-std::vector<Placed> layout_dense(const SceneModels& models, const RestingLibrary& rest, int copies, Rng& rng) {
+std::vector<Placed> layout_dense(const SceneModels& models, const RestingLibrary& rest, int copies,
+                                 Rng& rng) {
   const auto parts = shuffled_parts(models, copies, rng);
   std::vector<Placed> placed;
   for (const SceneModel* m : parts) {
@@ -104,7 +108,8 @@ std::vector<Placed> layout_dense(const SceneModels& models, const RestingLibrary
       const Eigen::Vector2d dir(std::cos(a), std::sin(a));
       Pose p = rest_pose(m->mesh(), r, rng.uniform(0, 2 * kPi), centre + 0.7 * dir);
       const double gap = rng.uniform() < 0.5 ? 0.0004 : rng.uniform(0.001, 0.004);
-      if (!advance_until_contact(*m, p, Eigen::Vector3d(-dir.x(), -dir.y(), 0), placed, false, gap, 1.0)) continue;
+      if (!advance_until_contact(*m, p, Eigen::Vector3d(-dir.x(), -dir.y(), 0), placed, false, gap, 1.0))
+        continue;
       if (interpenetrates(*m, p, placed, 0.0005)) continue;
       const Eigen::Vector3d c = box_centre({m, p});
       if (c.head<2>().norm() > 0.4) continue;
@@ -139,10 +144,10 @@ bool lower_onto(const SceneModel& m, Pose& p, const std::vector<Placed>& placed)
 }
 
 // Cranfield fits, in the model frames of models/parts (millimetres converted below).
-const Eigen::Vector3d kShaftHole(0, 0.01745, 0);                          // faceplate
-const Eigen::Vector3d kSquareHoles[2] = {{-0.0425, 0.07595, 0}, {0.0425, 0.07595, 0}};  // faceplate
-const Eigen::Vector3d kRoundHoles[2] = {{-0.0645, -0.05755, 0}, {0.0645, -0.05755, 0}}; // faceplate
-const Eigen::Vector3d kPendulumPivot(-0.07825, 0, 0), kPendulumDistal(0.09325, 0, 0);   // pendulum
+const Eigen::Vector3d kShaftHole(0, 0.01745, 0);                                         // faceplate
+const Eigen::Vector3d kSquareHoles[2] = {{-0.0425, 0.07595, 0}, {0.0425, 0.07595, 0}};   // faceplate
+const Eigen::Vector3d kRoundHoles[2] = {{-0.0645, -0.05755, 0}, {0.0645, -0.05755, 0}};  // faceplate
+const Eigen::Vector3d kPendulumPivot(-0.07825, 0, 0), kPendulumDistal(0.09325, 0, 0);    // pendulum
 const Eigen::Vector3d kSeparatorOffset(0, 0.07395, 0);  // separator (turned by pi) centre in the faceplate
 
 // One assembly around a faceplate at `face` (lying flat): shaft, pendulum and head always,
@@ -262,17 +267,18 @@ std::vector<Placed> layout_assembled(const SceneModels& models, int index, Rng& 
     }
     if (!contact) continue;
     placed.insert(placed.end(), group_b.begin(), group_b.end());
-    if (separator_loose) placed = [&] {
-      std::vector<Placed> all = placed;
-      const Eigen::Vector3d c = 0.5 * (box_centre(placed.front()) + box_centre(group_b.front()));
-      try {
-        auto dropped = drop_pile({m("separator")}, c.head<2>(), Eigen::Vector2d(0.15, 0.15), rng, placed);
-        all.insert(all.end(), dropped.begin(), dropped.end());
-      } catch (const std::runtime_error&) {
-        all.clear();
-      }
-      return all;
-    }();
+    if (separator_loose)
+      placed = [&] {
+        std::vector<Placed> all = placed;
+        const Eigen::Vector3d c = 0.5 * (box_centre(placed.front()) + box_centre(group_b.front()));
+        try {
+          auto dropped = drop_pile({m("separator")}, c.head<2>(), Eigen::Vector2d(0.15, 0.15), rng, placed);
+          all.insert(all.end(), dropped.begin(), dropped.end());
+        } catch (const std::runtime_error&) {
+          all.clear();
+        }
+        return all;
+      }();
     if (placed.size() != 14) continue;
     // Centre the scene on the table.
     Eigen::Vector2d centre = Eigen::Vector2d::Zero();
@@ -285,8 +291,8 @@ std::vector<Placed> layout_assembled(const SceneModels& models, int index, Rng& 
 }
 
 // Chooses a camera that sees every part whole; false if none is found.
-bool choose_camera(SceneSpec& s, const std::vector<Placed>& placed, const GeneratorConfig& cfg, double max_elevation,
-                   Rng& rng) {
+bool choose_camera(SceneSpec& s, const std::vector<Placed>& placed, const GeneratorConfig& cfg,
+                   double max_elevation, Rng& rng) {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const auto& p : placed) centre += box_centre(p);
   centre /= static_cast<double>(placed.size());
@@ -295,11 +301,13 @@ bool choose_camera(SceneSpec& s, const std::vector<Placed>& placed, const Genera
     SpecCamera c = s.camera;
     // Nearer cameras first (the parts should fill the view), farther ones as tries go on.
     const double reach = std::min(1.0, 0.25 + t / 100.0);
-    c.distance = rng.uniform(cfg.min_distance, cfg.min_distance + reach * (cfg.max_distance - cfg.min_distance));
+    c.distance =
+        rng.uniform(cfg.min_distance, cfg.min_distance + reach * (cfg.max_distance - cfg.min_distance));
     c.elevation_deg = rng.uniform(cfg.min_elevation_deg, std::min(cfg.max_elevation_deg, max_elevation));
     c.azimuth_deg = rng.uniform(-25, 25);
     c.roll_deg = rng.uniform(-2, 2);
-    c.target = Eigen::Vector3d(centre.x() + rng.uniform(-0.03, 0.03), centre.y() + rng.uniform(-0.03, 0.03), 0.02);
+    c.target =
+        Eigen::Vector3d(centre.x() + rng.uniform(-0.03, 0.03), centre.y() + rng.uniform(-0.03, 0.03), 0.02);
     const Pose w2c = camera_to_world(c).inverse();
     bool all_in = true;
     for (const auto& p : placed) {
@@ -337,7 +345,7 @@ std::uint64_t text_hash(const std::string& s) {
 }  // namespace
 
 const std::vector<std::string>& cranfield_part_names() {
-  static const std::vector<std::string> n{"faceplate", "separator", "pendulum", "shaft",
+  static const std::vector<std::string> n{"faceplate",    "separator",   "pendulum",     "shaft",
                                           "bolt angular", "bolt sensor", "pendulum head"};
   return n;
 }
@@ -360,7 +368,8 @@ SceneSpec generate_scene(const std::string& category, int index, const SceneMode
   s.seed = scene_seed(cfg.seed, category, index);
   Rng rng{s.seed};
   // Table, room and light.
-  static const Rgb woods[5] = {{{188, 148, 104}}, {{150, 108, 72}}, {{112, 80, 54}}, {{165, 162, 150}}, {{196, 170, 130}}};
+  static const Rgb woods[5] = {
+      {{188, 148, 104}}, {{150, 108, 72}}, {{112, 80, 54}}, {{165, 162, 150}}, {{196, 170, 130}}};
   s.table.size = Eigen::Vector2d(rng.uniform(1.2, 1.6), rng.uniform(0.8, 1.0));
   s.table.thickness = rng.uniform(0.025, 0.045);
   s.table.color = woods[rng.index(5)];
@@ -376,11 +385,17 @@ SceneSpec generate_scene(const std::string& category, int index, const SceneMode
   for (int attempt = 0; attempt < 20; ++attempt) {
     std::vector<Placed> placed;
     try {
-      if (category == "simple") placed = layout_simple(models, resting, cfg.copies, rng);
-      else if (category == "dense") placed = layout_dense(models, resting, cfg.copies, rng);
-      else if (category == "clutter") placed = layout_clutter(models, cfg.copies, rng);
-      else if (category == "assembled") placed = layout_assembled(models, index, rng);
-      else throw InputError("generator: unknown category \"" + category + "\" (simple, dense, clutter, assembled)");
+      if (category == "simple")
+        placed = layout_simple(models, resting, cfg.copies, rng);
+      else if (category == "dense")
+        placed = layout_dense(models, resting, cfg.copies, rng);
+      else if (category == "clutter")
+        placed = layout_clutter(models, cfg.copies, rng);
+      else if (category == "assembled")
+        placed = layout_assembled(models, index, rng);
+      else
+        throw InputError("generator: unknown category \"" + category +
+                         "\" (simple, dense, clutter, assembled)");
     } catch (const std::runtime_error& e) {
       if (dynamic_cast<const InputError*>(&e)) throw;
       std::fprintf(stderr, "%s: layout attempt %d failed: %s\n", s.scene.c_str(), attempt + 1, e.what());
@@ -411,7 +426,8 @@ std::vector<SceneSpec> generate_specs(const SceneModels& models, const Generator
   const RestingLibrary resting = make_resting_library(models, static_cast<std::uint64_t>(cfg.seed));
   std::vector<SceneSpec> out;
   for (const auto& c : categories)
-    for (int i = 1; i <= cfg.scenes_per_category; ++i) out.push_back(generate_scene(c, i, models, resting, cfg));
+    for (int i = 1; i <= cfg.scenes_per_category; ++i)
+      out.push_back(generate_scene(c, i, models, resting, cfg));
   return out;
 }
 

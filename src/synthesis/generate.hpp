@@ -27,14 +27,14 @@
 namespace modelseg {
 
 struct GeneratorConfig {
-  int seed = 2026;                 ///< base seed of the whole dataset
+  int seed = 2026;  ///< base seed of the whole dataset
   int scenes_per_category = 6;
-  int copies = 2;                  ///< instances of each model per scene
-  double min_distance = 0.8;       ///< m, camera distance range
+  int copies = 2;             ///< instances of each model per scene
+  double min_distance = 0.8;  ///< m, camera distance range
   double max_distance = 1.3;
-  double min_elevation_deg = 35;   ///< look-down angle range
+  double min_elevation_deg = 35;  ///< look-down angle range
   double max_elevation_deg = 60;
-  std::string scene_prefix;        ///< prepended to the scene names (e.g. "val_" for the validation split)
+  std::string scene_prefix;  ///< prepended to the scene names (e.g. "val_" for the validation split)
 
   template <class V>
   void visit(V& v) {
@@ -45,7 +45,8 @@ struct GeneratorConfig {
     v.field("max_distance", max_distance, "m", "farthest camera distance to the scene centre", 0.5, 3.0);
     v.field("min_elevation_deg", min_elevation_deg, "deg", "smallest look-down angle", 10.0, 90.0);
     v.field("max_elevation_deg", max_elevation_deg, "deg", "largest look-down angle", 10.0, 90.0);
-    v.field("scene_prefix", scene_prefix, "", "prepended to the scene names (the seeds depend on category and index only)");
+    v.field("scene_prefix", scene_prefix, "",
+            "prepended to the scene names (the seeds depend on category and index only)");
   }
 };
 

@@ -14,21 +14,22 @@
 namespace modelseg {
 
 struct KinectConfig {
-  double baseline = 0.075;          ///< m, projector offset along camera +x
-  double min_range = 0.5;           ///< m
-  double max_range = 4.0;           ///< m
-  double sigma_z0 = 0.0012;         ///< m, axial noise at 0.4 m
-  double sigma_z2 = 0.0019;         ///< m/m^2, quadratic growth with (z - 0.4)
-  double sigma_angle = 0.0001;      ///< m * sqrt(m), Nguyen's angle term coefficient
-  double subpixel = 8.0;            ///< disparity quantisation steps per pixel
-  double depth_unit = 0.001;        ///< m, OpenNI reports depth in whole millimetres (0 = off)
-  double dropout_start = 1.22;      ///< rad (70 deg): grazing pixels begin to drop out
-  double dropout_full = 1.48;       ///< rad (85 deg): all pixels at least this grazing drop out
-  double xy_resolution = 1.0 / 8192;  ///< m, x and y are stored on this grid (0.12 mm, far below a pixel's footprint)
-  double edge_threshold = 0.02;     ///< m, depth jump that makes a pixel an edge pixel
-  double edge_jitter = 0.5;         ///< probability that an edge pixel takes a neighbour's sample
-  double color_noise = 2.0;         ///< 8-bit levels, sigma of per-channel colour noise
-  double edge_blur = 1.0;           ///< 1 = colour of edge pixels is the 3x3 mean, 0 = no blur
+  double baseline = 0.075;      ///< m, projector offset along camera +x
+  double min_range = 0.5;       ///< m
+  double max_range = 4.0;       ///< m
+  double sigma_z0 = 0.0012;     ///< m, axial noise at 0.4 m
+  double sigma_z2 = 0.0019;     ///< m/m^2, quadratic growth with (z - 0.4)
+  double sigma_angle = 0.0001;  ///< m * sqrt(m), Nguyen's angle term coefficient
+  double subpixel = 8.0;        ///< disparity quantisation steps per pixel
+  double depth_unit = 0.001;    ///< m, OpenNI reports depth in whole millimetres (0 = off)
+  double dropout_start = 1.22;  ///< rad (70 deg): grazing pixels begin to drop out
+  double dropout_full = 1.48;   ///< rad (85 deg): all pixels at least this grazing drop out
+  double xy_resolution =
+      1.0 / 8192;  ///< m, x and y are stored on this grid (0.12 mm, far below a pixel's footprint)
+  double edge_threshold = 0.02;  ///< m, depth jump that makes a pixel an edge pixel
+  double edge_jitter = 0.5;      ///< probability that an edge pixel takes a neighbour's sample
+  double color_noise = 2.0;      ///< 8-bit levels, sigma of per-channel colour noise
+  double edge_blur = 1.0;        ///< 1 = colour of edge pixels is the 3x3 mean, 0 = no blur
 
   template <class V>
   void visit(V& v) {
@@ -39,10 +40,12 @@ struct KinectConfig {
     v.field("sigma_z2", sigma_z2, "m^-1", "axial noise growth with (z - 0.4 m)^2", 0.0, 0.1);
     v.field("sigma_angle", sigma_angle, "m^1.5", "axial noise growth at grazing angles", 0.0, 0.01);
     v.field("subpixel", subpixel, "1/px", "disparity quantisation steps per pixel", 1.0, 1024.0);
-    v.field("depth_unit", depth_unit, "m", "depth resolution of the driver's output (OpenNI: 1 mm; 0 = off)", 0.0, 0.01);
+    v.field("depth_unit", depth_unit, "m", "depth resolution of the driver's output (OpenNI: 1 mm; 0 = off)",
+            0.0, 0.01);
     v.field("dropout_start", dropout_start, "rad", "incidence angle where dropouts begin", 0.0, 1.5708);
     v.field("dropout_full", dropout_full, "rad", "incidence angle where every pixel drops out", 0.0, 1.5708);
-    v.field("xy_resolution", xy_resolution, "m", "grid of the stored x and y (0 = exact floats; coarser compresses better)", 0.0, 0.01);
+    v.field("xy_resolution", xy_resolution, "m",
+            "grid of the stored x and y (0 = exact floats; coarser compresses better)", 0.0, 0.01);
     v.field("edge_threshold", edge_threshold, "m", "depth jump marking an edge pixel", 0.0, 1.0);
     v.field("edge_jitter", edge_jitter, "", "probability an edge pixel takes a neighbour's sample", 0.0, 1.0);
     v.field("color_noise", color_noise, "levels", "sigma of per-channel colour noise (8-bit)", 0.0, 50.0);
@@ -55,8 +58,10 @@ inline double kinect_sigma_z(const KinectConfig& c, double z, double theta) {
   const double dz = z - 0.4;
   double s = c.sigma_z0 + c.sigma_z2 * dz * dz;
   const double rest = 1.5707963267948966 - theta;
-  if (rest > 1e-3) s += c.sigma_angle / std::sqrt(z) * theta * theta / (rest * rest);
-  else s += c.sigma_angle / std::sqrt(z) * theta * theta / 1e-6;
+  if (rest > 1e-3)
+    s += c.sigma_angle / std::sqrt(z) * theta * theta / (rest * rest);
+  else
+    s += c.sigma_angle / std::sqrt(z) * theta * theta / 1e-6;
   return s;
 }
 

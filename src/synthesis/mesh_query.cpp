@@ -99,8 +99,8 @@ void MeshQuery::Impl::build_grid() {
   for (int j = 0; j < dims.y(); ++j)
     for (int i = 0; i < dims.x(); ++i) {
       // Column through the voxel centres, nudged off exact vertex and edge coordinates.
-      const Eigen::Vector3d o(lo.x() + (i + 0.5) * grid_step + 1.37e-7, lo.y() + (j + 0.5) * grid_step + 2.91e-7,
-                              lo.z() - 1.0);
+      const Eigen::Vector3d o(lo.x() + (i + 0.5) * grid_step + 1.37e-7,
+                              lo.y() + (j + 0.5) * grid_step + 2.91e-7, lo.z() - 1.0);
       std::vector<double> ts;
       double tnear = 0.0;
       for (int guard = 0; guard < 1000; ++guard) {
@@ -141,7 +141,8 @@ MeshQuery::MeshQuery(const Mesh& mesh, double spacing) : impl_(std::make_unique<
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   cloud->reserve(impl_->samples.points.size());
   for (const auto& p : impl_->samples.points)
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
+    cloud->push_back(
+        pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())));
   impl_->tree.setSortedResults(true);
   impl_->tree.setInputCloud(cloud);
   impl_->build_grid();
@@ -196,8 +197,10 @@ double MeshQuery::distance_below(const Eigen::Vector3d& p, double bound) const {
   double best = std::numeric_limits<double>::infinity();
   const auto& m = impl_->mesh;
   for (int i = 0; i < found; ++i) {
-    const auto& tri = m.triangles[static_cast<std::size_t>(impl_->samples.triangle[static_cast<std::size_t>(idx[i])])];
-    best = std::min(best, point_triangle_distance(p, m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]));
+    const auto& tri =
+        m.triangles[static_cast<std::size_t>(impl_->samples.triangle[static_cast<std::size_t>(idx[i])])];
+    best = std::min(best,
+                    point_triangle_distance(p, m.vertices[tri[0]], m.vertices[tri[1]], m.vertices[tri[2]]));
   }
   return best;
 }

@@ -55,7 +55,8 @@ class MeshQuery {
 /// How deep two posed meshes interpenetrate (m): the largest distance to B's surface of a
 /// surface sample of A inside B (or vice versa), or of an interior point of A inside B to
 /// the nearer of the two surfaces; 0 if they do not overlap.
-double penetration_depth(const MeshQuery& a, const Pose& a_to_world, const MeshQuery& b, const Pose& b_to_world);
+double penetration_depth(const MeshQuery& a, const Pose& a_to_world, const MeshQuery& b,
+                         const Pose& b_to_world);
 
 /// The smallest distance (m) between the two surfaces, approximately (from A's samples and
 /// B's exact distance, and vice versa); at most `cap` (returned when farther); returns as

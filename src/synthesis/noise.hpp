@@ -40,11 +40,13 @@ inline double value_noise(std::uint64_t seed, double x, double y) {
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
   auto lattice = [&](std::int64_t a, std::int64_t b) {
-    return uniform(seed, static_cast<std::uint64_t>(a) * 0x100000001b3ULL ^ static_cast<std::uint64_t>(b), 77);
+    return uniform(seed, static_cast<std::uint64_t>(a) * 0x100000001b3ULL ^ static_cast<std::uint64_t>(b),
+                   77);
   };
   const double tx = x - fx, ty = y - fy;
   const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
-  const double a = lattice(ix, iy), b = lattice(ix + 1, iy), c = lattice(ix, iy + 1), d = lattice(ix + 1, iy + 1);
+  const double a = lattice(ix, iy), b = lattice(ix + 1, iy), c = lattice(ix, iy + 1),
+               d = lattice(ix + 1, iy + 1);
   return (a * (1 - sx) + b * sx) * (1 - sy) + (c * (1 - sx) + d * sx) * sy;
 }
 

@@ -79,7 +79,8 @@ struct World {
     auto tm = std::make_unique<btTriangleMesh>();
     const Mesh& m = p.model->mesh();
     for (const auto& t : m.triangles)
-      tm->addTriangle(bt(p.pose * m.vertices[t[0]]), bt(p.pose * m.vertices[t[1]]), bt(p.pose * m.vertices[t[2]]));
+      tm->addTriangle(bt(p.pose * m.vertices[t[0]]), bt(p.pose * m.vertices[t[1]]),
+                      bt(p.pose * m.vertices[t[2]]));
     auto shape = std::make_unique<btBvhTriangleMeshShape>(tm.get(), true);
     shape->setMargin(0.002f);
     add_static(shape.get());
@@ -99,8 +100,8 @@ struct World {
     btTransform t;
     t.setOrigin(bt(com_to_world.translation()));
     const Eigen::Quaterniond q(com_to_world.linear());
-    t.setRotation(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()), static_cast<btScalar>(q.z()),
-                               static_cast<btScalar>(q.w())));
+    t.setRotation(btQuaternion(static_cast<btScalar>(q.x()), static_cast<btScalar>(q.y()),
+                               static_cast<btScalar>(q.z()), static_cast<btScalar>(q.w())));
     states.push_back(std::make_unique<btDefaultMotionState>(t));
     btRigidBody::btRigidBodyConstructionInfo info(mass, states.back().get(), hull.get(), inertia);
     info.m_friction = 0.6f;
@@ -134,7 +135,8 @@ Pose pose_of(const btRigidBody* body, const Eigen::Vector3d& com) {
   const btQuaternion q = t.getRotation();
   Pose com_to_world = Pose::Identity();
   com_to_world.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
-  com_to_world.translation() = Eigen::Vector3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kScale;
+  com_to_world.translation() =
+      Eigen::Vector3d(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z()) / kScale;
   return com_to_world * Eigen::Translation3d(-com);
 }
 
@@ -143,8 +145,8 @@ Pose pose_of(const btRigidBody* body, const Eigen::Vector3d& com) {
 Eigen::Matrix3d Rng::rotation() {
   const double u1 = uniform(), u2 = uniform(), u3 = uniform();
   const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-  const Eigen::Quaterniond q(b * std::cos(2 * M_PI * u3), a * std::sin(2 * M_PI * u2), a * std::cos(2 * M_PI * u2),
-                             b * std::sin(2 * M_PI * u3));
+  const Eigen::Quaterniond q(b * std::cos(2 * M_PI * u3), a * std::sin(2 * M_PI * u2),
+                             a * std::cos(2 * M_PI * u2), b * std::sin(2 * M_PI * u3));
   return q.normalized().toRotationMatrix();
 }
 
@@ -174,15 +176,16 @@ std::vector<Eigen::Matrix3d> resting_orientations(const Mesh& mesh, int drops, s
     // polygon (at least three vertices within 0.5 mm of the lowest).
     found.emplace_back(height, p.linear());
   }
-  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
   std::vector<Eigen::Matrix3d> out;
   for (const auto& f : found) out.push_back(f.second);
   if (out.empty()) throw std::runtime_error("resting_orientations: no drop came to rest");
   return out;
 }
 
-double clearance(const SceneModel& model, const Pose& pose, const std::vector<Placed>& others, bool table, double cap,
-                 double stop_below) {
+double clearance(const SceneModel& model, const Pose& pose, const std::vector<Placed>& others, bool table,
+                 double cap, double stop_below) {
   double c = cap;
   if (table) c = std::min(c, lowest_z(model.mesh(), pose));
   for (const auto& o : others) {
@@ -192,7 +195,8 @@ double clearance(const SceneModel& model, const Pose& pose, const std::vector<Pl
   return c;
 }
 
-bool interpenetrates(const SceneModel& model, const Pose& pose, const std::vector<Placed>& others, double tolerance) {
+bool interpenetrates(const SceneModel& model, const Pose& pose, const std::vector<Placed>& others,
+                     double tolerance) {
   for (const auto& o : others)
     if (penetration_depth(*model.query, pose, *o.model->query, o.pose) > tolerance) return true;
   return false;
@@ -214,7 +218,8 @@ bool advance_until_contact(const SceneModel& model, Pose& pose, const Eigen::Vec
 }
 
 std::vector<Placed> drop_pile(const std::vector<const SceneModel*>& parts, const Eigen::Vector2d& centre,
-                              const Eigen::Vector2d& half_size, Rng& rng, std::vector<Placed> fixed, int attempts) {
+                              const Eigen::Vector2d& half_size, Rng& rng, std::vector<Placed> fixed,
+                              int attempts) {
   std::vector<Placed> placed;
   for (const SceneModel* m : parts) {
     const Eigen::Vector3d com = centre_of_mass(m->mesh());
@@ -233,16 +238,17 @@ std::vector<Placed> drop_pile(const std::vector<const SceneModel*>& parts, const
       Pose start = Pose::Identity();
       start.linear() = rng.rotation();
       const double radius = (m->query->box_max() - m->query->box_min()).norm() / 2;
-      start.translation() = Eigen::Vector3d(centre.x() + rng.uniform(-0.7, 0.7) * half_size.x(),
-                                            centre.y() + rng.uniform(-0.7, 0.7) * half_size.y(),
-                                            top + radius + 0.01);
+      start.translation() =
+          Eigen::Vector3d(centre.x() + rng.uniform(-0.7, 0.7) * half_size.x(),
+                          centre.y() + rng.uniform(-0.7, 0.7) * half_size.y(), top + radius + 0.01);
       btRigidBody* body = w.add_dynamic(m->mesh(), com, start * Eigen::Translation3d(com));
       if (!w.settle(body, 6.0)) continue;
       const Pose p = pose_of(body, com);
       Eigen::Vector3d lo, hi;
       world_box(m->mesh(), p, lo, hi);
       const Eigen::Vector3d c = 0.5 * (lo + hi);
-      if (std::abs(c.x() - centre.x()) > half_size.x() || std::abs(c.y() - centre.y()) > half_size.y()) continue;
+      if (std::abs(c.x() - centre.x()) > half_size.x() || std::abs(c.y() - centre.y()) > half_size.y())
+        continue;
       if (lo.z() < -0.0005 || interpenetrates(*m, p, all, 0.0008)) continue;
       placed.push_back({m, p});
       ok = true;

@@ -8,8 +8,8 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
-#include "synthesis/noise.hpp"
 #include "models/raycaster.hpp"
+#include "synthesis/noise.hpp"
 
 namespace modelseg {
 namespace {
@@ -19,7 +19,11 @@ constexpr float nan_f = std::numeric_limits<float>::quiet_NaN();
 
 // Noise streams (see noise.hpp): one per purpose so that they are independent.
 enum Stream : std::uint64_t {
-  s_jitter = 1, s_jitter_dir = 2, s_depth = 3 /* and 4 */, s_dropout = 5, s_color = 6 /* ..11 */
+  s_jitter = 1,
+  s_jitter_dir = 2,
+  s_depth = 3 /* and 4 */,
+  s_dropout = 5,
+  s_color = 6 /* ..11 */
 };
 
 // What the environment surfaces are, for their texture.
@@ -31,7 +35,7 @@ double linear_to_srgb(double c) { return 255.0 * std::pow(std::clamp(c, 0.0, 1.0
 struct EnvMesh {
   std::vector<Eigen::Vector3d> vertices;  // world
   std::vector<Eigen::Vector3i> triangles;
-  std::vector<int> surface;               // per triangle
+  std::vector<int> surface;  // per triangle
 };
 
 // Adds an axis-aligned box as 12 outward triangles; the top face gets `top`, the rest `side`.
@@ -99,16 +103,17 @@ Eigen::Vector3d env_albedo(const SceneSpec& spec, int surface, const Eigen::Vect
 
 // Per-pixel result of the ideal ray cast.
 struct Sample {
-  float z = nan_f;         // depth along the optical axis
+  float z = nan_f;  // depth along the optical axis
   int geometry = -1;
-  bool cropped = false;    // room surface beyond the table (see SpecRoom::crop_beyond_table)
-  float cos_incidence = 0; // |n . ray| / |ray|
+  bool cropped = false;     // room surface beyond the table (see SpecRoom::crop_beyond_table)
+  float cos_incidence = 0;  // |n . ray| / |ray|
   bool projector_sees = false;
 };
 
 }  // namespace
 
-RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>& parts, const KinectConfig& cfg) {
+RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>& parts,
+                           const KinectConfig& cfg) {
   if (static_cast<int>(parts.size()) > max_spec_instances)
     throw std::invalid_argument("render_scene: more than " + std::to_string(max_spec_instances) + " parts");
   const CameraIntrinsics& K = spec.camera.intrinsics;
@@ -136,7 +141,8 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
   const int env_geometry = static_cast<int>(parts.size());
 
   std::vector<Pose> cam_to_model(parts.size());
-  for (std::size_t i = 0; i < parts.size(); ++i) cam_to_model[i] = (world_to_cam * parts[i].model_to_world).inverse();
+  for (std::size_t i = 0; i < parts.size(); ++i)
+    cam_to_model[i] = (world_to_cam * parts[i].model_to_world).inverse();
   std::vector<Eigen::Vector3d> albedo(parts.size());
   for (std::size_t i = 0; i < parts.size(); ++i)
     albedo[i] = Eigen::Vector3d(srgb_to_linear(parts[i].color[0]), srgb_to_linear(parts[i].color[1]),
@@ -224,7 +230,9 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
   out.shadowed.assign(N, 0);
   out.rgb.assign(3 * N, 0);
   auto id_of = [&](int geometry) -> std::uint16_t {
-    return geometry >= 0 && geometry < env_geometry ? static_cast<std::uint16_t>(parts[static_cast<std::size_t>(geometry)].id) : 0;
+    return geometry >= 0 && geometry < env_geometry
+               ? static_cast<std::uint16_t>(parts[static_cast<std::size_t>(geometry)].id)
+               : 0;
   };
 
   // Pass 2: the sensor. Lateral noise: an edge pixel takes, with probability edge_jitter,
@@ -246,7 +254,8 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
       const Sample& s = ideal[src];
       ScenePoint& pt = out.cloud->points[p];
       pt.x = pt.y = pt.z = nan_f;
-      bool valid = s.geometry >= 0 && !s.cropped && s.projector_sees && s.z >= cfg.min_range && s.z <= cfg.max_range;
+      bool valid =
+          s.geometry >= 0 && !s.cropped && s.projector_sees && s.z >= cfg.min_range && s.z <= cfg.max_range;
       const double theta = std::acos(std::clamp(static_cast<double>(s.cos_incidence), 0.0, 1.0));
       if (valid && noise::uniform(seed, p, s_dropout) < kinect_dropout(cfg, theta)) valid = false;
       if (valid) {
@@ -263,13 +272,15 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
           out.labels[p] = id_of(s.geometry);
           // A flying pixel (noise along a grazing ray) far off its part is not labelled with it.
           if (out.labels[p] && parts[static_cast<std::size_t>(s.geometry)].query) {
-            const int su = static_cast<int>(src % static_cast<std::size_t>(W)), sv = static_cast<int>(src / static_cast<std::size_t>(W));
-            const Eigen::Vector3d hit = static_cast<double>(s.z) * Eigen::Vector3d((su - K.cx) / K.fx, (sv - K.cy) / K.fy, 1.0);
+            const int su = static_cast<int>(src % static_cast<std::size_t>(W)),
+                      sv = static_cast<int>(src / static_cast<std::size_t>(W));
+            const Eigen::Vector3d hit =
+                static_cast<double>(s.z) * Eigen::Vector3d((su - K.cx) / K.fx, (sv - K.cy) / K.fy, 1.0);
             const Eigen::Vector3d measured(x, y, z);
             if ((measured - hit).norm() > 0.9 * max_label_distance) {
               const Eigen::Vector3d m = cam_to_model[static_cast<std::size_t>(s.geometry)] * measured;
-              if (parts[static_cast<std::size_t>(s.geometry)].query->distance_below(m, 1.01 * max_label_distance) >
-                  max_label_distance)
+              if (parts[static_cast<std::size_t>(s.geometry)].query->distance_below(
+                      m, 1.01 * max_label_distance) > max_label_distance)
                 out.labels[p] = 0;
             }
           }
@@ -292,7 +303,8 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
       }
       std::uint8_t rgb[3];
       for (int k = 0; k < 3; ++k) {
-        const double value = linear_to_srgb(c[k]) + cfg.color_noise * noise::gaussian(seed, p, s_color + 2 * k);
+        const double value =
+            linear_to_srgb(c[k]) + cfg.color_noise * noise::gaussian(seed, p, s_color + 2 * k);
         rgb[k] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
         out.rgb[3 * p + k] = rgb[k];
       }
@@ -339,7 +351,8 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
         const Eigen::Vector3d d((u - K.cx) / K.fx, (v - K.cy) / K.fy, 1.0);
-        if (rc.occluded(Eigen::Vector3d::Zero(), d, 0.0, std::numeric_limits<double>::infinity(), mask)) ++count;
+        if (rc.occluded(Eigen::Vector3d::Zero(), d, 0.0, std::numeric_limits<double>::infinity(), mask))
+          ++count;
       }
     out.instances[i].unoccluded_pixels = static_cast<int>(count);
   }
@@ -348,7 +361,8 @@ RenderedScene render_scene(const SceneSpec& spec, const std::vector<RenderPart>&
       for (auto& r : out.instances)
         if (r.id == static_cast<int>(out.labels[p])) ++r.labelled_points;
   for (auto& r : out.instances)
-    r.visible_fraction = r.unoccluded_pixels > 0 ? static_cast<double>(r.visible_pixels) / r.unoccluded_pixels : 0.0;
+    r.visible_fraction =
+        r.unoccluded_pixels > 0 ? static_cast<double>(r.visible_pixels) / r.unoccluded_pixels : 0.0;
   return out;
 }
 

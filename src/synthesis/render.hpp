@@ -32,19 +32,19 @@ constexpr double max_label_distance = 0.01;
 
 struct RenderedInstance {
   int id = 0;
-  int visible_pixels = 0;     ///< pixels whose camera ray first hits this part (ideal, no sensor effects)
-  int unoccluded_pixels = 0;  ///< pixels whose camera ray hits this part when it is alone
-  int labelled_points = 0;    ///< finite points labelled with its id (after the sensor model)
+  int visible_pixels = 0;         ///< pixels whose camera ray first hits this part (ideal, no sensor effects)
+  int unoccluded_pixels = 0;      ///< pixels whose camera ray hits this part when it is alone
+  int labelled_points = 0;        ///< finite points labelled with its id (after the sensor model)
   double visible_fraction = 0.0;  ///< visible_pixels / unoccluded_pixels (0 if it covers none)
 };
 
 struct RenderedScene {
   CameraIntrinsics camera;
   Pose camera_to_world = Pose::Identity();
-  SceneCloudPtr cloud;               ///< organized, NaN for invalid pixels
-  LabelImage labels;                 ///< instance id of each finite point, 0 table/background/invalid
-                                     ///< (and 0 for points flown off their part, see RenderPart::query)
-  std::vector<float> ideal_depth;    ///< z (m) of the first surface along each pixel's ray, NaN if none
+  SceneCloudPtr cloud;                   ///< organized, NaN for invalid pixels
+  LabelImage labels;                     ///< instance id of each finite point, 0 table/background/invalid
+                                         ///< (and 0 for points flown off their part, see RenderPart::query)
+  std::vector<float> ideal_depth;        ///< z (m) of the first surface along each pixel's ray, NaN if none
   std::vector<std::uint16_t> ideal_ids;  ///< instance id of that surface, 0 for table and room
   std::vector<std::uint8_t> shadowed;    ///< 1 where the projector cannot see the surface
   std::vector<std::uint8_t> rgb;         ///< the colour image, 3 bytes per pixel

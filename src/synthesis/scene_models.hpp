@@ -28,7 +28,8 @@ struct SceneModels {
   std::map<std::string, SceneModel> models;
   bool contains(const std::string& name) const { return models.count(name) > 0; }
   /// InputError naming `file` and `where`, listing the known names, if absent.
-  const SceneModel& at(const std::string& name, const std::filesystem::path& file, const std::string& where) const;
+  const SceneModel& at(const std::string& name, const std::filesystem::path& file,
+                       const std::string& where) const;
   std::vector<std::string> names() const;
 };
 

@@ -45,17 +45,19 @@ struct Parser {
     if (!v->is_number()) fail(where + "." + key, "must be a number");
     const double x = v->get<double>();
     if (!std::isfinite(x) || x < lo || x > hi)
-      fail(where + "." + key, "is " + std::to_string(x) + ", allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+      fail(where + "." + key,
+           "is " + std::to_string(x) + ", allowed [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return x;
   }
-  Eigen::VectorXd vec(const json& j, const char* key, const std::string& where, int n, const Eigen::VectorXd& def,
-                      bool required = false) const {
+  Eigen::VectorXd vec(const json& j, const char* key, const std::string& where, int n,
+                      const Eigen::VectorXd& def, bool required = false) const {
     const json* v = find(j, key);
     if (!v) {
       if (required) fail(where, std::string("has no \"") + key + "\"");
       return def;
     }
-    if (!v->is_array() || static_cast<int>(v->size()) != n) fail(where + "." + key, "must be " + std::to_string(n) + " numbers");
+    if (!v->is_array() || static_cast<int>(v->size()) != n)
+      fail(where + "." + key, "must be " + std::to_string(n) + " numbers");
     Eigen::VectorXd out(n);
     for (int i = 0; i < n; ++i) {
       if (!(*v)[i].is_number()) fail(where + "." + key, "must be " + std::to_string(n) + " numbers");
@@ -138,9 +140,10 @@ json scene_spec_to_json(const SceneSpec& s) {
     Eigen::VectorXd r(9);
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) r[3 * a + b] = i.pose.linear()(a, b);
-    inst.push_back(json{{"id", i.id},
-                        {"model", i.model},
-                        {"pose", json{{"R", vec_json(r, 1e-9)}, {"t", vec_json(i.pose.translation(), 1e-7)}}}});
+    inst.push_back(
+        json{{"id", i.id},
+             {"model", i.model},
+             {"pose", json{{"R", vec_json(r, 1e-9)}, {"t", vec_json(i.pose.translation(), 1e-7)}}}});
   }
   return json{{"scene", s.scene}, {"category", s.category}, {"seed", s.seed}, {"camera", cam},
               {"table", table},   {"room", room},           {"light", light}, {"instances", inst}};
@@ -153,7 +156,8 @@ SceneSpec scene_spec_from_json(const json& j, const fs::path& file) {
   SceneSpec s;
   auto str = [&](const char* key) {
     const json* v = p.find(j, key);
-    if (!v || !v->is_string() || v->get<std::string>().empty()) p.fail("spec", std::string("needs a string \"") + key + "\"");
+    if (!v || !v->is_string() || v->get<std::string>().empty())
+      p.fail("spec", std::string("needs a string \"") + key + "\"");
     return v->get<std::string>();
   };
   s.scene = str("scene");
@@ -162,7 +166,8 @@ SceneSpec scene_spec_from_json(const json& j, const fs::path& file) {
   if (j["seed"].is_number_integer() == false) p.fail("spec.seed", "must be an integer");
 
   const json& cam = p.object(j, "camera", "spec", true);
-  p.only_keys(cam, "camera", {"target", "distance", "elevation_deg", "azimuth_deg", "roll_deg", "intrinsics"});
+  p.only_keys(cam, "camera",
+              {"target", "distance", "elevation_deg", "azimuth_deg", "roll_deg", "intrinsics"});
   s.camera.target = p.vec(cam, "target", "camera", 3, Eigen::Vector3d::Zero(), true);
   s.camera.distance = p.num(cam, "distance", "camera", 0.3, 5.0, 1.0, true);
   s.camera.elevation_deg = p.num(cam, "elevation_deg", "camera", 0.0, 90.0, 45.0, true);
@@ -173,7 +178,8 @@ SceneSpec scene_spec_from_json(const json& j, const fs::path& file) {
   const json& table = p.object(j, "table", "spec", false);
   p.only_keys(table, "table", {"size", "thickness", "color", "grain"});
   s.table.size = p.vec(table, "size", "table", 2, s.table.size);
-  if (s.table.size.minCoeff() <= 0.05 || s.table.size.maxCoeff() > 10) p.fail("table.size", "must be in (0.05, 10] m");
+  if (s.table.size.minCoeff() <= 0.05 || s.table.size.maxCoeff() > 10)
+    p.fail("table.size", "must be in (0.05, 10] m");
   s.table.thickness = p.num(table, "thickness", "table", 0.005, 0.5, s.table.thickness);
   s.table.color = p.rgb(table, "color", "table", s.table.color);
   s.table.grain = p.num(table, "grain", "table", 0.0, 1.0, s.table.grain);
@@ -201,7 +207,8 @@ SceneSpec scene_spec_from_json(const json& j, const fs::path& file) {
   const json* inst = p.find(j, "instances");
   if (!inst || !inst->is_array()) p.fail("spec", "needs a list \"instances\"");
   if (static_cast<int>(inst->size()) > max_spec_instances)
-    p.fail("instances", "has " + std::to_string(inst->size()) + " entries, at most " + std::to_string(max_spec_instances));
+    p.fail("instances",
+           "has " + std::to_string(inst->size()) + " entries, at most " + std::to_string(max_spec_instances));
   std::set<int> ids;
   for (std::size_t k = 0; k < inst->size(); ++k) {
     const std::string where = "instances[" + std::to_string(k) + "]";

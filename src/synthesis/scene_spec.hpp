@@ -33,17 +33,17 @@ using Rgb = std::array<std::uint8_t, 3>;
 struct SpecCamera {
   CameraIntrinsics intrinsics;
   Eigen::Vector3d target = Eigen::Vector3d::Zero();  ///< world point on the optical axis
-  double distance = 1.0;       ///< m, from the camera to the target
-  double elevation_deg = 45;   ///< look-down angle below the horizontal
-  double azimuth_deg = 0;      ///< 0 = looking along +y
-  double roll_deg = 0;         ///< about the optical axis
+  double distance = 1.0;                             ///< m, from the camera to the target
+  double elevation_deg = 45;                         ///< look-down angle below the horizontal
+  double azimuth_deg = 0;                            ///< 0 = looking along +y
+  double roll_deg = 0;                               ///< about the optical axis
 };
 
 struct SpecTable {
   Eigen::Vector2d size{1.4, 0.9};  ///< m, along x and y
   double thickness = 0.04;         ///< m
   Rgb color{{150, 110, 75}};
-  double grain = 0.18;             ///< contrast of the wood texture, 0 = plain
+  double grain = 0.18;  ///< contrast of the wood texture, 0 = plain
 };
 
 struct SpecRoom {
@@ -58,9 +58,9 @@ struct SpecRoom {
 
 struct SpecLight {
   Eigen::Vector3d direction{0.3, -0.4, 0.87};  ///< unit, from the scene towards the light (world)
-  double ambient = 0.35;    ///< fraction of light that is ambient
-  double specular = 0.25;   ///< Blinn-Phong highlight strength
-  double shininess = 30;    ///< Blinn-Phong exponent
+  double ambient = 0.35;                       ///< fraction of light that is ambient
+  double specular = 0.25;                      ///< Blinn-Phong highlight strength
+  double shininess = 30;                       ///< Blinn-Phong exponent
 };
 
 struct SpecInstance {

@@ -39,17 +39,21 @@ void check_scene_spec(const SceneSpec& spec, const SceneModels& models, const fs
     world_box(m[k]->mesh(), inst.pose, lo, hi);
     lowest[k] = lo.z();
     if (lo.z() < -cfg.below_table)
-      throw InputError(file, who(inst) + " reaches " + mm(-lo.z()) + " below the table top (pose below the table)");
+      throw InputError(file,
+                       who(inst) + " reaches " + mm(-lo.z()) + " below the table top (pose below the table)");
     const Eigen::Vector3d c = 0.5 * (lo + hi);
     if (std::abs(c.x()) > hx || std::abs(c.y()) > hy)
-      throw InputError(file, who(inst) + " is not over the table (centre at x " + mm(c.x()) + ", y " + mm(c.y()) + ")");
+      throw InputError(
+          file, who(inst) + " is not over the table (centre at x " + mm(c.x()) + ", y " + mm(c.y()) + ")");
   }
   for (std::size_t a = 0; a < spec.instances.size(); ++a)
     for (std::size_t b = a + 1; b < spec.instances.size(); ++b) {
-      const double depth = penetration_depth(*m[a]->query, spec.instances[a].pose, *m[b]->query, spec.instances[b].pose);
+      const double depth =
+          penetration_depth(*m[a]->query, spec.instances[a].pose, *m[b]->query, spec.instances[b].pose);
       if (depth > cfg.max_penetration)
-        throw InputError(file, who(spec.instances[a]) + " and " + who(spec.instances[b]) + " overlap: they interpenetrate by " +
-                                   mm(depth) + " (allowed " + mm(cfg.max_penetration) + ")");
+        throw InputError(file, who(spec.instances[a]) + " and " + who(spec.instances[b]) +
+                                   " overlap: they interpenetrate by " + mm(depth) + " (allowed " +
+                                   mm(cfg.max_penetration) + ")");
     }
   for (std::size_t a = 0; a < spec.instances.size(); ++a) {
     if (lowest[a] <= cfg.support_gap) continue;
@@ -98,8 +102,8 @@ GroundTruth make_groundtruth(const SceneSpec& spec, const RenderedScene& r, cons
 }
 
 SceneFiles scene_files(const fs::path& root, const SceneSpec& spec) {
-  return {root / "scenes" / spec.category / (spec.scene + ".pcd"), root / "groundtruth" / (spec.scene + ".json"),
-          root / "groundtruth" / (spec.scene + ".labels.png")};
+  return {root / "scenes" / spec.category / (spec.scene + ".pcd"),
+          root / "groundtruth" / (spec.scene + ".json"), root / "groundtruth" / (spec.scene + ".labels.png")};
 }
 
 SceneFiles write_scene_files(const fs::path& root, const SceneSpec& spec, const RenderedScene& rendered) {
@@ -118,18 +122,21 @@ SceneFiles write_scene_files(const fs::path& root, const SceneSpec& spec, const 
     write_groundtruth(moves[1].first, gt);
     write_labels(moves[2].first, rendered.labels, rendered.camera);
     for (const auto& [tmp, target] : moves)
-      if (fs::is_directory(target)) throw InputError(target, "is a directory; cannot write the scene file there");
+      if (fs::is_directory(target))
+        throw InputError(target, "is a directory; cannot write the scene file there");
     for (const auto& [tmp, target] : moves) {
       fs::rename(tmp, target);
       ++renamed;
     }
   } catch (const fs::filesystem_error& e) {
     std::error_code ec;
-    for (std::size_t k = 0; k < moves.size(); ++k) fs::remove(k < renamed ? moves[k].second : moves[k].first, ec);
+    for (std::size_t k = 0; k < moves.size(); ++k)
+      fs::remove(k < renamed ? moves[k].second : moves[k].first, ec);
     throw InputError(e.path1(), std::string("cannot write the scene's files: ") + e.what());
   } catch (...) {
     std::error_code ec;
-    for (std::size_t k = 0; k < moves.size(); ++k) fs::remove(k < renamed ? moves[k].second : moves[k].first, ec);
+    for (std::size_t k = 0; k < moves.size(); ++k)
+      fs::remove(k < renamed ? moves[k].second : moves[k].first, ec);
     throw;
   }
   return f;
@@ -138,11 +145,13 @@ SceneFiles write_scene_files(const fs::path& root, const SceneSpec& spec, const 
 namespace {
 // Turbo-like colour ramp (piecewise linear through a few of Google's Turbo colours).
 void ramp(double t, std::uint8_t* rgb) {
-  static const double stops[6][3] = {{48, 18, 59}, {70, 134, 251}, {27, 229, 181}, {164, 252, 60}, {251, 128, 34}, {122, 4, 3}};
+  static const double stops[6][3] = {{48, 18, 59},   {70, 134, 251}, {27, 229, 181},
+                                     {164, 252, 60}, {251, 128, 34}, {122, 4, 3}};
   t = std::clamp(t, 0.0, 1.0) * 5.0;
   const int i = std::min(4, static_cast<int>(t));
   const double f = t - i;
-  for (int c = 0; c < 3; ++c) rgb[c] = static_cast<std::uint8_t>(std::lround(stops[i][c] * (1 - f) + stops[i + 1][c] * f));
+  for (int c = 0; c < 3; ++c)
+    rgb[c] = static_cast<std::uint8_t>(std::lround(stops[i][c] * (1 - f) + stops[i + 1][c] * f));
 }
 void id_color(std::uint32_t id, std::uint8_t* rgb) {
   if (id == 0) {
@@ -156,12 +165,33 @@ void id_color(std::uint32_t id, std::uint8_t* rgb) {
   const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
   double r = v, g = t, b = p;
   switch (i % 6) {
-    case 1: r = q; g = v; b = p; break;
-    case 2: r = p; g = v; b = t; break;
-    case 3: r = p; g = q; b = v; break;
-    case 4: r = t; g = p; b = v; break;
-    case 5: r = v; g = p; b = q; break;
-    default: break;
+    case 1:
+      r = q;
+      g = v;
+      b = p;
+      break;
+    case 2:
+      r = p;
+      g = v;
+      b = t;
+      break;
+    case 3:
+      r = p;
+      g = q;
+      b = v;
+      break;
+    case 4:
+      r = t;
+      g = p;
+      b = v;
+      break;
+    case 5:
+      r = v;
+      g = p;
+      b = q;
+      break;
+    default:
+      break;
   }
   rgb[0] = static_cast<std::uint8_t>(r * 255);
   rgb[1] = static_cast<std::uint8_t>(g * 255);
@@ -169,8 +199,8 @@ void id_color(std::uint32_t id, std::uint8_t* rgb) {
 }
 }  // namespace
 
-void preview_images(const RenderedScene& r, std::vector<std::uint8_t>& color, std::vector<std::uint8_t>& depth,
-                    std::vector<std::uint8_t>& labels) {
+void preview_images(const RenderedScene& r, std::vector<std::uint8_t>& color,
+                    std::vector<std::uint8_t>& depth, std::vector<std::uint8_t>& labels) {
   const std::size_t n = r.labels.size();
   color = r.rgb;
   depth.assign(3 * n, 0);
@@ -197,7 +227,8 @@ std::vector<fs::path> write_previews(const fs::path& dir, const std::string& sce
   std::vector<std::uint8_t> color, depth, labels;
   preview_images(r, color, depth, labels);
   const int W = r.camera.width, H = r.camera.height;
-  std::vector<fs::path> out{dir / (scene + "_color.png"), dir / (scene + "_depth.png"), dir / (scene + "_labels.png")};
+  std::vector<fs::path> out{dir / (scene + "_color.png"), dir / (scene + "_depth.png"),
+                            dir / (scene + "_labels.png")};
   write_png_rgb8(out[0], W, H, color);
   write_png_rgb8(out[1], W, H, depth);
   write_png_rgb8(out[2], W, H, labels);
@@ -225,7 +256,8 @@ void write_preview_strip(const fs::path& png, const RenderedScene& r, int factor
                 sum += img[k][(static_cast<std::size_t>(y * factor + dy) * W + x * factor + dx) * 3 + c];
             sum /= factor * factor;
           }
-          strip[(static_cast<std::size_t>(y) * SW + k * (w + gap) + x) * 3 + c] = static_cast<std::uint8_t>(sum);
+          strip[(static_cast<std::size_t>(y) * SW + k * (w + gap) + x) * 3 + c] =
+              static_cast<std::uint8_t>(sum);
         }
       }
   write_png_rgb8(png, SW, h, strip);

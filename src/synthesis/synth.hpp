@@ -24,9 +24,11 @@ struct SpecCheckConfig {
 
   template <class V>
   void visit(V& v) {
-    v.field("max_penetration", max_penetration, "m", "deepest allowed interpenetration of two parts", 0.0, 0.05);
+    v.field("max_penetration", max_penetration, "m", "deepest allowed interpenetration of two parts", 0.0,
+            0.05);
     v.field("below_table", below_table, "m", "how far a part may reach below the table top", 0.0, 0.05);
-    v.field("support_gap", support_gap, "m", "a part must be this close to the table or another part", 0.0, 0.1);
+    v.field("support_gap", support_gap, "m", "a part must be this close to the table or another part", 0.0,
+            0.1);
   }
 };
 
@@ -50,7 +52,8 @@ struct SceneFiles {
 SceneFiles scene_files(const std::filesystem::path& root, const SceneSpec& spec);
 
 /// Writes the three files of a scene all or nothing (temporary files, renamed at the end).
-SceneFiles write_scene_files(const std::filesystem::path& root, const SceneSpec& spec, const RenderedScene& rendered);
+SceneFiles write_scene_files(const std::filesystem::path& root, const SceneSpec& spec,
+                             const RenderedScene& rendered);
 
 /// Writes <dir>/<scene>_color.png, _depth.png, _labels.png; returns their paths.
 std::vector<std::filesystem::path> write_previews(const std::filesystem::path& dir, const std::string& scene,
@@ -59,7 +62,7 @@ std::vector<std::filesystem::path> write_previews(const std::filesystem::path& d
 void write_preview_strip(const std::filesystem::path& png, const RenderedScene& rendered, int factor = 2);
 
 /// The three preview images as RGB buffers (same size as the camera).
-void preview_images(const RenderedScene& rendered, std::vector<std::uint8_t>& color, std::vector<std::uint8_t>& depth,
-                    std::vector<std::uint8_t>& labels);
+void preview_images(const RenderedScene& rendered, std::vector<std::uint8_t>& color,
+                    std::vector<std::uint8_t>& depth, std::vector<std::uint8_t>& labels);
 
 }  // namespace modelseg

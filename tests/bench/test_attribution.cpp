@@ -11,11 +11,11 @@
 
 #include "bench/scoring.hpp"
 #include "core/io.hpp"
+#include "core/source_dir.hpp"
 #include "evaluation/attribution.hpp"
 #include "methods/point_based.hpp"
 #include "mini_dataset.hpp"
 #include "recognition/render_fixture.hpp"
-#include "core/source_dir.hpp"
 
 using namespace modelseg;
 using nlohmann::json;
@@ -31,9 +31,9 @@ struct RenderedFaceplate {
   GroundTruth truth;
 
   RenderedFaceplate() {
-    const Eigen::Matrix3d r =
-        Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    scene = test::render_parts(catalog, {{"faceplate", test::on_table(catalog, "faceplate", r, 0.02, -0.01)}});
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(30 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    scene =
+        test::render_parts(catalog, {{"faceplate", test::on_table(catalog, "faceplate", r, 0.02, -0.01)}});
     library = build_model_library(catalog, {"faceplate"}, test::test_library_config());
     const auto cloud = library->cloud(0);
     std::vector<Eigen::Vector3d> points;

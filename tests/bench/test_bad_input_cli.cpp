@@ -12,13 +12,13 @@
 #include <limits>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <pcl/io/pcd_io.h>
+#include <nlohmann/json.hpp>
 
+#include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/output_set.hpp"
 #include "core/source_dir.hpp"
-#include "core/error.hpp"
 #include "dataset/png_io.hpp"
 #include "dataset/scene_cloud.hpp"
 #include "mini_dataset.hpp"
@@ -38,8 +38,8 @@ struct Cli {
 Cli run(const std::string& args) {
   const char* bin = std::getenv("MODELSEG_BINARY");
   const fs::path base = fs::temp_directory_path() / ("modelseg_badcli_" + std::to_string(::getpid()));
-  const int rc = std::system((std::string(bin) + " " + args + " > " + base.string() + ".out 2> " +
-                              base.string() + ".err").c_str());
+  const int rc = std::system(
+      (std::string(bin) + " " + args + " > " + base.string() + ".out 2> " + base.string() + ".err").c_str());
   Cli c;
   c.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   c.out = read_text_file(base.string() + ".out");
@@ -64,12 +64,14 @@ class BadInputCli : public ::testing::Test {
   bool has(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
   /// `dataset check CHECK_ARGS` and `bench` on `root` both exit 2 saying `expected`, and bench
   /// writes no results. Returns bench's output.
-  Cli expect_check_and_bench_refuse(const fs::path& root, const std::string& check_args, const std::string& expected) {
+  Cli expect_check_and_bench_refuse(const fs::path& root, const std::string& check_args,
+                                    const std::string& expected) {
     const Cli check = run("dataset check " + check_args + "--dataset " + root.string());
     EXPECT_EQ(check.code, 2);
     EXPECT_TRUE(has(check.err, expected)) << check.err;
     write_json_atomic(dir_ / "c.json", json{{"dataset", root.string()}, {"figures", false}});
-    const Cli bench = run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
+    const Cli bench =
+        run("bench --config " + (dir_ / "c.json").string() + " --out " + (dir_ / "out").string());
     EXPECT_EQ(bench.code, 2);
     EXPECT_TRUE(has(bench.err, expected)) << bench.err;
     EXPECT_FALSE(fs::exists(dir_ / "out" / "results.json"));
@@ -158,8 +160,8 @@ TEST_F(BadInputCli, SegmentOutNamingAFolderIsAClearError) {
 
 TEST_F(BadInputCli, RecognizeChecksItsOutputBeforeAnyWork) {
   // The scene does not exist either: the output is checked first, so its error is the one given.
-  const Cli c = run("recognize --scene " + (dir_ / "absent.pcd").string() + " --models " + (repo / "models").string() +
-                    " --out /proc/modelseg-cannot-write/out.json");
+  const Cli c = run("recognize --scene " + (dir_ / "absent.pcd").string() + " --models " +
+                    (repo / "models").string() + " --out /proc/modelseg-cannot-write/out.json");
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, "/proc/modelseg-cannot-write/out.json: cannot be written")) << c.err;
   EXPECT_FALSE(has(c.err, "absent.pcd")) << c.err;
@@ -224,7 +226,8 @@ TEST_F(BadInputCli, CompareRefusesANullRate) {
   j["recognition_rate"]["point-based"]["faceplate"]["all"] = nullptr;
   fs::create_directories(dir_ / "base");
   write_json_atomic(dir_ / "base" / "results.json", j);
-  const Cli c = run("compare " + (dir_ / "base").string() + " " + (repo / "results" / "reference-ci").string());
+  const Cli c =
+      run("compare " + (dir_ / "base").string() + " " + (repo / "results" / "reference-ci").string());
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, (dir_ / "base" / "results.json").string() +
                              ": malformed results: recognition_rate.point-based.faceplate.all is null"))
@@ -245,9 +248,10 @@ TEST_F(BadInputCli, CompareSaysFirstWhichConfigurationKeysDiffer) {
     for (int line = 0; line < 3 && p != std::string::npos; ++line) p = out.find('\n', p) + 1;
     return out.substr(p);
   };
-  EXPECT_EQ(after_runs(c.out).rfind(
-                "  NOT COMPARABLE  configuration key that changes results: point_based.labeling.k: 8 -> 3\n", 0),
-            0u)
+  EXPECT_EQ(
+      after_runs(c.out).rfind(
+          "  NOT COMPARABLE  configuration key that changes results: point_based.labeling.k: 8 -> 3\n", 0),
+      0u)
       << c.out;
   // A key that does not: compared (exit 0), the key listed first.
   j = read_json(repo / "results" / "reference-ci" / "results.json");
@@ -267,7 +271,8 @@ TEST_F(BadInputCli, CompareRefusesAnIncompleteRun) {
   fs::create_directories(dir_ / "killed");
   fs::copy_file(repo / "results" / "reference-ci" / "results.json", dir_ / "killed" / "results.json");
   begin_output_set(dir_ / "killed");
-  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
+  const Cli c =
+      run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, (dir_ / "killed").string() + ": holds an incomplete run")) << c.err;
 }
@@ -277,7 +282,8 @@ TEST_F(BadInputCli, DuplicateKeysInAConfigAreRefused) {
   write_text_atomic(dir_ / "dup.json", "{\"point_based\": {\"labeling\": {\"k\": 3, \"k\": 5}}}");
   const Cli c = run("config --print --config " + (dir_ / "dup.json").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "dup.json").string() + ": invalid JSON: duplicate key \"point_based.labeling.k\""))
+  EXPECT_TRUE(
+      has(c.err, (dir_ / "dup.json").string() + ": invalid JSON: duplicate key \"point_based.labeling.k\""))
       << c.err;
 }
 
@@ -291,7 +297,10 @@ TEST_F(BadInputCli, CatalogueEntriesStayInsideTheirFolder) {
   write_json_atomic(dir_ / "cat" / "models.json", one);
   Cli c = run("models list --models " + (dir_ / "cat" / "models.json").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "cat" / "models.json").string() + ": models[0] (\"faceplate\"): \"file\" ../../../../etc/passwd leaves the catalogue's folder"))
+  EXPECT_TRUE(
+      has(c.err,
+          (dir_ / "cat" / "models.json").string() +
+              ": models[0] (\"faceplate\"): \"file\" ../../../../etc/passwd leaves the catalogue's folder"))
       << c.err;
   // Asked for explicitly (an absolute path), a file elsewhere is used.
   one["models"][0]["file"] = (repo / "models" / cat["models"][0]["file"].get<std::string>()).string();
@@ -307,7 +316,8 @@ TEST_F(BadInputCli, PclWarningsStayQuiet) {
   write_text_atomic(dir_ / "flat.pcd",
                     "VERSION 0.7\nFIELDS x y z rgba\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\n"
                     "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 1 0\n0 0 1 0\n");
-  const Cli c = run("segment --scene " + (dir_ / "flat.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  const Cli c =
+      run("segment --scene " + (dir_ / "flat.pcd").string() + " --out " + (dir_ / "l.pcd").string());
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, (dir_ / "flat.pcd").string() + ": virtual camera: the scene has 2 valid points"))
       << c.err;
@@ -359,7 +369,8 @@ TEST_F(BadInputCli, JsonErrorsNameTheFileWithoutTheLibrarysExceptionNames) {
   write_text_atomic(dir_ / "c.json", "{\"threads\": 1e999}");
   Cli c = run("config --print --config " + (dir_ / "c.json").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": invalid JSON: number 1e999 is out of range")) << c.err;
+  EXPECT_TRUE(has(c.err, (dir_ / "c.json").string() + ": invalid JSON: number 1e999 is out of range"))
+      << c.err;
   EXPECT_FALSE(has(c.err, "json.exception")) << c.err;
   write_text_atomic(dir_ / "s.json", "{\"threads\": }");
   c = run("config --print --config " + (dir_ / "s.json").string());
@@ -394,7 +405,8 @@ TEST_F(BadInputCli, ExportBopRefusesAnIncompleteRunAsCompareDoes) {
   EXPECT_EQ(e.code, 2);
   EXPECT_TRUE(has(e.err, message)) << e.err;
   EXPECT_FALSE(fs::exists(dir_ / "bop"));
-  const Cli c = run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
+  const Cli c =
+      run("compare " + (repo / "results" / "reference-ci").string() + " " + (dir_ / "killed").string());
   EXPECT_EQ(c.code, 2);
   EXPECT_TRUE(has(c.err, message)) << c.err;
 }
@@ -406,7 +418,8 @@ TEST_F(BadInputCli, NonRegularInputFilesAreRefusedWithoutBlocking) {
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   const std::string bin = std::string("timeout 30 ") + std::getenv("MODELSEG_BINARY");
   const auto run_timed = [&](const std::string& args) {
-    const int rc = std::system((bin + " " + args + " > " + (dir_ / "o").string() + " 2> " + (dir_ / "e").string()).c_str());
+    const int rc = std::system(
+        (bin + " " + args + " > " + (dir_ / "o").string() + " 2> " + (dir_ / "e").string()).c_str());
     return std::make_pair(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, read_text_file(dir_ / "e"));
   };
   const std::string expected = fifo.string() + ": is not a regular file (a FIFO, socket or device)";
@@ -425,9 +438,11 @@ TEST_F(BadInputCli, NonRegularInputFilesAreRefusedWithoutBlocking) {
 // the file, not a run to zero hypotheses.
 TEST_F(BadInputCli, OrganizedSceneBehindTheSensorIsAnError) {
   issue32::write_plane_scene(dir_ / "behind.pcd", -0.8f);
-  const Cli c = run("segment --scene " + (dir_ / "behind.pcd").string() + " --out " + (dir_ / "l.pcd").string());
+  const Cli c =
+      run("segment --scene " + (dir_ / "behind.pcd").string() + " --out " + (dir_ / "l.pcd").string());
   EXPECT_EQ(c.code, 2);
-  EXPECT_TRUE(has(c.err, (dir_ / "behind.pcd").string() + ": organized scene with no point in front of the sensor"))
+  EXPECT_TRUE(
+      has(c.err, (dir_ / "behind.pcd").string() + ": organized scene with no point in front of the sensor"))
       << c.err;
   EXPECT_FALSE(fs::exists(dir_ / "l.pcd"));
 }
@@ -444,7 +459,8 @@ TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
   ids[100] = 7;
   write_png_gray16(gt / "simple_a.labels.png", test::kW, test::kH, ids);
   // simple_b: the label image in RGB.
-  write_png_rgb8(gt / "simple_b.labels.png", test::kW, test::kH, std::vector<std::uint8_t>(3 * test::kW * test::kH, 0));
+  write_png_rgb8(gt / "simple_b.labels.png", test::kW, test::kH,
+                 std::vector<std::uint8_t>(3 * test::kW * test::kH, 0));
   // dense_a: a truncated scene, and a camera width that the scene and labels contradict.
   const fs::path pcd = root / "scenes" / "dense" / "dense_a.pcd";
   const std::string bytes = read_text_file(pcd);
@@ -454,8 +470,7 @@ TEST_F(BadInputCli, CheckAndBenchRefuseTheSameBadScenesBeforeAnyWork) {
   write_json_atomic(gt / "dense_a.json", j);
   const std::vector<std::string> expected = {
       (gt / "simple_a.labels.png").string() + ": 1 pixels carry an id that no instance has",
-      (gt / "simple_b.labels.png").string() + ": expected a single-channel (grey) PNG",
-      pcd.string() + ": ",
+      (gt / "simple_b.labels.png").string() + ": expected a single-channel (grey) PNG", pcd.string() + ": ",
       (gt / "dense_a.json").string() + ": camera.width x camera.height is 41 x 30, but the scene"};
   const Cli check = run("dataset check --dataset " + root.string());
   EXPECT_EQ(check.code, 2);
@@ -519,7 +534,8 @@ TEST_F(BadInputCli, BenchRefusesWhatDatasetCheckDeepRefusesBeforeAnyWork) {
 TEST_F(BadInputCli, ASymlinkLoopInADatasetIsNamedByCheckAndBench) {
   const fs::path root = test::make_mini_dataset("badcli_loop");
   fs::create_symlink("loop", root / "models" / "loop");
-  const std::string expected = (root / "models" / "loop").string() + ": cannot be read: Too many levels of symbolic links";
+  const std::string expected =
+      (root / "models" / "loop").string() + ": cannot be read: Too many levels of symbolic links";
   const Cli bench = expect_check_and_bench_refuse(root, "", expected);
   EXPECT_FALSE(has(bench.err, "filesystem error")) << bench.err;
   fs::remove_all(root);

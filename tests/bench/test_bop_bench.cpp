@@ -26,7 +26,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 fs::path temp(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() / ("modelseg_bopbench_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("modelseg_bopbench_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -57,7 +58,8 @@ fs::path make_bop_folder() {
     const ModelInfo& m = catalog.at(names[k]);
     fs::copy_file(m.file, d / "models" / ("obj_00000" + std::to_string(k + 1) + ".ply"));
     json e{{"diameter", m.diameter * 1000.0}};
-    if (!m.symmetries_continuous.empty()) e["symmetries_continuous"] = json::array({{{"axis", {0, 0, 1}}, {"offset", {0, 0, 0}}}});
+    if (!m.symmetries_continuous.empty())
+      e["symmetries_continuous"] = json::array({{{"axis", {0, 0, 1}}, {"offset", {0, 0, 0}}}});
     for (const Pose& sym : m.symmetries_discrete) {  // BOP: 4x4 row-major, t in mm
       json flat = json::array();
       for (int r = 0; r < 4; ++r)
@@ -79,7 +81,8 @@ fs::path make_bop_folder() {
     fs::create_directories(dir / "mask_visib");
     const std::size_t n = std::size_t(cam.width) * cam.height;
     std::vector<DistanceImage> r;
-    for (int k = 0; k < 2; ++k) r.push_back(render_distance(*renderers[std::size_t(k)], scenes[std::size_t(s)][std::size_t(k)], cam));
+    for (int k = 0; k < 2; ++k)
+      r.push_back(render_distance(*renderers[std::size_t(k)], scenes[std::size_t(s)][std::size_t(k)], cam));
     std::vector<std::uint16_t> depth(n, 0);
     std::vector<int> owner(n, -1);
     for (std::size_t i = 0; i < n; ++i) {
@@ -89,7 +92,8 @@ fs::path make_bop_folder() {
           best = r[std::size_t(k)].distance[i], owner[i] = k;
       if (best == 0) continue;
       const double u = double(i % cam.width), v = double(i / cam.width);
-      const double z = best / std::sqrt(1 + std::pow((u - cam.cx) / cam.fx, 2) + std::pow((v - cam.cy) / cam.fy, 2));
+      const double z =
+          best / std::sqrt(1 + std::pow((u - cam.cx) / cam.fx, 2) + std::pow((v - cam.cy) / cam.fy, 2));
       depth[i] = std::uint16_t(std::lround(z * 1e4));
     }
     write_png_gray16(dir / "depth" / "000000.png", cam.width, cam.height, depth);
@@ -101,30 +105,38 @@ fs::path make_bop_folder() {
         all += r[std::size_t(k)].distance[i] > 0;
         if (owner[i] == k) mask[i] = 255, ++visible;
       }
-      write_png_gray8(dir / "mask_visib" / ("000000_00000" + std::to_string(k) + ".png"), cam.width, cam.height, mask);
+      write_png_gray8(dir / "mask_visib" / ("000000_00000" + std::to_string(k) + ".png"), cam.width,
+                      cam.height, mask);
       const Pose& p = scenes[std::size_t(s)][std::size_t(k)];
       gt.push_back({{"cam_R_m2c", R_json(p)},
-                    {"cam_t_m2c", {p.translation().x() * 1000, p.translation().y() * 1000, p.translation().z() * 1000}},
+                    {"cam_t_m2c",
+                     {p.translation().x() * 1000, p.translation().y() * 1000, p.translation().z() * 1000}},
                     {"obj_id", k + 1}});
-      gi.push_back({{"visib_fract", double(visible) / all}, {"px_count_visib", visible}, {"px_count_all", all}});
+      gi.push_back(
+          {{"visib_fract", double(visible) / all}, {"px_count_visib", visible}, {"px_count_all", all}});
     }
     write_json_atomic(dir / "scene_gt.json", json{{"0", gt}});
     write_json_atomic(dir / "scene_gt_info.json", json{{"0", gi}});
-    write_json_atomic(dir / "scene_camera.json",
-                      json{{"0", {{"cam_K", {cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1}}, {"depth_scale", 0.1}}}});
+    write_json_atomic(
+        dir / "scene_camera.json",
+        json{{"0", {{"cam_K", {cam.fx, 0, cam.cx, 0, cam.fy, cam.cy, 0, 0, 1}}, {"depth_scale", 0.1}}}});
   }
   return d;
 }
 
 /// Point-based places every model at its true pose; segment-based turns the shaft about its
-/// axis by 90 degrees (a symmetry of its square collar: still right) and puts the faceplate 30 cm off (wrong).
+/// axis by 90 degrees (a symmetry of its square collar: still right) and puts the faceplate 30 cm off
+/// (wrong).
 Pipeline true_pose_pipeline(const fs::path& root) {
   Pipeline p;
   const Catalog catalog = load_catalog(root / "models" / "models.json");
   for (const auto& info : catalog.models)
-    p.scoring_models.emplace(info.name, make_scoring_model(info, load_mesh(info.file, info.units, false).vertices));
+    p.scoring_models.emplace(info.name,
+                             make_scoring_model(info, load_mesh(info.file, info.units, false).vertices));
   p.load = [](const DatasetScene& s) { return load_scene(s); };
-  p.segment = [](const LoadedScene& s) { return std::vector<std::uint32_t>(s.truth_labels.begin(), s.truth_labels.end()); };
+  p.segment = [](const LoadedScene& s) {
+    return std::vector<std::uint32_t>(s.truth_labels.begin(), s.truth_labels.end());
+  };
   p.run = [root](const std::string& method, const SceneInput& in) {
     const GroundTruth gt = read_groundtruth(root / "groundtruth" / (in.name + ".json"));
     MethodResult r;
@@ -135,7 +147,8 @@ Pipeline true_pose_pipeline(const fs::path& root) {
       h.pose = inst.pose;
       h.score = 10.0 - inst.id;
       if (method == "segment-based" && inst.model == "obj_000002")
-        h.pose.linear() = inst.pose.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        h.pose.linear() =
+            inst.pose.linear() * Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       if (method == "segment-based" && inst.model == "obj_000001") h.pose.translation().x() += 0.3;
       r.hypotheses.push_back(h);
     }
@@ -187,7 +200,8 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
   EXPECT_DOUBLE_EQ(results["bop"]["segment-based"]["scene_000002"]["ar"].get<double>(), 0.5);
   const std::string report = read_text_file(out / "report.md");
   EXPECT_NE(report.find("## BOP average recall"), std::string::npos);
-  EXPECT_NE(report.find("| segment-based | all | 50.00 | 50.00 | 50.00 | 50.00 | 4 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| segment-based | all | 50.00 | 50.00 | 50.00 | 50.00 | 4 |"), std::string::npos)
+      << report;
 
   // Results files: one per method, named METHOD_DATASET-SPLIT.csv, parsed as bop_toolkit's
   // inout.load_bop_results does (int ids, float score, 9 + 3 floats, float time).
@@ -216,7 +230,8 @@ TEST(BopBench, RenderedBopFolderImportsAndRunsWithBopScores) {
     ASSERT_EQ(rv.size(), 9u);
     ASSERT_EQ(tv.size(), 3u);
     EXPECT_DOUBLE_EQ(std::stod(f[6]), 0.25) << "time = the method's wall time on the image";
-    const GroundTruth g = read_groundtruth(data / "groundtruth" / ("00000" + std::to_string(scene_id) + "_000000.json"));
+    const GroundTruth g =
+        read_groundtruth(data / "groundtruth" / ("00000" + std::to_string(scene_id) + "_000000.json"));
     const Pose& truth = g.instances[std::size_t(obj_id - 1)].pose;
     EXPECT_NEAR(tv[1], truth.translation().y() * 1000.0, 1e-5) << "t in millimetres";
     if (obj_id == 2) {  // the shaft as segment-based turned it: R row-major, element (1, 2)

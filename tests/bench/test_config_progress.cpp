@@ -6,12 +6,12 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/bench_config.hpp"
-#include "report/progress.hpp"
-#include "report/run_info.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
+#include "report/progress.hpp"
+#include "report/run_info.hpp"
 
 using namespace modelseg;
 namespace fs = std::filesystem;
@@ -37,7 +37,8 @@ TEST(BenchConfig, DefaultsAreThePaperBenchmarkWithEveryStageAsASection) {
   EXPECT_TRUE(c.dataset.empty());
   EXPECT_TRUE(c.scenes.empty());
   const nlohmann::json j = to_json(c);
-  for (const char* section : {"library", "segmentation", "point_based", "segment_based", "ppf", "ppf_opencv", "evaluation"})
+  for (const char* section :
+       {"library", "segmentation", "point_based", "segment_based", "ppf", "ppf_opencv", "evaluation"})
     EXPECT_TRUE(j.contains(section) && j[section].is_object()) << section;
   EXPECT_EQ(j["evaluation"]["matching"]["metric"], "mssd");
   EXPECT_DOUBLE_EQ(j["evaluation"]["matching"]["threshold"].get<double>(), 0.1);
@@ -58,12 +59,11 @@ TEST(BenchConfig, FileOverridesAndErrors) {
             std::string::npos);
   EXPECT_NE(config_error(R"({"methods": ["point-based", "bottom-up"]})").find("\"bottom-up\""),
             std::string::npos);
-  EXPECT_NE(config_error(R"({"methods": ["point-based", "point-based"]})").find("twice"),
-            std::string::npos);
+  EXPECT_NE(config_error(R"({"methods": ["point-based", "point-based"]})").find("twice"), std::string::npos);
   EXPECT_NE(config_error(R"({"threads": -1})").find("threads"), std::string::npos);
-  EXPECT_NE(config_error(R"({"evaluation": {"matching": {"metric": "iou"}}})")
-                .find("evaluation.matching.metric"),
-            std::string::npos);
+  EXPECT_NE(
+      config_error(R"({"evaluation": {"matching": {"metric": "iou"}}})").find("evaluation.matching.metric"),
+      std::string::npos);
   EXPECT_NE(config_error("{not json").find("invalid JSON"), std::string::npos);
   EXPECT_THROW(load_bench_config("/nonexistent/bench.json"), InputError);
 }
@@ -94,8 +94,7 @@ TEST(Progress, BarAndPlainLines) {
   std::ostringstream tty;
   Progress t(tty, 2, true);
   t.start(1, "dense_01", "segment-based");
-  EXPECT_NE(tty.str().find("\r[###############...............] 1/2 scenes"), std::string::npos)
-      << tty.str();
+  EXPECT_NE(tty.str().find("\r[###############...............] 1/2 scenes"), std::string::npos) << tty.str();
   t.finish();
   EXPECT_NE(tty.str().find("2/2 scenes"), std::string::npos);
   EXPECT_EQ(tty.str().back(), '\n');

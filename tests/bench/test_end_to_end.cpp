@@ -12,9 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
-#include "cli.hpp"
 
 using nlohmann::json;
 namespace fs = std::filesystem;
@@ -33,7 +33,6 @@ json without_times(json r) {
   return r;
 }
 
-
 }  // namespace
 
 // One test for the whole sequence: ctest runs every test in its own process, so the CI subset
@@ -44,16 +43,16 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
   const fs::path out = fs::temp_directory_path() / ("modelseg_e2e_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const Result first = run_cli("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
-                            "' --out '" + (out / "ci").string() + "'");
+                               "' --out '" + (out / "ci").string() + "'");
   {
     SCOPED_TRACE("the CI subset runs and writes every file");
     ASSERT_EQ(first.code, 0) << first.output;
     EXPECT_NE(first.output.find("wall time:"), std::string::npos) << first.output;
     EXPECT_NE(first.output.find("Recognition rate"), std::string::npos);
     const fs::path dir = out / "ci";
-    for (const char* f : {"results.json", "instances.csv", "hypotheses.csv", "recognition_rates.csv",
-                          "detection.csv", "confusion.csv", "segmentation.csv", "timings.csv",
-                          "table1.csv", "figure6.csv", "report.md"})
+    for (const char* f :
+         {"results.json", "instances.csv", "hypotheses.csv", "recognition_rates.csv", "detection.csv",
+          "confusion.csv", "segmentation.csv", "timings.csv", "table1.csv", "figure6.csv", "report.md"})
       EXPECT_TRUE(fs::exists(dir / f)) << f;
     if (fs::exists("/usr/bin/python3") &&
         std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") == 0) {
@@ -106,13 +105,13 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     modelseg::write_text_atomic(out / "loose.json",
                                 R"({"recognition_rate": 10, "segmentation": {"mean_iou": 0.1}})");
     const Result loose = run_cli("compare '" + reference.string() + "' '" + (out / "worse").string() +
-                             "' --tolerance '" + (out / "loose.json").string() + "'");
+                                 "' --tolerance '" + (out / "loose.json").string() + "'");
     EXPECT_EQ(loose.code, 0) << loose.output;
   }
   {
     SCOPED_TRACE("--resume reuses every record");
     const Result again = run_cli("bench --config '" + (kSource / "benchmarks" / "ci.json").string() +
-                             "' --out '" + (out / "ci").string() + "' --resume");
+                                 "' --out '" + (out / "ci").string() + "' --resume");
     ASSERT_EQ(again.code, 0) << again.output;
     const json ci = modelseg::read_json(kSource / "benchmarks" / "ci.json");
     EXPECT_NE(again.output.find(std::to_string(4 * ci["scenes"].size()) + " resumed"), std::string::npos)
@@ -130,7 +129,7 @@ TEST(EndToEnd, CiSubsetRunsComparesResumesAndIsThreadIndependent) {
     one["figures"] = false;
     modelseg::write_json_atomic(out / "one_thread.json", one);
     const Result r = run_cli("bench --config '" + (out / "one_thread.json").string() + "' --out '" +
-                         (out / "t1").string() + "'");
+                             (out / "t1").string() + "'");
     ASSERT_EQ(r.code, 0) << r.output;
     for (const char* m : {"point-based", "segment-based", "ppf", "model-free"}) {
       const std::string f = scene + "." + m + ".json";
@@ -148,15 +147,15 @@ TEST(EndToEnd, BadInputFailsBeforeAnyWork) {
   fs::remove_all(out);
   modelseg::write_text_atomic(out / "bad_model.json", R"({"models": ["sprocket"]})");
   const Result r = run_cli("bench --config '" + (out / "bad_model.json").string() + "' --out '" +
-                       (out / "never").string() + "'");
+                           (out / "never").string() + "'");
   EXPECT_EQ(r.code, 2) << r.output;
   EXPECT_NE(r.output.find("\"sprocket\""), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out / "never" / "results.json"));
   const Result cfg = run_cli("config --print --config '" + (out / "bad_model.json").string() + "'");
   EXPECT_EQ(cfg.code, 0) << cfg.output;  // a valid config: the model is checked against a dataset
   EXPECT_NE(cfg.output.find("\"sprocket\""), std::string::npos);
-  const Result missing = run_cli("compare '" + (out / "nothing").string() + "' '" +
-                             (out / "nothing2").string() + "'");
+  const Result missing =
+      run_cli("compare '" + (out / "nothing").string() + "' '" + (out / "nothing2").string() + "'");
   EXPECT_EQ(missing.code, 2) << missing.output;
   fs::remove_all(out);
 }

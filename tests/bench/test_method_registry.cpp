@@ -44,8 +44,9 @@ TEST(MethodRegistry, ListsEachMethodOnceWithWhatItNeeds) {
     method_entry("pointbased");
     ADD_FAILURE() << "an unknown method was found";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("\"pointbased\" (known: point-based, segment-based, ppf, ppf-opencv)"),
-              std::string::npos)
+    EXPECT_NE(
+        std::string(e.what()).find("\"pointbased\" (known: point-based, segment-based, ppf, ppf-opencv)"),
+        std::string::npos)
         << e.what();
   }
 }
@@ -103,7 +104,8 @@ class RecognizeEveryMethod : public ::testing::Test {
 /// defaults), as (model, pose) pairs.
 std::vector<std::pair<std::string, std::vector<double>>> hypotheses_of(const json& list) {
   std::vector<std::pair<std::string, std::vector<double>>> out;
-  for (const auto& h : list) out.emplace_back(h.at("model").get<std::string>(), h.at("pose").get<std::vector<double>>());
+  for (const auto& h : list)
+    out.emplace_back(h.at("model").get<std::string>(), h.at("pose").get<std::vector<double>>());
   return out;
 }
 
@@ -113,7 +115,8 @@ void expect_same_hypotheses(const json& got, const json& want, const std::string
   for (std::size_t i = 0; i < a.size(); ++i) {
     EXPECT_EQ(a[i].first, b[i].first) << what << " hypothesis " << i;
     ASSERT_EQ(a[i].second.size(), 16u);
-    for (int k = 0; k < 16; ++k) EXPECT_NEAR(a[i].second[k], b[i].second[k], 1e-9) << what << " hypothesis " << i;
+    for (int k = 0; k < 16; ++k)
+      EXPECT_NEAR(a[i].second[k], b[i].second[k], 1e-9) << what << " hypothesis " << i;
   }
 }
 
@@ -144,7 +147,8 @@ TEST_F(RecognizeEveryMethod, SegmentBasedOnOneFileAsBenchRunsIt) {
   r = test::run_cli("segment --scene " + scene.string() + " --out " + segments.string());
   ASSERT_EQ(r.code, 0) << r.output;
   r = test::run_cli("recognize --method segment-based --scene " + scene.string() + " --models " +
-                    (root / "models").string() + " --segments " + segments.string() + " --out " + again.string());
+                    (root / "models").string() + " --segments " + segments.string() + " --out " +
+                    again.string());
   ASSERT_EQ(r.code, 0) << r.output;
   expect_same_hypotheses(read_json(again).at("hypotheses"), want, "--segments");
 }
@@ -155,9 +159,10 @@ TEST_F(RecognizeEveryMethod, SegmentsForAMethodThatReadsNoneAreRefused) {
   auto r = test::run_cli("segment --scene " + (root / "scenes" / "simple" / "simple_01.pcd").string() +
                          " --out " + segments.string());
   ASSERT_EQ(r.code, 0) << r.output;
-  r = test::run_cli("recognize --method point-based --scene " + (root / "scenes" / "simple" / "simple_02.pcd").string() +
-                    " --models " + (root / "models").string() + " --segments " + segments.string() +
-                    " --out " + out.string());
+  r = test::run_cli("recognize --method point-based --scene " +
+                    (root / "scenes" / "simple" / "simple_02.pcd").string() + " --models " +
+                    (root / "models").string() + " --segments " + segments.string() + " --out " +
+                    out.string());
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("point-based does not"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));

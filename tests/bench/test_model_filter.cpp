@@ -111,11 +111,14 @@ TEST(ModelFilter, RunScoresOnlyTheKeptModels) {
 TEST(ModelFilter, BenchCliWithAModelsFilterScoresEveryScene) {
   if (!test::have_cli()) GTEST_SKIP() << "MODELSEG_BINARY is not set (run through ctest)";
   const fs::path root = test::make_mini_dataset("filter_cli");
-  nlohmann::json cfg = {{"dataset", root.string()}, {"methods", {"point-based"}}, {"models", {"shaft"}},
-                        {"figures", false}, {"scenes", {"simple_a"}}};
+  nlohmann::json cfg = {{"dataset", root.string()},
+                        {"methods", {"point-based"}},
+                        {"models", {"shaft"}},
+                        {"figures", false},
+                        {"scenes", {"simple_a"}}};
   write_text_atomic(root / "filter.json", cfg.dump());
-  const test::CliResult r =
-      test::run_cli("bench --config " + (root / "filter.json").string() + " --out " + (root / "out").string());
+  const test::CliResult r = test::run_cli("bench --config " + (root / "filter.json").string() + " --out " +
+                                          (root / "out").string());
   EXPECT_EQ(r.code, 0) << r.output;
   EXPECT_EQ(r.output.find("scoring failed"), std::string::npos) << r.output;
   const auto results = nlohmann::json::parse(read_text_file(root / "out" / "results.json"));

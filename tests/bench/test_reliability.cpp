@@ -18,7 +18,8 @@ using namespace modelseg;
 
 BenchConfig config_for(const fs::path& root) { return test::mini_config(root); }
 
-BenchRun run_once(const BenchConfig& c, const fs::path& out, bool resume, std::shared_ptr<test::FakeState> state) {
+BenchRun run_once(const BenchConfig& c, const fs::path& out, bool resume,
+                  std::shared_ptr<test::FakeState> state) {
   std::ostringstream log;
   BenchPlan plan = plan_bench(c, out, resume);
   const Pipeline p = test::fake_pipeline(c.dataset, state);
@@ -109,7 +110,8 @@ TEST(Reliability, OutputsAreWrittenAsASet) {
     read_results(root / "out");
     ADD_FAILURE() << "an incomplete output set was read";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find((root / "out").string() + ": holds an incomplete run"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find((root / "out").string() + ": holds an incomplete run"),
+              std::string::npos)
         << e.what();
   }
   // The resumed run completes the set.

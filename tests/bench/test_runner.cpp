@@ -85,17 +85,16 @@ TEST(Runner, RunsEveryScenePlusModelFreeAndRecordsAFailureWithoutStopping) {
   EXPECT_DOUBLE_EQ(o.run.aggregates.segmentation.at("model-free").at("dense").at("mean_iou"), 1.0);
   EXPECT_DOUBLE_EQ(o.run.aggregates.segmentation.at("segment-based").at("all").at("mean_iou"), 0.5);
   // Plain progress lines when not on a terminal.
-  EXPECT_NE(log.str().find("bench: [2/3] simple_b point-based failed: simulated failure"),
-            std::string::npos)
+  EXPECT_NE(log.str().find("bench: [2/3] simple_b point-based failed: simulated failure"), std::string::npos)
       << log.str();
   EXPECT_NE(log.str().find("bench: [3/3] dense_a model-free ok"), std::string::npos);
 
   // Every file, written atomically (no temporary left behind).
-  for (const char* f : {"results.json", "instances.csv", "hypotheses.csv", "recognition_rates.csv",
-                        "detection.csv", "confusion.csv", "segmentation.csv", "timings.csv",
-                        "table1.csv", "figure6.csv", "report.md", "scenes/simple_a.point-based.json",
-                        "scenes/simple_a.point-based.labels.png", "scenes/dense_a.model-free.json",
-                        "scenes/dense_a.model-free.labels.png"})
+  for (const char* f :
+       {"results.json", "instances.csv", "hypotheses.csv", "recognition_rates.csv", "detection.csv",
+        "confusion.csv", "segmentation.csv", "timings.csv", "table1.csv", "figure6.csv", "report.md",
+        "scenes/simple_a.point-based.json", "scenes/simple_a.point-based.labels.png",
+        "scenes/dense_a.model-free.json", "scenes/dense_a.model-free.labels.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
@@ -136,8 +135,8 @@ TEST(Runner, ResumeRerunsOnlyWhatIsMissingOrFailedAndGivesTheSameResults) {
   EXPECT_EQ(resumed.run.failed, 0);
   EXPECT_EQ(stable(read_json(root / "out" / "results.json")).dump(),
             stable(read_json(root / "full" / "results.json")).dump());
-  for (const char* f : {"instances.csv", "recognition_rates.csv", "segmentation.csv", "table1.csv",
-                        "figure6.csv"})
+  for (const char* f :
+       {"instances.csv", "recognition_rates.csv", "segmentation.csv", "table1.csv", "figure6.csv"})
     EXPECT_EQ(read(root / "out" / f), read(root / "full" / f)) << f;
 
   // A different configuration must not be resumed from these records: error before any work.
@@ -231,8 +230,7 @@ TEST(Runner, WithoutThePaperFileTablesHaveNoPaperColumns) {
   ::unsetenv("MODELSEG_PAPER_RESULTS");
   EXPECT_FALSE(o.plan.paper.has_value());
   EXPECT_EQ(read(root / "out" / "table1.csv").substr(0, 34), "model,point-based,segment-based\nfa");
-  EXPECT_NE(read(root / "out" / "report.md").find("The paper's numbers were not found"),
-            std::string::npos);
+  EXPECT_NE(read(root / "out" / "report.md").find("The paper's numbers were not found"), std::string::npos);
   fs::remove_all(root);
 }
 
@@ -258,8 +256,9 @@ TEST(Runner, PaperColumnsOnlyForADatasetOfThePapersCategoriesAndModels) {
   EXPECT_EQ(o.plan.run.value("paper_results_skipped", ""),
             "not the paper's dataset: the paper has no category \"kitchen\"");
   EXPECT_EQ(read(root / "kitchen" / "table1.csv").find("paper"), std::string::npos);
-  EXPECT_NE(read(root / "kitchen" / "report.md").find("The tables have no paper columns: not the paper's dataset"),
-            std::string::npos);
+  EXPECT_NE(
+      read(root / "kitchen" / "report.md").find("The tables have no paper columns: not the paper's dataset"),
+      std::string::npos);
   fs::remove_all(root);
 }
 
@@ -280,10 +279,10 @@ TEST(Runner, PanelsShowEveryMethodSideBySide) {
     const std::size_t i = 3 * (std::size_t(y) * img.width + panel * (test::kW + 4) + x);
     return std::array<int, 3>{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
   };
-  EXPECT_EQ(px(1, 1, 1), (std::array<int, 3>{0, 0, 0}));  // background: black
-  EXPECT_EQ(px(1, 30, 10), px(3, 30, 10));                 // point-based shaft = ground truth
-  EXPECT_EQ(px(4, 30, 10), (std::array<int, 3>{0, 0, 0})); // segment-based left it unexplained
-  EXPECT_NE(px(2, 30, 10), (std::array<int, 3>{0, 0, 0})); // a model-free segment
+  EXPECT_EQ(px(1, 1, 1), (std::array<int, 3>{0, 0, 0}));    // background: black
+  EXPECT_EQ(px(1, 30, 10), px(3, 30, 10));                  // point-based shaft = ground truth
+  EXPECT_EQ(px(4, 30, 10), (std::array<int, 3>{0, 0, 0}));  // segment-based left it unexplained
+  EXPECT_NE(px(2, 30, 10), (std::array<int, 3>{0, 0, 0}));  // a model-free segment
   EXPECT_NE(read(root / "out" / "report.md").find("panels/simple_a.png"), std::string::npos);
   fs::remove_all(root);
 }

@@ -21,8 +21,8 @@ void write_label_files(const fs::path& root, int width = test::kW, int height = 
     std::vector<std::uint16_t> pixels(std::size_t(width) * height);
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) pixels[y * width + x] = x < width / 2 ? 5 : 9;
-    write_png_gray16(root / "scenes" / category / (std::string(name) + ".segments.png"), width,
-                     height, pixels);
+    write_png_gray16(root / "scenes" / category / (std::string(name) + ".segments.png"), width, height,
+                     pixels);
   }
 }
 

@@ -10,15 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scale/merge.hpp"
 #include "bench/stage_cache.hpp"
-#include "scale/sweep.hpp"
 #include "core/config.hpp"
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
 #include "core/timer.hpp"
 #include "mini_dataset.hpp"
+#include "scale/merge.hpp"
+#include "scale/sweep.hpp"
 
 using namespace modelseg;
 using nlohmann::json;
@@ -148,8 +148,7 @@ TEST(SweepGrid, ProductTimesSettingsWithStableHashesAndEffectiveValues) {
   // Same grid, same hashes; the effective value of a key a setting leaves alone is the base's.
   const SweepGrid again = sweep_grid_from_json(kGrid, "other.json", base);
   EXPECT_EQ(again.setting(2).hash, g.setting(2).hash);
-  EXPECT_EQ(setting_value(g.setting(0).overrides, to_json(g.setting(0).config),
-                          "evaluation.matching.metric"),
+  EXPECT_EQ(setting_value(g.setting(0).overrides, to_json(g.setting(0).config), "evaluation.matching.metric"),
             json("mssd"));
 }
 
@@ -163,7 +162,8 @@ TEST(SweepGrid, UnknownParameterIsAnErrorNamingTheFileAndKey) {
 
 TEST(SweepGrid, WrongTypeIsAnError) {
   const std::string e = error_of([] {
-    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [4, "eight"]}})"), "g.json", {});
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [4, "eight"]}})"), "g.json",
+                         {});
   });
   EXPECT_NE(e.find("g.json"), std::string::npos) << e;
   EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
@@ -173,9 +173,11 @@ TEST(SweepGrid, WrongTypeIsAnError) {
 // that may be another value of the list.
 TEST(SweepGrid, ABadValueIsNamedByItsPositionAndItself) {
   const std::string e = error_of([] {
-    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [2, "two", 3]}})"), "g.json", {});
+    sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [2, "two", 3]}})"), "g.json",
+                         {});
   });
-  EXPECT_NE(e.find("g.json product \"point_based.labeling.k\" position 2 of 3 (value \"two\")"), std::string::npos)
+  EXPECT_NE(e.find("g.json product \"point_based.labeling.k\" position 2 of 3 (value \"two\")"),
+            std::string::npos)
       << e;
   EXPECT_NE(e.find("point_based.labeling.k must be an integer"), std::string::npos) << e;
 }
@@ -198,7 +200,8 @@ TEST(SweepGrid, AGridOverTheLimitIsRefusedBeforeItIsExpanded) {
   EXPECT_NE(e.find("give --max-settings 1000000"), std::string::npos) << e;
   // Within a limit that allows it, a grid runs as before.
   EXPECT_EQ(sweep_grid_from_json(kGrid, "g.json", {}, 4).size(), 4u);
-  EXPECT_NE(error_of([&] { sweep_grid_from_json(kGrid, "g.json", {}, 3); }).find("has 4 settings"), std::string::npos);
+  EXPECT_NE(error_of([&] { sweep_grid_from_json(kGrid, "g.json", {}, 3); }).find("has 4 settings"),
+            std::string::npos);
 }
 
 // Setting k is decoded from k, the last product key varying fastest, the explicit settings
@@ -217,8 +220,8 @@ TEST(SweepGrid, SettingKIsDecodedInGridOrder) {
     for (const char* d : {"0.5", "2.0"})
       for (const char* k : {"1", "2", "3"})
         expected.push_back(std::string(R"({"evaluation":{"matching":{"confusion_distance":)") + d +
-                           (*metric ? std::string(",") + metric : std::string()) + R"(}},"point_based":{"labeling":{"k":)" +
-                           k + "}}}");
+                           (*metric ? std::string(",") + metric : std::string()) +
+                           R"(}},"point_based":{"labeling":{"k":)" + k + "}}}");
   EXPECT_EQ(got, expected);
   EXPECT_EQ(g.setting(7).config.point_based.labeling.k, 2);
   EXPECT_EQ(g.setting(7).config.evaluation.matching.metric, "te_re");
@@ -253,14 +256,16 @@ TEST(SweepGrid, AHugeAllowedGridIsSizedAndDecodedWithoutExpandingIt) {
   const SweepSetting last = g.setting(size - 1);
   EXPECT_EQ(last.config.library.views, 100);
   EXPECT_EQ(last.config.point_based.scene.normal_neighbours, 102);
-  EXPECT_EQ(g.setting(0).overrides.dump(),
-            R"({"library":{"descriptor":{"threads":0},"sampling":{"normal_neighbours":3,"seed":0},"views":1},)"
-            R"("point_based":{"generator":{"matching":{"projected_dimensions":1}},"scene":{"normal_neighbours":3}}})");
+  EXPECT_EQ(
+      g.setting(0).overrides.dump(),
+      R"({"library":{"descriptor":{"threads":0},"sampling":{"normal_neighbours":3,"seed":0},"views":1},)"
+      R"("point_based":{"generator":{"matching":{"projected_dimensions":1}},"scene":{"normal_neighbours":3}}})");
   EXPECT_EQ(g.parameters.size(), 6u);
   EXPECT_LT(wall_seconds() - t0, 2.0) << "the grid was expanded";
   // Without the limit raised it is refused by its size, as before.
-  EXPECT_NE(error_of([&] { sweep_grid_from_json(grid, "g.json", {}); }).find("the grid has 1000000000000 settings"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { sweep_grid_from_json(grid, "g.json", {}); }).find("the grid has 1000000000000 settings"),
+      std::string::npos);
 }
 
 // Keys that set the same part of the configuration twice (the later one overwrote the earlier):
@@ -272,29 +277,34 @@ TEST(SweepGrid, KeysSettingTheSamePartTwiceAndRepeatedSettingsAreRefused) {
                                                                "point_based.labeling.k": [3]}})"),
                                    "g.json", {});
             }),
-            "g.json product \"point_based.labeling.k\": lies inside product parameter \"point_based.labeling\"; give "
+            "g.json product \"point_based.labeling.k\": lies inside product parameter "
+            "\"point_based.labeling\"; give "
             "it in one place only");
-  EXPECT_EQ(error_of([] {
-              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{"k": 2}]},
+  EXPECT_EQ(
+      error_of([] {
+        sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{"k": 2}]},
                                                    "settings": [{}, {"point_based": {"labeling": {"k": 3}}}]})"),
-                                   "g.json", {});
-            }),
-            "g.json settings[1]: point_based.labeling.k is also a product parameter; give it in one place only");
+                             "g.json", {});
+      }),
+      "g.json settings[1]: point_based.labeling.k is also a product parameter; give it in one place only");
   EXPECT_EQ(error_of([] {
               sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling": [{}]},
                                                    "settings": [{"point_based": {"labeling": {"k": 3}}}]})"),
                                    "g.json", {});
             }),
-            "g.json settings[0]: point_based.labeling.k and product parameter point_based.labeling overlap (one lies "
+            "g.json settings[0]: point_based.labeling.k and product parameter point_based.labeling overlap "
+            "(one lies "
             "inside the other); give it in one place only");
   // '~' was read as a JSON pointer escape: the JSON library's parse error escaped.
   EXPECT_EQ(error_of([] {
-              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k~2": [1]}})"), "g.json", {});
+              sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k~2": [1]}})"), "g.json",
+                                   {});
             }),
-            "g.json product \"point_based.labeling.k~2\" position 1 of 1 (value 1): point_based.labeling.k~2 is not a "
+            "g.json product \"point_based.labeling.k~2\" position 1 of 1 (value 1): point_based.labeling.k~2 "
+            "is not a "
             "known key");
-  const SweepGrid twice =
-      sweep_grid_from_json(json::parse(R"({"product": {"point_based.labeling.k": [1, 2, 1]}})"), "g.json", {});
+  const SweepGrid twice = sweep_grid_from_json(
+      json::parse(R"({"product": {"point_based.labeling.k": [1, 2, 1]}})"), "g.json", {});
   std::set<std::string> seen;
   check_sweep_setting_hash(twice, twice.setting(0), seen);
   check_sweep_setting_hash(twice, twice.setting(1), seen);
@@ -304,8 +314,8 @@ TEST(SweepGrid, KeysSettingTheSamePartTwiceAndRepeatedSettingsAreRefused) {
 
 TEST(SweepGrid, OutOfRangeValueIsAnError) {
   const std::string e = error_of([] {
-    sweep_grid_from_json(json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"),
-                         "g.json", {});
+    sweep_grid_from_json(
+        json::parse(R"({"settings": [{"library": {"descriptor": {"support_radius": 5.0}}}]})"), "g.json", {});
   });
   EXPECT_NE(e.find("g.json settings[0]"), std::string::npos) << e;
   EXPECT_NE(e.find("library.descriptor.support_radius is 5, allowed range"), std::string::npos) << e;
@@ -427,8 +437,9 @@ TEST(SweepCommand, ResumeReusesEveryRecordOfTheSameSettings) {
   const std::string before = read_text_file(root / "out" / "sweep_recognition.csv");
   auto state = std::make_shared<test::FakeState>();
   std::ostringstream log;
-  ASSERT_EQ(sweep_command(c, grid, root / "out", true, std::nullopt, log, log, false, fake_factory(state)), 0);
-  EXPECT_EQ(state->runs.load(), 0);      // 4 settings x 3 scenes x 2 methods, all reused
+  ASSERT_EQ(sweep_command(c, grid, root / "out", true, std::nullopt, log, log, false, fake_factory(state)),
+            0);
+  EXPECT_EQ(state->runs.load(), 0);  // 4 settings x 3 scenes x 2 methods, all reused
   EXPECT_EQ(state->segments.load(), 0);
   EXPECT_EQ(read_text_file(root / "out" / "sweep_recognition.csv"), before);
   EXPECT_EQ(read_json(root / "out" / "sweep.json")["run"]["units"][0]["records_resumed"], 9);
@@ -441,8 +452,10 @@ struct TwoShards {
   fs::path root;
   BenchConfig config;
   std::vector<fs::path> dirs;
-  explicit TwoShards(const std::string& tag) : root(test::make_mini_dataset(tag)), config(test::mini_config(root)) {
-    dirs = run_shards(2, [&](const Shard& s, const fs::path& d) { bench_shard(config, d, s); }, root);
+  explicit TwoShards(const std::string& tag)
+      : root(test::make_mini_dataset(tag)), config(test::mini_config(root)) {
+    dirs = run_shards(
+        2, [&](const Shard& s, const fs::path& d) { bench_shard(config, d, s); }, root);
   }
   ~TwoShards() { fs::remove_all(root); }
 };
@@ -454,11 +467,12 @@ TEST(SweepCommand, SaysItsSizeAndMakesASettingsFolderOnlyWhenItStarts) {
   const fs::path root = test::make_mini_dataset("sweep_lazy");
   const fs::path grid = write_grid(root, kGrid);
   std::ostringstream log;
-  const int code = sweep_command(test::mini_config(root), grid, root / "out", false, Shard{1, 12}, log, log, false,
-                                 fake_factory(std::make_shared<test::FakeState>()));
+  const int code = sweep_command(test::mini_config(root), grid, root / "out", false, Shard{1, 12}, log, log,
+                                 false, fake_factory(std::make_shared<test::FakeState>()));
   EXPECT_EQ(code, 0);
-  EXPECT_NE(log.str().find(grid.string() + ": 4 settings (evaluation.matching.confusion_distance 2 x 2 settings)"),
-            std::string::npos)
+  EXPECT_NE(
+      log.str().find(grid.string() + ": 4 settings (evaluation.matching.confusion_distance 2 x 2 settings)"),
+      std::string::npos)
       << log.str();
   EXPECT_NE(log.str().find("sweep: planned 4/4 settings"), std::string::npos) << log.str();
   int folders = 0;
@@ -569,8 +583,10 @@ TEST(SweepCommand, BadGridOrShardExitsTwoAndOverwritesNothing) {
   const fs::path out = root / "out";
   fs::create_directories(out);
   write_text_atomic(out / "sweep.json", "earlier\n");
-  const fs::path bad = write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [0]}})"), "bad.json");
-  const fs::path good = write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [2]}})"), "good.json");
+  const fs::path bad =
+      write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [0]}})"), "bad.json");
+  const fs::path good =
+      write_grid(root, json::parse(R"({"product": {"point_based.labeling.k": [2]}})"), "good.json");
   const std::string base = "sweep --config " + cfg.string() + " --out " + out.string() + " --grid ";
   EXPECT_EQ(run_cli(base + bad.string()), 2);
   EXPECT_EQ(run_cli(base + (root / "absent.json").string()), 2);
@@ -609,7 +625,8 @@ TEST(SlurmScripts, SubmitBuildsAnArrayAndADependentMerge) {
   const std::string array = out.substr(0, out.find('\n'));
   const std::string merge = out.substr(out.find('\n') + 1);
   EXPECT_NE(array.find("sbatch --parsable --array=1-3 --cpus-per-task=2"), std::string::npos) << array;
-  EXPECT_NE(array.find("MODELSEG_ARGS=sweep --config base.json --grid grid.json"), std::string::npos) << array;
+  EXPECT_NE(array.find("MODELSEG_ARGS=sweep --config base.json --grid grid.json"), std::string::npos)
+      << array;
   EXPECT_NE(array.find("MODELSEG_OUT=/tmp/runs/k,"), std::string::npos) << array;
   EXPECT_NE(array.find("shard.sbatch"), std::string::npos) << array;
   EXPECT_NE(merge.find("--dependency=afterok:ARRAY_JOB_ID"), std::string::npos) << merge;
@@ -624,14 +641,15 @@ TEST(SlurmScripts, SubmitBuildsAnArrayAndADependentMerge) {
 TEST(SlurmScripts, ArrayTaskAndMergeJobRunTheRightCommands) {
   // With MODELSEG_BIN=echo the job scripts print the command they would run.
   int status = 0;
-  const std::string env = "MODELSEG_BIN=/bin/echo MODELSEG_OUT=/tmp/runs/k MODELSEG_SHARDS=3 "
-                          "MODELSEG_ARGS='sweep --config base.json --grid grid.json' ";
-  std::string out = shell(env + "SLURM_ARRAY_TASK_ID=2 SLURM_CPUS_PER_TASK=4 bash " +
-                              (kSlurm / "shard.sbatch").string(),
-                          status);
+  const std::string env =
+      "MODELSEG_BIN=/bin/echo MODELSEG_OUT=/tmp/runs/k MODELSEG_SHARDS=3 "
+      "MODELSEG_ARGS='sweep --config base.json --grid grid.json' ";
+  std::string out = shell(
+      env + "SLURM_ARRAY_TASK_ID=2 SLURM_CPUS_PER_TASK=4 bash " + (kSlurm / "shard.sbatch").string(), status);
   EXPECT_EQ(status, 0);
   EXPECT_EQ(out, "sweep --config base.json --grid grid.json --out /tmp/runs/k/shard-2 --shard 2/3\n");
   out = shell(env + "bash " + (kSlurm / "merge.sbatch").string(), status);
   EXPECT_EQ(status, 0);
-  EXPECT_EQ(out, "merge /tmp/runs/k/shard-1 /tmp/runs/k/shard-2 /tmp/runs/k/shard-3 --out /tmp/runs/k/merged\n");
+  EXPECT_EQ(out,
+            "merge /tmp/runs/k/shard-1 /tmp/runs/k/shard-2 /tmp/runs/k/shard-3 --out /tmp/runs/k/merged\n");
 }

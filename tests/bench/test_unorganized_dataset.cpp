@@ -11,14 +11,14 @@
 #include <random>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
+#include "cli.hpp"
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
-#include "cli.hpp"
 #include "dataset/groundtruth.hpp"
 #include "dataset/scene_cloud.hpp"
 
@@ -30,7 +30,8 @@ using nlohmann::json;
 TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
   if (!test::have_cli()) GTEST_SKIP() << "MODELSEG_BINARY not set (ctest sets it)";
   const fs::path src = source_dir();
-  const fs::path root = fs::temp_directory_path() / ("modelseg-unorganized-dataset-" + std::to_string(::getpid()));
+  const fs::path root =
+      fs::temp_directory_path() / ("modelseg-unorganized-dataset-" + std::to_string(::getpid()));
   fs::remove_all(root);
   fs::create_directories(root / "scenes" / "simple");
   fs::create_directories(root / "groundtruth");
@@ -64,13 +65,13 @@ TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
 
   const test::CliResult check = test::run_cli("dataset check --deep --dataset '" + root.string() + "'");
   ASSERT_EQ(check.code, 0) << check.output;
-  write_text_atomic(root / "config.json", json{{"dataset", root.string()},
-                                                   {"methods", {"point-based", "segment-based"}},
-                                                   {"figures", false}}
-                                                  .dump());
+  write_text_atomic(
+      root / "config.json",
+      json{{"dataset", root.string()}, {"methods", {"point-based", "segment-based"}}, {"figures", false}}
+          .dump());
   const fs::path results = root / "out";
-  const test::CliResult bench =
-      test::run_cli("bench --config '" + (root / "config.json").string() + "' --out '" + results.string() + "'");
+  const test::CliResult bench = test::run_cli("bench --config '" + (root / "config.json").string() +
+                                              "' --out '" + results.string() + "'");
   ASSERT_EQ(bench.code, 0) << bench.output;
   const json r = read_json(results / "results.json");
   EXPECT_TRUE(r["errors"].empty()) << r["errors"].dump();
@@ -89,7 +90,8 @@ TEST(UnorganizedDataset, BenchRecognisesAndScoresAShuffledPlyScene) {
     // BOP, through the virtual camera (the frame of the records' poses): all three recalls.
     const json& bop = r["bop"][m]["all"];
     EXPECT_EQ(bop["instances"].get<int>(), 14) << bop.dump();  // all 14 are at least 10 % visible
-    for (const char* k : {"ar", "ar_vsd", "ar_mssd", "ar_mspd"}) EXPECT_GE(bop[k].get<double>(), 0.5) << k << bop.dump();
+    for (const char* k : {"ar", "ar_vsd", "ar_mssd", "ar_mspd"})
+      EXPECT_GE(bop[k].get<double>(), 0.5) << k << bop.dump();
   }
   for (const auto& w : r["run"]["warnings"])
     EXPECT_NE(w.get<std::string>().rfind("BOP scores:", 0), 0u) << w;  // no scene left out

@@ -63,8 +63,7 @@ TEST(Config, UnknownKeyNamesFileAndKey) {
 TEST(Config, WrongTypeNamesRange) {
   EXPECT_EQ(error_of(nlohmann::json::parse(R"({"inner": {"k": "seven"}})")),
             "cfg.json: inner.k must be an integer in [1, 100]");
-  EXPECT_EQ(error_of(nlohmann::json::parse(R"({"enabled": 1})")),
-            "cfg.json: enabled must be true or false");
+  EXPECT_EQ(error_of(nlohmann::json::parse(R"({"enabled": 1})")), "cfg.json: enabled must be true or false");
 }
 
 TEST(Config, OutOfRangeNamesRangeAndUnit) {

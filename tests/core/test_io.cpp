@@ -24,8 +24,7 @@ TEST(Io, AtomicWriteLeavesNoTemporaryOnFailure) {
 }
 
 TEST(Io, Sha256OfKnownString) {
-  EXPECT_EQ(modelseg::sha256_text("abc"),
-            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(modelseg::sha256_text("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
 TEST(Pose, RoundTripsRowMajor) {

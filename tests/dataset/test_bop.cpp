@@ -10,9 +10,9 @@
 #include <functional>
 #include <map>
 
-#include <nlohmann/json.hpp>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
 #include "core/error.hpp"
 #include "core/io.hpp"
@@ -52,11 +52,11 @@ fs::path export_scenes(const std::string& tag, const std::vector<std::string>& s
 /// One scene per category exported to BOP, checked, imported back and compared.
 TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTruthAndLabels) {
   const fs::path d = export_scenes("export", kScenes);
-  for (const char* f : {"camera.json", "models/models_info.json", "models/obj_000001.ply", "models/obj_000007.ply",
-                        "test/000001/scene_camera.json", "test/000001/scene_gt.json", "test/000001/scene_gt_info.json",
-                        "test/000001/depth/000001.png", "test/000001/rgb/000001.png",
-                        "test/000001/mask_visib/000001_000000.png", "test/000004/scene_gt.json",
-                        "test_targets_bop19.json", "bop.json"})
+  for (const char* f : {"camera.json", "models/models_info.json", "models/obj_000001.ply",
+                        "models/obj_000007.ply", "test/000001/scene_camera.json", "test/000001/scene_gt.json",
+                        "test/000001/scene_gt_info.json", "test/000001/depth/000001.png",
+                        "test/000001/rgb/000001.png", "test/000001/mask_visib/000001_000000.png",
+                        "test/000004/scene_gt.json", "test_targets_bop19.json", "bop.json"})
     EXPECT_TRUE(fs::exists(d / f)) << f;
   EXPECT_FALSE(fs::exists(d / "test" / "000005"));
   // bop_toolkit's evaluation reads the models from models_eval/: the same files as models/.
@@ -77,7 +77,8 @@ TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTrut
   const GroundTruth truth = read_groundtruth(fs::path(source_dir()) / "groundtruth" / "simple_01.json");
   ASSERT_EQ(gt["1"].size(), truth.instances.size());
   for (int k = 0; k < 3; ++k)
-    EXPECT_NEAR(gt["1"][0]["cam_t_m2c"][k].get<double>(), 1000.0 * truth.instances[0].pose.translation()[k], 1e-6);
+    EXPECT_NEAR(gt["1"][0]["cam_t_m2c"][k].get<double>(), 1000.0 * truth.instances[0].pose.translation()[k],
+                1e-6);
   const json cam = read_json(d / "test" / "000001" / "scene_camera.json");
   EXPECT_EQ(cam["1"]["cam_K"][0].get<double>(), truth.camera.fx);
   EXPECT_EQ(cam["1"]["depth_scale"].get<double>(), 0.1);
@@ -95,7 +96,8 @@ TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTrut
   for (std::size_t m = 0; m < catalog.models.size(); ++m) {
     EXPECT_EQ(catalog.models[m].name, original.models[m].name);
     EXPECT_NEAR(catalog.models[m].diameter, original.models[m].diameter, 1e-9);
-    EXPECT_EQ(catalog.models[m].symmetries_continuous.size(), original.models[m].symmetries_continuous.size());
+    EXPECT_EQ(catalog.models[m].symmetries_continuous.size(),
+              original.models[m].symmetries_continuous.size());
     EXPECT_EQ(catalog.models[m].symmetries_discrete.size(), original.models[m].symmetries_discrete.size());
   }
   const Dataset ds = load_dataset(back, catalog);
@@ -118,7 +120,8 @@ TEST(BopRoundTrip, ExportWritesTheBopLayoutAndImportGivesTheSameCloudsGroundTrut
     }
     EXPECT_EQ(read_labels(ga.labels_file, ga.camera), read_labels(gb.labels_file, gb.camera)) << name;
     const SceneCloudPtr ca = load_scene_cloud(a.cloud_file);
-    const SceneCloudPtr cb = load_scene_cloud(fs::path(source_dir()) / "scenes" / gb.category / (name + ".pcd"));
+    const SceneCloudPtr cb =
+        load_scene_cloud(fs::path(source_dir()) / "scenes" / gb.category / (name + ".pcd"));
     ASSERT_EQ(ca->size(), cb->size());
     double dz = 0, dxy = 0;
     std::size_t finite = 0, colour = 0;
@@ -156,7 +159,8 @@ std::string import_error(const fs::path& bop, const fs::path& out) {
 
 int run_cli(const std::string& args, std::string& err) {
   const char* bin = std::getenv("MODELSEG_BINARY");
-  const fs::path errfile = fs::temp_directory_path() / ("modelseg_bop_cli_" + std::to_string(::getpid()) + ".err");
+  const fs::path errfile =
+      fs::temp_directory_path() / ("modelseg_bop_cli_" + std::to_string(::getpid()) + ".err");
   const int rc = std::system((std::string(bin) + " " + args + " > /dev/null 2> " + errfile.string()).c_str());
   err = read_text_file(errfile);
   fs::remove(errfile);
@@ -203,14 +207,16 @@ TEST(BopBadInput, PoseWithANonRotation) {
 
 TEST(BopBadInput, DepthOfTheWrongSize) {
   const fs::path d = copy_of_export("size");
-  write_png_gray16(d / "test" / "000001" / "depth" / "000001.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 9000));
+  write_png_gray16(d / "test" / "000001" / "depth" / "000001.png", 320, 240,
+                   std::vector<std::uint16_t>(320 * 240, 9000));
   expect_bad(d, "000001/depth/000001.png", "image is 320 x 240, expected 640 x 480");
 }
 
 // Issue 32 item 3: what the import once took silently.
 TEST(BopBadInput, EightBitDepthIsRefused) {
   const fs::path d = copy_of_export("depth8");
-  write_png_gray8(d / "test" / "000001" / "depth" / "000001.png", 640, 480, std::vector<std::uint8_t>(640 * 480, 90));
+  write_png_gray8(d / "test" / "000001" / "depth" / "000001.png", 640, 480,
+                  std::vector<std::uint8_t>(640 * 480, 90));
   expect_bad(d, "000001/depth/000001.png", "holds 8-bit samples; a BOP depth image is 16-bit");
 }
 
@@ -240,7 +246,8 @@ TEST(BopBadInput, NoDepthScaleAnywhereIsRefused) {
   cam["1"].erase("depth_scale");
   write_json_atomic(f, cam);
   fs::remove(d / "camera.json");
-  expect_bad(d, "000001/scene_camera.json", "image 1: no depth_scale, and " + (d / "camera.json").string() + " is missing");
+  expect_bad(d, "000001/scene_camera.json",
+             "image 1: no depth_scale, and " + (d / "camera.json").string() + " is missing");
 }
 
 TEST(BopBadInput, GtInfoShorterThanGtIsRefused) {
@@ -250,7 +257,8 @@ TEST(BopBadInput, GtInfoShorterThanGtIsRefused) {
   ASSERT_GT(info["1"].size(), 1u);
   info["1"].erase(info["1"].size() - 1);
   write_json_atomic(f, info);
-  expect_bad(d, "000001/scene_gt_info.json", "image 1: has " + std::to_string(info["1"].size()) + " instance entries");
+  expect_bad(d, "000001/scene_gt_info.json",
+             "image 1: has " + std::to_string(info["1"].size()) + " instance entries");
 }
 
 // ---- the JSON files, parsed alone (what fuzz_bop_import runs) ---------------------------------
@@ -269,9 +277,11 @@ std::string parse_error(const std::function<void()>& f) {
 BopSceneJson one_image_scene() {
   BopSceneJson s;
   s.camera = json::parse(R"({"1": {"cam_K": [525, 0, 319.5, 0, 525, 239.5, 0, 0, 1], "depth_scale": 0.1}})");
-  s.gt = json::parse(R"({"1": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [10, -20, 900], "obj_id": 3}]})");
+  s.gt = json::parse(
+      R"({"1": [{"cam_R_m2c": [1, 0, 0, 0, 1, 0, 0, 0, 1], "cam_t_m2c": [10, -20, 900], "obj_id": 3}]})");
   s.gt_info = json::parse(R"({"1": [{"visib_fract": 0.75, "px_count_visib": 300, "px_count_all": 400}]})");
-  s.camera_file = "s/scene_camera.json", s.gt_file = "s/scene_gt.json", s.gt_info_file = "s/scene_gt_info.json";
+  s.camera_file = "s/scene_camera.json", s.gt_file = "s/scene_gt.json",
+  s.gt_info_file = "s/scene_gt_info.json";
   return s;
 }
 
@@ -294,11 +304,14 @@ TEST(BopJson, AValidSceneGivesItsIntrinsicsPosesAndCounts) {
 // A number an int cannot hold was cast to int (undefined behaviour: UBSan float-cast-overflow),
 // a value of another type escaped as the JSON library's type_error.
 TEST(BopJson, NumbersAnIntCannotHoldAndValuesOfTheWrongTypeAreInputErrors) {
-  EXPECT_EQ(parse_error([] { parse_bop_camera(json::parse(R"({"width": 1e300, "height": 480})"), "camera.json"); }),
-            "camera.json: camera: \"width\" is 1e+300, expected a whole number of at least 1");
-  EXPECT_EQ(parse_error([] { parse_bop_camera(json::parse(R"({"width": 640.5, "height": 480})"), "camera.json"); }),
-            "camera.json: camera: \"width\" is 640.5, expected a whole number of at least 1");
-  const BopCamera c = parse_bop_camera(json::parse(R"({"width": 640.0, "height": 480, "depth_scale": 0.1})"), "camera.json");
+  EXPECT_EQ(
+      parse_error([] { parse_bop_camera(json::parse(R"({"width": 1e300, "height": 480})"), "camera.json"); }),
+      "camera.json: camera: \"width\" is 1e+300, expected a whole number of at least 1");
+  EXPECT_EQ(
+      parse_error([] { parse_bop_camera(json::parse(R"({"width": 640.5, "height": 480})"), "camera.json"); }),
+      "camera.json: camera: \"width\" is 640.5, expected a whole number of at least 1");
+  const BopCamera c =
+      parse_bop_camera(json::parse(R"({"width": 640.0, "height": 480, "depth_scale": 0.1})"), "camera.json");
   EXPECT_EQ(c.width, 640);
   EXPECT_EQ(c.height, 480);
   EXPECT_DOUBLE_EQ(c.depth_scale.value_or(0), 0.1);
@@ -306,7 +319,8 @@ TEST(BopJson, NumbersAnIntCannotHoldAndValuesOfTheWrongTypeAreInputErrors) {
   BopSceneJson s = one_image_scene();
   s.gt["1"][0]["obj_id"] = 3e12;
   EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
-            "s/scene_gt.json: image 1, instance 0: \"obj_id\" is 3000000000000.0, expected a whole number of at least 0");
+            "s/scene_gt.json: image 1, instance 0: \"obj_id\" is 3000000000000.0, expected a whole number of "
+            "at least 0");
   s = one_image_scene();
   s.camera["1"]["cam_K"][4] = "525";
   EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
@@ -318,8 +332,12 @@ TEST(BopJson, NumbersAnIntCannotHoldAndValuesOfTheWrongTypeAreInputErrors) {
   s = one_image_scene();
   s.gt_info["1"][0]["px_count_all"] = -4;
   EXPECT_EQ(parse_error([&] { parse_bop_scene(s, {}, "camera.json"); }),
-            "s/scene_gt_info.json: image 1, instance 0: \"px_count_all\" is -4, expected a whole number of at least 0");
-  EXPECT_EQ(parse_error([] { parse_bop_models_info(json::parse(R"({"1": {"diameter": 5, "symmetries_discrete": 7}})"), "mi.json"); }),
+            "s/scene_gt_info.json: image 1, instance 0: \"px_count_all\" is -4, expected a whole number of "
+            "at least 0");
+  EXPECT_EQ(parse_error([] {
+              parse_bop_models_info(json::parse(R"({"1": {"diameter": 5, "symmetries_discrete": 7}})"),
+                                    "mi.json");
+            }),
             "mi.json: object 1: symmetries_discrete must be a list");
 }
 
@@ -343,9 +361,11 @@ TEST(BopJson, KeysThatAreNoIdOrTheSameIdAreRefused) {
 // "../x" wrote outside the output folder; a fractional or huge id was cast to int.
 TEST(BopJson, NamesThatAreNoPlainFileNameAndIdsThatAreNoIdsAreRefused) {
   EXPECT_EQ(parse_error([] { parse_bop_categories(json::parse(R"({"1": "../../elsewhere"})"), "c.json"); }),
-            "c.json: category of scene 1 \"../../elsewhere\" is not a plain file name (it names files of the dataset)");
+            "c.json: category of scene 1 \"../../elsewhere\" is not a plain file name (it names files of the "
+            "dataset)");
   const auto mapping = [](const std::string& image, const std::string& objects) {
-    return json::parse(R"({"dataset": "d", "split": "test", "images": [)" + image + R"(], "objects": )" + objects + "}");
+    return json::parse(R"({"dataset": "d", "split": "test", "images": [)" + image + R"(], "objects": )" +
+                       objects + "}");
   };
   const std::string good = R"({"scene": "s1", "category": "c", "scene_id": 1, "im_id": 2})";
   const BopIds ids = bop_ids_from_json(mapping(good, R"({"m": 4})"), "bop.json");
@@ -353,16 +373,23 @@ TEST(BopJson, NamesThatAreNoPlainFileNameAndIdsThatAreNoIdsAreRefused) {
   EXPECT_EQ(ids.images[0].im_id, 2);
   EXPECT_EQ(ids.objects.at("m"), 4);
   EXPECT_EQ(parse_error([&] {
-              bop_ids_from_json(mapping(R"({"scene": "s1", "category": "..", "scene_id": 1, "im_id": 2})", "{}"), "bop.json");
+              bop_ids_from_json(
+                  mapping(R"({"scene": "s1", "category": "..", "scene_id": 1, "im_id": 2})", "{}"),
+                  "bop.json");
             }),
-            "bop.json: malformed BOP mapping: images[0].category \"..\" is not a plain file name (it names files of the dataset)");
+            "bop.json: malformed BOP mapping: images[0].category \"..\" is not a plain file name (it names "
+            "files of the dataset)");
   EXPECT_EQ(parse_error([&] { bop_ids_from_json(mapping(good, R"({"a/b": 1})"), "bop.json"); }),
-            "bop.json: malformed BOP mapping: objects: model name \"a/b\" is not a plain file name (it names files of the "
+            "bop.json: malformed BOP mapping: objects: model name \"a/b\" is not a plain file name (it names "
+            "files of the "
             "dataset)");
   EXPECT_EQ(parse_error([&] {
-              bop_ids_from_json(mapping(R"({"scene": "s1", "category": "c", "scene_id": 1e300, "im_id": 2})", "{}"), "bop.json");
+              bop_ids_from_json(
+                  mapping(R"({"scene": "s1", "category": "c", "scene_id": 1e300, "im_id": 2})", "{}"),
+                  "bop.json");
             }),
-            "bop.json: malformed BOP mapping: images[0].scene_id is 1e+300, expected an id (a whole number from 0)");
+            "bop.json: malformed BOP mapping: images[0].scene_id is 1e+300, expected an id (a whole number "
+            "from 0)");
   EXPECT_EQ(parse_error([&] { bop_ids_from_json(mapping(good, R"({"m": "4"})"), "bop.json"); }),
             "bop.json: malformed BOP mapping: objects.m is \"4\", expected an id (a whole number from 0)");
   EXPECT_EQ(parse_error([&] { bop_ids_from_json(json::parse("[]"), "bop.json"); }),
@@ -396,7 +423,8 @@ TEST(BopBadInput, OutputFolderInUse) {
     import_bop_dataset(o, out);
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(out.string() + ": output folder exists and is not empty"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find(out.string() + ": output folder exists and is not empty"),
+              std::string::npos)
         << e.what();
   }
   EXPECT_TRUE(fs::exists(out / "keep.txt"));

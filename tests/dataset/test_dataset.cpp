@@ -24,7 +24,8 @@ using namespace modelseg;
 namespace {
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("modelseg_test_dataset_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("modelseg_test_dataset_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -121,7 +122,8 @@ TEST(SceneCloud, RoundTripKeepsEveryByte) {
 
 TEST(SceneCloud, BadFilesNameTheFileAndTheProblem) {
   const fs::path d = fresh_dir("bad");
-  EXPECT_NE(error_of([&] { load_scene_cloud(d / "missing.pcd"); }).find("missing.pcd: file not found"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_scene_cloud(d / "missing.pcd"); }).find("missing.pcd: file not found"),
+            std::string::npos);
   write_text_atomic(d / "garbage.pcd", "this is not a point cloud\n");
   EXPECT_NE(error_of([&] { load_scene_cloud(d / "garbage.pcd"); }).find("garbage.pcd"), std::string::npos);
 
@@ -147,7 +149,8 @@ TEST(SceneCloud, BadFilesNameTheFileAndTheProblem) {
   SceneCloud empty = plane_cloud(0.8f);
   for (auto& p : empty.points) p.z = std::numeric_limits<float>::quiet_NaN();
   save_scene_cloud(d / "nan.pcd", empty);
-  EXPECT_NE(error_of([&] { load_scene_cloud(d / "nan.pcd"); }).find("has no finite point"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_scene_cloud(d / "nan.pcd"); }).find("has no finite point"),
+            std::string::npos);
 }
 
 TEST(GroundTruth, RoundTripAndLabels) {
@@ -172,7 +175,8 @@ TEST(GroundTruth, RoundTripAndLabels) {
   EXPECT_EQ(read_labels(gt.labels_file, gt.camera), l);
   CameraIntrinsics other = gt.camera;
   other.width = 640;
-  EXPECT_NE(error_of([&] { read_labels(gt.labels_file, other); }).find("label image is 64 x 48"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_labels(gt.labels_file, other); }).find("label image is 64 x 48"),
+            std::string::npos);
 }
 
 TEST(GroundTruth, MissingCameraOrBadPoseIsAnError) {
@@ -186,7 +190,8 @@ TEST(GroundTruth, MissingCameraOrBadPoseIsAnError) {
   nlohmann::json no_fx = j;
   no_fx["camera"].erase("fx");
   write_json_atomic(d / "b.json", no_fx);
-  EXPECT_NE(error_of([&] { read_groundtruth(d / "b.json"); }).find("camera has no \"fx\""), std::string::npos);
+  EXPECT_NE(error_of([&] { read_groundtruth(d / "b.json"); }).find("camera has no \"fx\""),
+            std::string::npos);
   nlohmann::json bad_pose = j;
   bad_pose["instances"][0]["pose"][0] = 3.0;
   write_json_atomic(d / "c.json", bad_pose);
@@ -202,7 +207,8 @@ TEST(GroundTruth, MissingCameraOrBadPoseIsAnError) {
             std::string::npos)
       << p;
   write_text_atomic(d / "d.json", "{ not json");
-  EXPECT_NE(error_of([&] { read_groundtruth(d / "d.json"); }).find("d.json: invalid JSON"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_groundtruth(d / "d.json"); }).find("d.json: invalid JSON"),
+            std::string::npos);
 }
 
 TEST(Dataset, ListsByCategoryAndChecksDeeply) {
@@ -225,9 +231,9 @@ TEST(Dataset, MismatchesAreListedWithTheirFiles) {
   write_small_scene(root, "simple_01", "simple");
   write_small_scene(root, "dense_01", "dense");
   write_small_scene(root, "clutter_01", "clutter");
-  fs::remove(root / "groundtruth" / "dense_01.json");           // scene without ground truth
-  fs::remove(root / "scenes" / "clutter" / "clutter_01.pcd");   // ground truth without scene
-  const auto problems = check_dataset(root, {"faceplate"});      // "shaft" unknown
+  fs::remove(root / "groundtruth" / "dense_01.json");          // scene without ground truth
+  fs::remove(root / "scenes" / "clutter" / "clutter_01.pcd");  // ground truth without scene
+  const auto problems = check_dataset(root, {"faceplate"});    // "shaft" unknown
   std::string all;
   for (const auto& p : problems) all += p + "\n";
   EXPECT_NE(all.find("dense_01.pcd: scene without ground truth"), std::string::npos) << all;
@@ -258,6 +264,8 @@ TEST(Png, RgbAndGrayRoundTrip) {
   EXPECT_EQ(back.width, 5);
   EXPECT_EQ(back.rgb, rgb);
   write_text_atomic(d / "bad.png", "\x89PNG\r\n\x1a\n garbage");
-  EXPECT_NE(error_of([&] { read_png_gray16(d / "bad.png"); }).find("bad.png: corrupt or truncated PNG"), std::string::npos);
-  EXPECT_NE(error_of([&] { read_png_gray16(d / "c.png"); }).find("expected a single-channel"), std::string::npos);
+  EXPECT_NE(error_of([&] { read_png_gray16(d / "bad.png"); }).find("bad.png: corrupt or truncated PNG"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { read_png_gray16(d / "c.png"); }).find("expected a single-channel"),
+            std::string::npos);
 }

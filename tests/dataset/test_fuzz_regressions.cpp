@@ -62,7 +62,8 @@ TEST(FuzzRegression, PcdScenePointsAfterTheDataLine) {
 TEST(FuzzRegression, PcdScenePointsWithoutADataLine) {
   const fs::path f = dir / "pcd_scene_points_without_data.pcd";
   const std::string e = scene_error(f);
-  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: the header claims 4294967295 points", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: the header claims 4294967295 points", 0), 0u)
+      << e;
 }
 
 // fuzz_pcd_scene (the next run, 6,812 executions): "COUNT 2 1 1 278190080" and no size line,
@@ -80,7 +81,8 @@ TEST(FuzzRegression, PcdSceneWithAHugeCount) {
 TEST(FuzzRegression, PcdSceneWithAnUnreadableViewpoint) {
   const fs::path f = dir / "pcd_scene_garbage_viewpoint.pcd";
   const std::string e = scene_error(f);
-  EXPECT_EQ(e.rfind(f.string() + ": PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers", 0), 0u) << e;
+  EXPECT_EQ(e.rfind(f.string() + ": PCD header line \"VIEWPOINT $0 0 0 1 0 0 0\" needs seven numbers", 0), 0u)
+      << e;
 }
 
 // fuzz_pcd_scene (session 6, after 595,636 executions): "POINTS 3406570487" between two FIELDS
@@ -90,7 +92,10 @@ TEST(FuzzRegression, PcdSceneWithAnUnreadableViewpoint) {
 TEST(FuzzRegression, PcdSceneWithAnEarlyHugePointsLine) {
   const fs::path f = dir / "pcd_scene_early_points.pcd";
   const std::string e = scene_error(f);
-  EXPECT_EQ(e.rfind(f.string() + ": implausible PCD header: \"POINTS 3406570487\" with points of up to 32 bytes", 0), 0u)
+  EXPECT_EQ(
+      e.rfind(f.string() + ": implausible PCD header: \"POINTS 3406570487\" with points of up to 32 bytes",
+              0),
+      0u)
       << e;
 }
 

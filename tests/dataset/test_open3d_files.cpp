@@ -57,7 +57,8 @@ TEST(Open3dFiles, EachReadsAsThePointsAndColoursGivenToOpen3d) {
       {"scan_binary.pcd", "float32", 0.0, true},
       {"scan_compressed.pcd", "float32", 0.0, true},
       {"scan_ascii.pcd", "float32", 3e-8, true},  // 10 significant digits: within a float's step
-      {"scan_ascii.ply", "float64", 5.3e-7, true},  // 6 digits (Open3D's ASCII PLY): half a step, and a float's
+      {"scan_ascii.ply", "float64", 5.3e-7,
+       true},  // 6 digits (Open3D's ASCII PLY): half a step, and a float's
       // The tensor API: float red green blue of 0-1.
       {"tensor_float_colour.ply", "float32", 0.0, true},
       {"tensor_double_float_colour.ply", "float64", 0.0, true},

@@ -54,7 +54,8 @@ std::vector<TypedPoint> millimetre_patch() {
     for (int u = 0; u < 20; ++u) {
       TypedPoint p;
       p.x = 3 * u, p.y = 3 * v, p.z = 100 + (u + v) % 20;
-      p.r = std::uint8_t(10 * u + 5), p.g = std::uint8_t(12 * v + 7), p.b = std::uint8_t((37 * u + 11 * v) % 256);
+      p.r = std::uint8_t(10 * u + 5), p.g = std::uint8_t(12 * v + 7),
+      p.b = std::uint8_t((37 * u + 11 * v) % 256);
       p.a = std::uint8_t(100 + u);
       points.push_back(p);
     }
@@ -324,7 +325,8 @@ TEST_F(SceneFields, FloatRedGreenBlueIsColour) {
 }
 
 std::string header_ply(const std::string& properties, int points) {
-  return "ply\nformat ascii 1.0\nelement vertex " + std::to_string(points) + "\n" + properties + "end_header\n";
+  return "ply\nformat ascii 1.0\nelement vertex " + std::to_string(points) + "\n" + properties +
+         "end_header\n";
 }
 
 void expect_error(const std::string& message, const fs::path& f, const std::string& problem) {
@@ -342,7 +344,8 @@ TEST_F(SceneFields, ACoordinateWithMoreThanOneValueIsRefusedByName) {
 
 TEST_F(SceneFields, ColourChannelsOfAnotherTypeOrInPartOrOutOfRangeAreRefusedByName) {
   const std::string xyz = "property float x\nproperty float y\nproperty float z\n";
-  std::ofstream(dir_ / "int.ply") << header_ply(xyz + "property int red\nproperty int green\nproperty int blue\n", 2)
+  std::ofstream(dir_ / "int.ply") << header_ply(
+                                         xyz + "property int red\nproperty int green\nproperty int blue\n", 2)
                                   << "0 0 0.3 1 2 3\n0 0.01 0.3 1 2 3\n";
   expect_error(read_error(dir_ / "int.ply"), dir_ / "int.ply",
                "field \"red\" has type int32, which cannot be read as a colour channel");
@@ -350,14 +353,16 @@ TEST_F(SceneFields, ColourChannelsOfAnotherTypeOrInPartOrOutOfRangeAreRefusedByN
                                    << "0 0 0.3 0.1 0.2\n0 0.01 0.3 0.1 0.2\n";
   expect_error(read_error(dir_ / "part.ply"), dir_ / "part.ply", "has colour fields red green but no blue");
   const std::string rgb = "property float red\nproperty float green\nproperty float blue\n";
-  std::ofstream(dir_ / "negative.ply") << header_ply(xyz + rgb, 2) << "0 0 0.3 0.1 0.2 0.3\n0 0.01 0.3 0.1 -0.5 0.3\n";
+  std::ofstream(dir_ / "negative.ply")
+      << header_ply(xyz + rgb, 2) << "0 0 0.3 0.1 0.2 0.3\n0 0.01 0.3 0.1 -0.5 0.3\n";
   expect_error(read_error(dir_ / "negative.ply"), dir_ / "negative.ply",
                "field \"green\" holds -0.5 at point 2 of 2 (a float colour channel holds 0-1 or 0-255)");
   std::ofstream(dir_ / "high.ply") << header_ply(xyz + rgb, 2) << "0 0 0.3 300 2 3\n0 0.01 0.3 1 2 3\n";
   expect_error(read_error(dir_ / "high.ply"), dir_ / "high.ply", "field \"red\" holds 300 at point 1 of 2");
   // uchar red and green, float blue: PCL packs the uchar ones into an rgb it never fills.
-  std::ofstream(dir_ / "mixed.ply") << header_ply(xyz + "property uchar red\nproperty uchar green\nproperty float blue\n", 2)
-                                    << "0 0 0.3 1 2 0.5\n0 0.01 0.3 1 2 0.5\n";
+  std::ofstream(dir_ / "mixed.ply")
+      << header_ply(xyz + "property uchar red\nproperty uchar green\nproperty float blue\n", 2)
+      << "0 0 0.3 1 2 0.5\n0 0.01 0.3 1 2 0.5\n";
   expect_error(read_error(dir_ / "mixed.ply"), dir_ / "mixed.ply",
                "has both a packed colour field \"rgb\" and a separate field \"blue\"");
 }
@@ -424,26 +429,32 @@ TEST_F(SceneFields, AFileThatIsNoPcdOrPlyIsSaidToBeSo) {
   npy.append(reinterpret_cast<const char*>(values), sizeof values);
   std::ofstream(dir_ / "scan.npy", std::ios::binary) << npy;
   EXPECT_EQ(read_error(dir_ / "scan.npy"),
-            (dir_ / "scan.npy").string() + ": is not a PCD or PLY file: it is a NumPy array (.npy); save the points "
-                                           "as PLY or PCD (e.g. with Open3D's o3d.io.write_point_cloud)");
+            (dir_ / "scan.npy").string() +
+                ": is not a PCD or PLY file: it is a NumPy array (.npy); save the points "
+                "as PLY or PCD (e.g. with Open3D's o3d.io.write_point_cloud)");
   // The same under a scene's name, and binary junk.
   std::ofstream(dir_ / "scan.pcd", std::ios::binary) << npy;
-  EXPECT_EQ(read_error(dir_ / "scan.pcd").rfind((dir_ / "scan.pcd").string() + ": is not a PCD or PLY file: it is a NumPy", 0), 0u);
+  EXPECT_EQ(read_error(dir_ / "scan.pcd")
+                .rfind((dir_ / "scan.pcd").string() + ": is not a PCD or PLY file: it is a NumPy", 0),
+            0u);
   std::string junk;
   for (int i = 0; i < 256; ++i) junk += char((i * 73 + 5) & 0xff);
   std::ofstream(dir_ / "junk.ply", std::ios::binary) << junk;
-  EXPECT_EQ(read_error(dir_ / "junk.ply"), (dir_ / "junk.ply").string() +
-                                               ": is not a PCD or PLY file (it starts with neither \"ply\" nor a PCD header line)");
+  EXPECT_EQ(read_error(dir_ / "junk.ply"),
+            (dir_ / "junk.ply").string() +
+                ": is not a PCD or PLY file (it starts with neither \"ply\" nor a PCD header line)");
   std::ofstream(dir_ / "empty.pcd");
-  EXPECT_EQ(read_error(dir_ / "empty.pcd"), (dir_ / "empty.pcd").string() + ": is empty, expected a PCD or PLY scene file");
+  EXPECT_EQ(read_error(dir_ / "empty.pcd"),
+            (dir_ / "empty.pcd").string() + ": is empty, expected a PCD or PLY scene file");
 }
 
 TEST_F(SceneFields, ACloudOfZerosIsCalledThatNotImplausibleUnits) {
   std::vector<TypedPoint> zeros(500);
   test::write_typed_cloud(dir_ / "zeros.ply", FileFormat::ply_binary, CloudLayout{}, zeros);
-  EXPECT_EQ(read_error(dir_ / "zeros.ply"), (dir_ / "zeros.ply").string() +
-                                                ": every point is at x = y = z = 0 (500 points, x, y, z of type "
-                                                "float32): the file holds no positions");
+  EXPECT_EQ(read_error(dir_ / "zeros.ply"),
+            (dir_ / "zeros.ply").string() +
+                ": every point is at x = y = z = 0 (500 points, x, y, z of type "
+                "float32): the file holds no positions");
 }
 
 TEST_F(SceneFields, TheUnitsErrorSaysWhatWasMeasured) {
@@ -453,10 +464,12 @@ TEST_F(SceneFields, TheUnitsErrorSaysWhatWasMeasured) {
   points.resize(1000);
   test::write_typed_cloud(dir_ / "mostly_zeros.pcd", FileFormat::pcd_binary, CloudLayout{}, points);
   const std::string e = read_error(dir_ / "mostly_zeros.pcd");
-  expect_error(e, dir_ / "mostly_zeros.pcd", "implausible units: median distance from the sensor is 0 m read as m");
-  EXPECT_NE(e.find("; measured over 1000 points: 700 (70%) at x = y = z = 0, 0 (0%) invalid or out of range; "
-                   "bounding box x [-0.03, 0.0289], y [-0.03, 0.0106], z [0, 0.2781] m (x, y, z of type float32)"),
-            std::string::npos)
+  expect_error(e, dir_ / "mostly_zeros.pcd",
+               "implausible units: median distance from the sensor is 0 m read as m");
+  EXPECT_NE(
+      e.find("; measured over 1000 points: 700 (70%) at x = y = z = 0, 0 (0%) invalid or out of range; "
+             "bounding box x [-0.03, 0.0289], y [-0.03, 0.0106], z [0, 0.2781] m (x, y, z of type float32)"),
+      std::string::npos)
       << e;
 }
 

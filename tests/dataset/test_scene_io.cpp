@@ -181,7 +181,8 @@ TEST_F(SceneIo, InfinitePointsAreCountedWithTheFarOnes) {
   EXPECT_EQ(f.implausible_points, 5);
   EXPECT_EQ(f.finite_points, 1600 - 5);
   ASSERT_EQ(f.warnings.size(), 1u);
-  EXPECT_NE(f.warnings[0].find("5 points of " + (dir_ / "inf.pcd").string()), std::string::npos) << f.warnings[0];
+  EXPECT_NE(f.warnings[0].find("5 points of " + (dir_ / "inf.pcd").string()), std::string::npos)
+      << f.warnings[0];
 }
 
 // An organized scene's range is its depth; the plausibility limit holds for the distance from
@@ -218,7 +219,8 @@ TEST_F(SceneIo, ViewpointFromThePcdOrTheOption) {
 
 TEST_F(SceneIo, BadFilesNameTheFile) {
   EXPECT_THROW(read_scene(dir_ / "missing.ply"), InputError);
-  std::ofstream(dir_ / "junk.ply") << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n2\n";
+  std::ofstream(dir_ / "junk.ply")
+      << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nend_header\n1\n2\n";
   try {
     read_scene(dir_ / "junk.ply");
     FAIL();
@@ -241,7 +243,8 @@ TEST_F(SceneIo, PlyClaimingMorePointsThanItHoldsIsRefusedBeforeReading) {
     read_scene(dir_ / "huge.ply");
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("huge.ply: truncated PLY: the header's elements (up to vertex: 1600000000)"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "huge.ply: truncated PLY: the header's elements (up to vertex: 1600000000)"),
               std::string::npos)
         << e.what();
   }

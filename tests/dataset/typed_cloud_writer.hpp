@@ -17,17 +17,17 @@ namespace modelseg::test {
 
 /// A numeric type, by its PLY names and its PCD SIZE and TYPE.
 struct FieldType {
-  std::string ply;  ///< "char", "uchar", "short", "ushort", "int", "uint", "float", "double"
-  int size = 4;     ///< bytes
-  char pcd = 'F';   ///< 'I', 'U' or 'F'
+  std::string ply;        ///< "char", "uchar", "short", "ushort", "int", "uint", "float", "double"
+  int size = 4;           ///< bytes
+  char pcd = 'F';         ///< 'I', 'U' or 'F'
   std::string canonical;  ///< the name read_scene reports: "int8" ... "float64"
 };
 
 inline const std::vector<FieldType>& all_field_types() {
-  static const std::vector<FieldType> types = {
-      {"char", 1, 'I', "int8"},   {"uchar", 1, 'U', "uint8"},  {"short", 2, 'I', "int16"},
-      {"ushort", 2, 'U', "uint16"}, {"int", 4, 'I', "int32"},  {"uint", 4, 'U', "uint32"},
-      {"float", 4, 'F', "float32"}, {"double", 8, 'F', "float64"}};
+  static const std::vector<FieldType> types = {{"char", 1, 'I', "int8"},     {"uchar", 1, 'U', "uint8"},
+                                               {"short", 2, 'I', "int16"},   {"ushort", 2, 'U', "uint16"},
+                                               {"int", 4, 'I', "int32"},     {"uint", 4, 'U', "uint32"},
+                                               {"float", 4, 'F', "float32"}, {"double", 8, 'F', "float64"}};
   return types;
 }
 
@@ -49,10 +49,14 @@ inline bool is_ply(FileFormat f) { return f == FileFormat::ply_ascii || f == Fil
 inline bool is_binary(FileFormat f) { return f == FileFormat::pcd_binary || f == FileFormat::ply_binary; }
 inline const char* format_name(FileFormat f) {
   switch (f) {
-    case FileFormat::pcd_ascii: return "pcd_ascii";
-    case FileFormat::pcd_binary: return "pcd_binary";
-    case FileFormat::ply_ascii: return "ply_ascii";
-    default: return "ply_binary";
+    case FileFormat::pcd_ascii:
+      return "pcd_ascii";
+    case FileFormat::pcd_binary:
+      return "pcd_binary";
+    case FileFormat::ply_ascii:
+      return "ply_ascii";
+    default:
+      return "ply_binary";
   }
 }
 
@@ -75,7 +79,7 @@ struct CloudLayout {
   FieldType colour_type = field_type("uint8");
   bool alpha = false;
   std::vector<std::string> comments;  ///< PLY `comment` lines
-  std::size_t width = 0;  ///< PCD only: an organized cloud of this width (0: one row)
+  std::size_t width = 0;              ///< PCD only: an organized cloud of this width (0: one row)
 };
 
 namespace detail {
@@ -107,14 +111,22 @@ inline void put_binary(std::string& out, const Value& value) {
   }
   const double v = value.v;
   const std::string& t = value.type.canonical;
-  if (t == "int8") put(out, static_cast<std::int8_t>(v));
-  else if (t == "uint8") put(out, static_cast<std::uint8_t>(v));
-  else if (t == "int16") put(out, static_cast<std::int16_t>(v));
-  else if (t == "uint16") put(out, static_cast<std::uint16_t>(v));
-  else if (t == "int32") put(out, static_cast<std::int32_t>(v));
-  else if (t == "uint32") put(out, static_cast<std::uint32_t>(v));
-  else if (t == "float32") put(out, static_cast<float>(v));
-  else put(out, v);
+  if (t == "int8")
+    put(out, static_cast<std::int8_t>(v));
+  else if (t == "uint8")
+    put(out, static_cast<std::uint8_t>(v));
+  else if (t == "int16")
+    put(out, static_cast<std::int16_t>(v));
+  else if (t == "uint16")
+    put(out, static_cast<std::uint16_t>(v));
+  else if (t == "int32")
+    put(out, static_cast<std::int32_t>(v));
+  else if (t == "uint32")
+    put(out, static_cast<std::uint32_t>(v));
+  else if (t == "float32")
+    put(out, static_cast<float>(v));
+  else
+    put(out, v);
 }
 
 inline std::string ascii(const Value& value) {
@@ -129,9 +141,12 @@ inline std::string ascii(const Value& value) {
       s << value.bits;
     }
   } else if (value.type.pcd == 'F') {
-    s.precision(value.type.size == 4 ? std::numeric_limits<float>::max_digits10 : std::numeric_limits<double>::max_digits10);
-    if (value.type.size == 4) s << static_cast<float>(value.v);
-    else s << value.v;
+    s.precision(value.type.size == 4 ? std::numeric_limits<float>::max_digits10
+                                     : std::numeric_limits<double>::max_digits10);
+    if (value.type.size == 4)
+      s << static_cast<float>(value.v);
+    else
+      s << value.v;
   } else {
     s << static_cast<long long>(value.v);
   }
@@ -151,10 +166,13 @@ inline void write_typed_cloud(const std::filesystem::path& file, FileFormat form
     std::istringstream s(layout.normal_names);
     for (std::string n; s >> n;) names.push_back(n), types.push_back(layout.normal);
   }
-  const bool channels = layout.colour == ColourLayout::channels || layout.colour == ColourLayout::channels_unit ||
+  const bool channels = layout.colour == ColourLayout::channels ||
+                        layout.colour == ColourLayout::channels_unit ||
                         layout.colour == ColourLayout::channels_wide;
-  if (layout.colour == ColourLayout::packed_float) names.push_back("rgb"), types.push_back(field_type("float32"));
-  if (layout.colour == ColourLayout::packed_uint) names.push_back("rgba"), types.push_back(field_type("uint32"));
+  if (layout.colour == ColourLayout::packed_float)
+    names.push_back("rgb"), types.push_back(field_type("float32"));
+  if (layout.colour == ColourLayout::packed_uint)
+    names.push_back("rgba"), types.push_back(field_type("uint32"));
   if (channels) {
     for (const char* n : {"red", "green", "blue"}) names.push_back(n), types.push_back(layout.colour_type);
     if (layout.alpha) names.push_back("alpha"), types.push_back(layout.colour_type);
@@ -180,8 +198,8 @@ inline void write_typed_cloud(const std::filesystem::path& file, FileFormat form
     for (std::size_t k = 0; k < names.size(); ++k) out += " 1";
     const std::size_t width = layout.width ? layout.width : points.size();
     out += "\nWIDTH " + std::to_string(width) + "\nHEIGHT " + std::to_string(points.size() / width) +
-           "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
-           std::to_string(points.size()) + "\nDATA " + (is_binary(format) ? "binary" : "ascii") + "\n";
+           "\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(points.size()) + "\nDATA " +
+           (is_binary(format) ? "binary" : "ascii") + "\n";
   }
   for (const auto& p : points) {
     std::vector<Value> values;

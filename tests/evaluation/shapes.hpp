@@ -27,12 +27,10 @@ inline std::vector<Eigen::Vector3d> shaft_points(double r = 0.01, double h = 0.1
 }
 
 /// A "pendulum"-like flat plate: a grid over [-a/2, a/2] x [-b/2, b/2] in the plane z = 0.
-inline std::vector<Eigen::Vector3d> plate_points(double a = 0.2, double b = 0.05, int na = 21,
-                                                 int nb = 6) {
+inline std::vector<Eigen::Vector3d> plate_points(double a = 0.2, double b = 0.05, int na = 21, int nb = 6) {
   std::vector<Eigen::Vector3d> pts;
   for (int i = 0; i < na; ++i)
-    for (int j = 0; j < nb; ++j)
-      pts.emplace_back(-a / 2 + a * i / (na - 1), -b / 2 + b * j / (nb - 1), 0.0);
+    for (int j = 0; j < nb; ++j) pts.emplace_back(-a / 2 + a * i / (na - 1), -b / 2 + b * j / (nb - 1), 0.0);
   return pts;
 }
 

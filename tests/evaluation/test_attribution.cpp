@@ -46,8 +46,8 @@ RecognitionDiagnostics empty_diagnostics() {
 
 // `n` correspondences of model `model` at scene points 0..n-1 of instance `inst`, each model
 // keypoint at its true position (error `offset` m along x).
-void add_correspondences(RecognitionDiagnostics& d, const GroundTruth& gt, int inst, int model,
-                         int n, double offset, const LabelImage& l) {
+void add_correspondences(RecognitionDiagnostics& d, const GroundTruth& gt, int inst, int model, int n,
+                         double offset, const LabelImage& l) {
   const auto& instance = gt.instances[inst - 1];
   int made = 0;
   for (int i = 0; i < kW * kH && made < n; ++i) {
@@ -64,8 +64,7 @@ std::map<int, InstanceAttribution> attribute(const RecognitionDiagnostics& d,
   const ScoringModels m = models();
   const GroundTruth gt = truth();
   const SceneMatching matching = match_scene(accepted, gt, m);
-  return attribute_instances(d, accepted, matching, gt, labels(), m, MatchingConfig{},
-                             AttributionConfig{});
+  return attribute_instances(d, accepted, matching, gt, labels(), m, MatchingConfig{}, AttributionConfig{});
 }
 
 Hypothesis accepted_hyp(const std::string& model, const Pose& pose) {
@@ -83,9 +82,9 @@ TEST(Attribution, CorrespondencesDecideBetweenNoCorrespondencesAndNoCorrectHypot
   const GroundTruth gt = truth();
   const LabelImage l = labels();
   RecognitionDiagnostics d = empty_diagnostics();
-  add_correspondences(d, gt, 1, 0, 5, 0.002, l);   // 5 correct (2 mm off)
-  add_correspondences(d, gt, 2, 0, 5, 0.008, l);   // 5 wrong (8 mm off > 5 mm)
-  add_correspondences(d, gt, 3, 1, 2, 0.0, l);     // 2 correct: too few
+  add_correspondences(d, gt, 1, 0, 5, 0.002, l);  // 5 correct (2 mm off)
+  add_correspondences(d, gt, 2, 0, 5, 0.008, l);  // 5 wrong (8 mm off > 5 mm)
+  add_correspondences(d, gt, 3, 1, 2, 0.0, l);    // 2 correct: too few
   // A generated pendulum hypothesis far from both pendulums: not correct.
   d.hypotheses.push_back({0, at(0.25, 0.2, 1.0), at(0.25, 0.2, 1.0), 5, -1, -1});
   d.decisions.push_back({0, -1, VerificationVerdict::supported, false});
@@ -128,8 +127,7 @@ TEST(Attribution, SymmetricKeypointsAreCorrectCorrespondences) {
   const Pose half = make_pose(Eigen::Vector3d::UnitZ(), M_PI, Eigen::Vector3d::Zero());
   for (int k = 0, i = 14; k < 4; ++k, ++i) {
     const Eigen::Vector3d x(0.01, 0.0, -0.04 + 0.02 * k);
-    d.correspondences.push_back({1, i, (gt.instances[2].pose * x).cast<float>(),
-                                 (half * x).cast<float>()});
+    d.correspondences.push_back({1, i, (gt.instances[2].pose * x).cast<float>(), (half * x).cast<float>()});
   }
   EXPECT_EQ(attribute(d).at(3).correct_correspondences, 4);
 }

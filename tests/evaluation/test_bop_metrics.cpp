@@ -40,7 +40,8 @@ TEST(BopVsd, IdentityPoseIsZero) {
   EXPECT_EQ(gt.x1 - gt.x0, 50);
   EXPECT_EQ(gt.y1 - gt.y0, 50);
   // Pixel (319, 239) is half a pixel off the principal point in u and v: distance, not depth.
-  EXPECT_NEAR(gt.distance[std::size_t(239) * 640 + 319], 0.995 * std::sqrt(1 + 2 * std::pow(0.5 / 500, 2)), 1e-7);
+  EXPECT_NEAR(gt.distance[std::size_t(239) * 640 + 319], 0.995 * std::sqrt(1 + 2 * std::pow(0.5 / 500, 2)),
+              1e-7);
   const BopThresholds th;
   const auto e = vsd(gt, gt, gt.distance, th.vsd_delta, th.vsd_taus, kBoxDiameter);
   ASSERT_EQ(e.size(), 10u);
@@ -55,7 +56,8 @@ TEST(BopVsd, ShiftedSidewaysByFivePixels) {
   const DistanceImage gt = render_distance(r, at(0, 0, 1), camera());
   const DistanceImage est = render_distance(r, at(0.01, 0, 1), camera());
   const BopThresholds th;
-  for (double v : vsd(est, gt, gt.distance, th.vsd_delta, th.vsd_taus, kBoxDiameter)) EXPECT_NEAR(v, 2.0 / 11.0, 1e-12);
+  for (double v : vsd(est, gt, gt.distance, th.vsd_delta, th.vsd_taus, kBoxDiameter))
+    EXPECT_NEAR(v, 2.0 / 11.0, 1e-12);
 }
 
 TEST(BopVsd, TwoCentimetresBehindCountsByTau) {
@@ -119,7 +121,8 @@ TEST(BopSymmetric, RoundPegTurnedAboutItsAxis) {
   Pose gt = at(0.02, -0.01, 0.8);
   gt.linear() = Eigen::AngleAxisd(1.0, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
   Pose est = gt;
-  est.linear() = gt.linear() * Eigen::AngleAxisd(37.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  est.linear() =
+      gt.linear() * Eigen::AngleAxisd(37.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   const std::vector<Pose> syms = symmetry_transformations(peg);
   // Without the symmetry the turn is a large error; with it, at most the discretisation step
   // (0.01 x diameter) plus the polygonal mesh's deviation from a true surface of revolution.
@@ -138,9 +141,9 @@ TEST(BopRecall, ThresholdsGiveTheHandComputedAverageRecall) {
   im.width = 640;
   im.instances = {{"a", 0.2, 0.8}, {"a", 0.2, 0.05}};  // the second is under 10 % visible: not counted
   BopErrors err;
-  err.mssd = 0.22 * 0.2;              // matches for theta 0.25 .. 0.5: 6 of 10
-  err.mspd = 12.0;                    // 15 .. 50 px: 8 of 10
-  err.vsd.assign(10, 0.31);           // 0.35 .. 0.5: 4 of 10, for every tau
+  err.mssd = 0.22 * 0.2;     // matches for theta 0.25 .. 0.5: 6 of 10
+  err.mspd = 12.0;           // 15 .. 50 px: 8 of 10
+  err.vsd.assign(10, 0.31);  // 0.35 .. 0.5: 4 of 10, for every tau
   im.estimates.push_back({"a", 1.0, {{0, err}}});
   const BopRecall r = bop_average_recall({&im});
   EXPECT_EQ(r.instances, 1);
@@ -167,14 +170,14 @@ TEST(BopRecall, OnlyTheBestScoredEstimatesPerInstanceCount) {
   const BopImage right = bop_image_errors(truth, {{"box", at(0, 0, 1), 1.0}}, models, scene.distance);
   const BopRecall ok = bop_average_recall({&right});
   EXPECT_EQ(ok.ar, 1.0);
-  const BopImage both =
-      bop_image_errors(truth, {{"box", at(0, 0, 1), 1.0}, {"box", at(0.3, 0, 1), 2.0}}, models, scene.distance);
+  const BopImage both = bop_image_errors(truth, {{"box", at(0, 0, 1), 1.0}, {"box", at(0.3, 0, 1), 2.0}},
+                                         models, scene.distance);
   ASSERT_EQ(both.estimates.size(), 1u);
   EXPECT_EQ(bop_average_recall({&both}).ar, 0.0);
   // A second instance of the box makes both count: the right one is matched.
   truth.instances.push_back({2, "box", at(0, 0.2, 1), 1.0});
-  const BopImage two =
-      bop_image_errors(truth, {{"box", at(0, 0, 1), 1.0}, {"box", at(0.3, 0, 1), 2.0}}, models, scene.distance);
+  const BopImage two = bop_image_errors(truth, {{"box", at(0, 0, 1), 1.0}, {"box", at(0.3, 0, 1), 2.0}},
+                                        models, scene.distance);
   EXPECT_EQ(two.estimates.size(), 2u);
   EXPECT_NEAR(bop_average_recall({&two}).ar_mssd, 0.5, 1e-12);
 }

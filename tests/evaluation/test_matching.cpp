@@ -40,11 +40,11 @@ TEST(Matching, DuplicatesWrongModelsAndMisses) {
   const GroundTruth gt = scene();
   // Pure translations, so MSSD = the offset's length.
   std::vector<Hypothesis> h{
-      hyp("pendulum", at(0.005, 0.0, 1.0), 0.90),   // 0: on instance 1, 5 mm off
-      hyp("pendulum", at(0.0, 0.002, 1.0), 0.95),   // 1: on instance 1, 2 mm off, higher score
-      hyp("shaft", at(0.3, 0.0, 1.0), 0.80),        // 2: wrong model on pendulum instance 2
-      hyp("pendulum", at(0.0, 0.5, 1.0), 0.70),     // 3: on nothing
-      hyp("shaft", at(-0.3, 0.0, 1.05), 0.60),      // 4: on the shaft, 5 cm off (> 0.0102)
+      hyp("pendulum", at(0.005, 0.0, 1.0), 0.90),  // 0: on instance 1, 5 mm off
+      hyp("pendulum", at(0.0, 0.002, 1.0), 0.95),  // 1: on instance 1, 2 mm off, higher score
+      hyp("shaft", at(0.3, 0.0, 1.0), 0.80),       // 2: wrong model on pendulum instance 2
+      hyp("pendulum", at(0.0, 0.5, 1.0), 0.70),    // 3: on nothing
+      hyp("shaft", at(-0.3, 0.0, 1.05), 0.60),     // 4: on the shaft, 5 cm off (> 0.0102)
   };
   const SceneMatching r = match_scene(h, gt, models);
   // Hypothesis 1 is taken first (higher score) and matches instance 1; its duplicate 0 finds
@@ -116,7 +116,8 @@ TEST(Matching, ThresholdAndMetricAreConfigurable) {
   GroundTruth gt;
   gt.instances.push_back({1, "pendulum", at(0.0, 0.0, 1.0), 1.0});
   // A quarter turn in place: MSSD 0.1458 m > 0.0206 m, ADD-S small-ish, te 0.
-  const Pose turned = at(0.0, 0.0, 1.0) * make_pose(Eigen::Vector3d::UnitZ(), M_PI / 2, Eigen::Vector3d::Zero());
+  const Pose turned =
+      at(0.0, 0.0, 1.0) * make_pose(Eigen::Vector3d::UnitZ(), M_PI / 2, Eigen::Vector3d::Zero());
   std::vector<Hypothesis> h{hyp("pendulum", turned, 1.0)};
   MatchingConfig c;
   EXPECT_TRUE(match_scene(h, gt, models, c).matches.empty());

@@ -102,8 +102,11 @@ TEST_P(Mosd, MergingTwoObjectsIsUnderSegmentation) {
   // Merge the two largest objects A and B into one segment.
   std::uint32_t a = 0, b = 0;
   for (const auto& [g, n] : sizes_) {
-    if (!a || n > sizes_[a]) { b = a; a = g; }
-    else if (!b || n > sizes_[b]) b = g;
+    if (!a || n > sizes_[a]) {
+      b = a;
+      a = g;
+    } else if (!b || n > sizes_[b])
+      b = g;
   }
   std::vector<std::uint32_t> pred = frame_.objects;
   for (auto& l : pred)
@@ -121,8 +124,8 @@ TEST_P(Mosd, MergingTwoObjectsIsUnderSegmentation) {
   EXPECT_LT(s.adjusted_rand_index, 1.0);
   // VI = H(P|G) + H(G|P) = 0 + (|A|+|B|)/n * H2(|A|/(|A|+|B|)).
   const double pa = na / (na + nb), pb = nb / (na + nb);
-  EXPECT_NEAR(s.variation_of_information,
-              (na + nb) / total_ * (-pa * std::log(pa) - pb * std::log(pb)), 1e-9);
+  EXPECT_NEAR(s.variation_of_information, (na + nb) / total_ * (-pa * std::log(pa) - pb * std::log(pb)),
+              1e-9);
   // The boundary between A and B is lost where they touch; nothing spurious is added.
   if (organized_) {
     EXPECT_NEAR(s.boundary.precision, 1.0, 1e-12);
@@ -149,8 +152,8 @@ TEST_P(Mosd, ObjectPartsAreOverSegmentation) {
   EXPECT_NEAR(s.f_us, 0.0, 1e-12);
   if (rest == 0) {
     EXPECT_NEAR(s.variation_of_information, 0.0, 1e-9);
-  }
-  else EXPECT_GT(s.variation_of_information, 0.0);
+  } else
+    EXPECT_GT(s.variation_of_information, 0.0);
 }
 
 TEST_P(Mosd, ErasingLabelsLowersScoresByTheErasedShare) {

@@ -9,8 +9,7 @@ using namespace modelseg;
 namespace {
 
 // A scene outcome from counts: instances (id, model), hypothesis models, matches (h, id).
-SceneMatching outcome(const std::vector<InstanceRef>& instances,
-                      const std::vector<std::string>& hyp_models,
+SceneMatching outcome(const std::vector<InstanceRef>& instances, const std::vector<std::string>& hyp_models,
                       const std::vector<std::pair<int, int>>& matches,
                       const std::vector<Confusion>& confusions = {}) {
   SceneMatching m;
@@ -32,12 +31,11 @@ SceneMatching outcome(const std::vector<InstanceRef>& instances,
 TEST(RecognitionRate, PerModelPerCategoryAllAndAverage) {
   std::vector<ScoredScene> scenes;
   // simple_1: a, a, b; both a found, b missed; one false positive (a third "a").
-  scenes.push_back({"simple_1", "simple",
-                    outcome({{1, "a"}, {2, "a"}, {3, "b"}}, {"a", "a", "a"}, {{0, 1}, {1, 2}})});
+  scenes.push_back(
+      {"simple_1", "simple", outcome({{1, "a"}, {2, "a"}, {3, "b"}}, {"a", "a", "a"}, {{0, 1}, {1, 2}})});
   // simple_2: a, b; b found; a missed; a "b" hypothesis lying on the a instance.
   Confusion conf{1, "b", 1, "a", 0.01};
-  scenes.push_back({"simple_2", "simple",
-                    outcome({{1, "a"}, {2, "b"}}, {"b", "b"}, {{0, 2}}, {conf})});
+  scenes.push_back({"simple_2", "simple", outcome({{1, "a"}, {2, "b"}}, {"b", "b"}, {{0, 2}}, {conf})});
   // dense_1: a, b; a found, b missed; no false positive.
   scenes.push_back({"dense_1", "dense", outcome({{1, "a"}, {2, "b"}}, {"a"}, {{0, 1}})});
 
@@ -73,13 +71,12 @@ TEST(RecognitionRate, PerModelPerCategoryAllAndAverage) {
 
 TEST(RecognitionRate, FixedRowsAndColumnsGiveNaNWhereUndefined) {
   std::vector<ScoredScene> scenes{{"s", "simple", outcome({{1, "a"}}, {}, {})}};
-  const RecognitionSummary s =
-      summarize_recognition(scenes, {"a", "c"}, {"simple", "assembled"});
+  const RecognitionSummary s = summarize_recognition(scenes, {"a", "c"}, {"simple", "assembled"});
   EXPECT_NEAR(s.rate.at("a").at("simple"), 0.0, 1e-12);
   EXPECT_TRUE(std::isnan(s.rate.at("a").at("assembled")));
   EXPECT_NEAR(s.rate.at("a").at("all"), 0.0, 1e-12);  // mean over the defined categories
   EXPECT_TRUE(std::isnan(s.rate.at("c").at("all")));
-  EXPECT_NEAR(s.rate.at("average").at("all"), 0.0, 1e-12);  // c is skipped
+  EXPECT_NEAR(s.rate.at("average").at("all"), 0.0, 1e-12);     // c is skipped
   EXPECT_TRUE(std::isnan(s.detection.at("all").precision()));  // no hypotheses
   EXPECT_NEAR(s.detection.at("all").false_positives_per_scene(), 0.0, 1e-12);
 }

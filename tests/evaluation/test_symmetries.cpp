@@ -66,7 +66,8 @@ TEST(Symmetries, ShaftTurnedAboutItsAxisHasZeroMssd) {
   const ScoringModel m = make_scoring_model(info, test::shaft_points());
   const Pose gt = make_pose(Eigen::Vector3d(1, 1, 0), 0.7, {0.1, 0.0, 0.8});
   // A turn by a multiple of the discretisation step (2 pi * 40 / 315): exactly symmetric.
-  const Pose est_exact = gt * make_pose(Eigen::Vector3d::UnitZ(), 2 * M_PI * 40 / 315, Eigen::Vector3d::Zero());
+  const Pose est_exact =
+      gt * make_pose(Eigen::Vector3d::UnitZ(), 2 * M_PI * 40 / 315, Eigen::Vector3d::Zero());
   EXPECT_LT(mssd(est_exact, gt, m.points, m.symmetries), 1e-12);
   // Any turn, e.g. 37 degrees: the nearest step is off by at most half a step (0.57 deg), so
   // MSSD <= 2 r sin(pi / 630) = 2 * 0.01 * 0.004987 = 9.97e-5 m (0.1% of the diameter).

@@ -29,8 +29,8 @@ TEST(DoubleScene, OpenThreeDStyleDoubleScanGivesTheHypothesesOfItsFloatVersion) 
   KinectConfig kinect;
   kinect.min_range = 0.1;
   const Eigen::Matrix3d r(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
-  const test::TestScene s =
-      test::render_parts(catalog, {{model, test::on_table(catalog, model, r, 0.0, 0.0)}}, 0.25, 10, 7, kinect);
+  const test::TestScene s = test::render_parts(
+      catalog, {{model, test::on_table(catalog, model, r, 0.0, 0.0)}}, 0.25, 10, 7, kinect);
   // The part's points only, as doubles that float cannot hold exactly (a scan's own precision).
   std::vector<test::TypedPoint> points;
   for (std::size_t i = 0; i < s.cloud->size(); ++i) {

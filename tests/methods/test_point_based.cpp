@@ -50,7 +50,8 @@ class PointBasedSimple : public ::testing::Test {
     for (const auto& g : truth_->instances) {
       if (g.model != h.model) continue;
       const auto syms = symmetry_transformations(catalog_->at(g.model));
-      if (translation_error_sym(h.pose, g.pose, syms) < 0.01 && rotation_error_sym(h.pose, g.pose, syms) < 5 * M_PI / 180)
+      if (translation_error_sym(h.pose, g.pose, syms) < 0.01 &&
+          rotation_error_sym(h.pose, g.pose, syms) < 5 * M_PI / 180)
         return g.id;
     }
     return -1;
@@ -75,8 +76,10 @@ TEST_F(PointBasedSimple, RecognisesMostParts) {
   for (const auto& h : result_->hypotheses) {
     const int id = match(h);
     std::cout << h.model << " -> " << (id > 0 ? "instance " + std::to_string(id) : "no match") << "\n";
-    if (id > 0) found.insert(id);
-    else ++wrong;
+    if (id > 0)
+      found.insert(id);
+    else
+      ++wrong;
   }
   std::cout << found.size() << " of " << truth_->instances.size() << " instances found, " << wrong
             << " wrong hypotheses\n";

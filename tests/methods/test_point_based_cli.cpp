@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include <nlohmann/json.hpp>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <nlohmann/json.hpp>
 
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
@@ -23,7 +23,8 @@ std::string binary() {
 }
 
 int run(const std::string& args, std::string* err = nullptr) {
-  const fs::path log = fs::temp_directory_path() / ("modelseg-recognize-cli-" + std::to_string(::getpid()) + ".log");
+  const fs::path log =
+      fs::temp_directory_path() / ("modelseg-recognize-cli-" + std::to_string(::getpid()) + ".log");
   const int rc = std::system((binary() + " " + args + " > /dev/null 2> " + log.string()).c_str());
   if (err) *err = modelseg::read_text_file(log);
   fs::remove(log);
@@ -33,7 +34,8 @@ int run(const std::string& args, std::string* err = nullptr) {
 class RecognizeCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (binary().empty() || !fs::exists(binary())) GTEST_SKIP() << "MODELSEG_BINARY not set (run through ctest)";
+    if (binary().empty() || !fs::exists(binary()))
+      GTEST_SKIP() << "MODELSEG_BINARY not set (run through ctest)";
     dir_ = fs::temp_directory_path() / ("modelseg-recognize-cli-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
   }

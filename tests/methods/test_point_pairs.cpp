@@ -34,7 +34,8 @@ struct Rendered {
 /// The pendulum alone on the table, rotated -20 degrees about the vertical.
 Rendered render_part() {
   Rendered r{test::repo_catalog(), {}, nullptr, nullptr, {}};
-  const Eigen::Matrix3d rot = Eigen::AngleAxisd(-20 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(-20 * M_PI / 180, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   r.scene = test::render_parts(r.catalog, {{kPart, test::on_table(r.catalog, kPart, rot, 0.02, -0.01)}});
   r.library = build_model_library(r.catalog, {kPart}, test::test_library_config());
   r.models = train_point_pair_models(*r.library, PointPairModelConfig{});
@@ -52,14 +53,14 @@ TEST(PointPairs, FindsARenderedPartAtItsPose) {
   ASSERT_EQ(res.hypotheses.size(), 1u);
   const double te = translation_error_sym(res.hypotheses[0].pose, gt, syms);
   const double re = rotation_error_sym(res.hypotheses[0].pose, gt, syms) * 180.0 / M_PI;
-  std::cout << "  votes " << res.hypotheses[0].correspondences << ", te " << te * 1000 << " mm, re " << re << " deg\n";
+  std::cout << "  votes " << res.hypotheses[0].correspondences << ", te " << te * 1000 << " mm, re " << re
+            << " deg\n";
   EXPECT_LT(te, 0.005);
   EXPECT_LT(re, 3.0);
   // Labels against the rendered instance image: most of the part's pixels get label 1, few
   // others any label.
   std::array<std::array<int, 2>, 2> counts{};  // [rendered part?][labelled?]
-  for (std::size_t i = 0; i < res.labels.size(); ++i)
-    ++counts[r.scene.labels[i] == 1][res.labels[i] != 0];
+  for (std::size_t i = 0; i < res.labels.size(); ++i) ++counts[r.scene.labels[i] == 1][res.labels[i] != 0];
   const int part_pixels = counts[1][0] + counts[1][1];
   EXPECT_GT(counts[1][1], 0.8 * part_pixels);
   EXPECT_LT(counts[0][1], 0.2 * part_pixels);

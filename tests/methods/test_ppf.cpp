@@ -46,8 +46,8 @@ Rendered render_part() {
 
 void print(const MethodResult& res) {
   for (const auto& h : res.hypotheses)
-    std::cout << "  " << h.model << " votes " << h.correspondences << " supported " << h.supported
-              << "/" << h.visible << " score " << h.score << "\n";
+    std::cout << "  " << h.model << " votes " << h.correspondences << " supported " << h.supported << "/"
+              << h.visible << " score " << h.score << "\n";
   for (const auto& t : res.timings) std::cout << "  " << t.stage << " " << t.wall_s << " s\n";
 }
 

@@ -17,9 +17,7 @@
 namespace modelseg {
 namespace {
 
-double rotation_deg(const Pose& p) {
-  return Eigen::AngleAxisd(p.linear()).angle() * 180.0 / M_PI;
-}
+double rotation_deg(const Pose& p) { return Eigen::AngleAxisd(p.linear()).angle() * 180.0 / M_PI; }
 
 class MilkSegmentBased : public ::testing::Test {
  protected:
@@ -45,8 +43,7 @@ class MilkSegmentBased : public ::testing::Test {
     if (!data_->scene) GTEST_SKIP() << "MODELSEG_REALDATA not set: skipping the milk scene";
   }
   static const MethodResult& result() {  // computed by the first test that needs it
-    if (!result_)
-      result_ = new MethodResult(run_segment_based(*input_, **library_, SegmentBasedConfig{}));
+    if (!result_) result_ = new MethodResult(run_segment_based(*input_, **library_, SegmentBasedConfig{}));
     return *result_;
   }
   static test::MilkData* data_;
@@ -71,9 +68,9 @@ const Hypothesis* nearest_identity(const MethodResult& r) {
 TEST_F(MilkSegmentBased, FindsTheCartonAtItsPose) {
   const MethodResult& r = result();
   for (const auto& h : r.hypotheses)
-    std::cout << "  " << h.model << " corr " << h.correspondences << " visible " << h.visible
-              << " supported " << h.supported << " explained " << h.explained << " clutter "
-              << h.clutter << " score " << h.score << " t " << h.pose.translation().norm() * 1000 << " mm, rot " << rotation_deg(h.pose)
+    std::cout << "  " << h.model << " corr " << h.correspondences << " visible " << h.visible << " supported "
+              << h.supported << " explained " << h.explained << " clutter " << h.clutter << " score "
+              << h.score << " t " << h.pose.translation().norm() * 1000 << " mm, rot " << rotation_deg(h.pose)
               << " deg\n";
   for (const auto& t : r.timings)
     std::cout << "  " << t.stage << " " << t.wall_s << " s wall, " << t.cpu_s << " s cpu\n";
@@ -99,8 +96,8 @@ TEST_F(MilkSegmentBased, FindsTheCartonAtItsPose) {
   EXPECT_THROW(run_segment_based(bad, **library_, SegmentBasedConfig{}), std::invalid_argument);
 
   // Every stage is timed (each patch is described on its own points: patch keypoints, patch SHOT).
-  for (const char* stage : {"scene normals", "support split", "patch keypoints", "patch SHOT",
-                            "matching", "patches", "grouping", "icp", "verification", "coverage"}) {
+  for (const char* stage : {"scene normals", "support split", "patch keypoints", "patch SHOT", "matching",
+                            "patches", "grouping", "icp", "verification", "coverage"}) {
     bool found = false;
     for (const auto& t : r.timings) found = found || t.stage == stage;
     EXPECT_TRUE(found) << stage;
@@ -126,9 +123,7 @@ TEST_F(MilkSegmentBased, ExplainsTheCartonsPoints) {
 // face of a box (the partial-view model) resembles; the free-space test of verification rejects
 // the cartons placed there (without it, two: 1.04 m away turned by 173 degrees, 843 of 1217
 // visible model points supported, and 0.91 m away turned by 81 degrees, 618 of 1032).
-TEST_F(MilkSegmentBased, FindsTheCartonAlone) {
-  EXPECT_EQ(result().hypotheses.size(), 1u);
-}
+TEST_F(MilkSegmentBased, FindsTheCartonAlone) { EXPECT_EQ(result().hypotheses.size(), 1u); }
 
 }  // namespace
 }  // namespace modelseg

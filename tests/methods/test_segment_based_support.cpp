@@ -69,15 +69,15 @@ TEST(SegmentBasedSupport, NoTablePointInAnySeed) {
   std::int64_t patch_table = 0;
   for (const auto& patch : trace.patches)
     for (int i : patch) patch_table += table[i];
-  std::cout << "  " << support_table << " of " << segmented_table
-            << " segmented table points are support; " << trace.seeds.size() << " seeds with "
-            << seed_points << " points, " << seed_table << " of them table points; "
-            << patch_table << " table points described in patches; " << r.hypotheses.size()
-            << " hypotheses\n";
+  std::cout << "  " << support_table << " of " << segmented_table << " segmented table points are support; "
+            << trace.seeds.size() << " seeds with " << seed_points << " points, " << seed_table
+            << " of them table points; " << patch_table << " table points described in patches; "
+            << r.hypotheses.size() << " hypotheses\n";
   // The split took the table: no seed holds a point of a support piece, and the table points
   // that remain in object segments (pixels at the parts' bottom edges that the colour
   // segmentation gave to a part; measured 408 of 35341 seed points on the current dataset, 104
-  // of 35824 before the shaft fix re-rendered it) are few and never described (they lie within scene.plane_distance of the table).
+  // of 35824 before the shaft fix re-rendered it) are few and never described (they lie within
+  // scene.plane_distance of the table).
   EXPECT_EQ(seed_support, 0);
   EXPECT_GE(double(support_table), 0.98 * double(segmented_table));
   EXPECT_LT(double(seed_table), 0.02 * double(seed_points));

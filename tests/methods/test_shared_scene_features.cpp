@@ -32,7 +32,8 @@ class SharedFeatures : public ::testing::Test {
     const fs::path root = modelseg::source_dir();
     const Catalog catalog = load_catalog(root / "models" / "models.json");
     // Four small parts keep the library and the methods fast.
-    library_ = new ModelLibraryPtr(build_model_library(catalog, {"bolt angular", "bolt sensor", "pendulum head", "shaft"}, ModelLibraryConfig{}));
+    library_ = new ModelLibraryPtr(build_model_library(
+        catalog, {"bolt angular", "bolt sensor", "pendulum head", "shaft"}, ModelLibraryConfig{}));
     input_ = new SceneInput;
     input_->name = "simple_01";
     input_->cloud = load_scene_cloud(root / "scenes" / "simple" / "simple_01.pcd");
@@ -69,7 +70,8 @@ void expect_same_result(const MethodResult& a, const MethodResult& b, const std:
   EXPECT_EQ(a.warnings, b.warnings) << what;
   EXPECT_EQ(a.diagnostics.correspondences.size(), b.diagnostics.correspondences.size()) << what;
   ASSERT_EQ(a.timings.size(), b.timings.size()) << what;
-  for (std::size_t i = 0; i < a.timings.size(); ++i) EXPECT_EQ(a.timings[i].stage, b.timings[i].stage) << what;
+  for (std::size_t i = 0; i < a.timings.size(); ++i)
+    EXPECT_EQ(a.timings[i].stage, b.timings[i].stage) << what;
 }
 
 void expect_same_features(const SceneFeatures& a, const SceneFeatures& b) {

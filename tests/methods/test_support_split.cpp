@@ -46,15 +46,16 @@ TEST(SupportSplit, WideSegmentLosesItsTablePartOnce) {
   auto object = [](int x, int y) { return x >= 20 && x < 40 && y >= 100 && y < 120; };
   // Segment 1: the table and the box; the box's top and the object 4 cm above the table.
   const Grid g = make_grid([&](int x, int y) { return (box(x, y) || object(x, y)) ? 0.04 : 0.0; },
-                           [&](int x, int y) { return object(x, y) ? 3u : enclosed(x, y) ? 2u : 1u; });
+                           [&](int x, int y) { return object(x, y)     ? 3u
+                                                      : enclosed(x, y) ? 2u
+                                                                       : 1u; });
   const int w = Grid::w, h = Grid::h;
   const SceneCloud& cloud = g.cloud;
   const auto& seg = g.seg;
   const auto& depth = g.depth;
   PieceMap map = make_piece_map(w, h, seg);
   const DepthContinuity continuity;
-  const SupportSurfaces s =
-      split_support_surfaces(map, cloud, depth, continuity, 0.25, 0.01, 0.95, 0.01);
+  const SupportSurfaces s = split_support_surfaces(map, cloud, depth, continuity, 0.25, 0.01, 0.95, 0.01);
   ASSERT_EQ(s.planes.size(), 1u);
   EXPECT_NEAR(std::fabs(s.planes[0][2]), 1.0, 0.01);  // the table's normal, about z
   std::set<std::uint32_t> box_ids;
@@ -96,7 +97,9 @@ TEST(SupportSplit, FacesOfPartsLyingSideBySideAreNoTable) {
   };
   auto plate = [](int x, int y) { return x >= 40 && x < 70 && y >= 110 && y < 140; };  // segment 3
   const Grid g = make_grid([&](int x, int y) { return (plates(x, y) || plate(x, y)) ? 0.02 : 0.0; },
-                           [&](int x, int y) { return plates(x, y) ? 2u : plate(x, y) ? 3u : 1u; });
+                           [&](int x, int y) { return plates(x, y)  ? 2u
+                                                      : plate(x, y) ? 3u
+                                                                    : 1u; });
   const int w = Grid::w, h = Grid::h;
   const SceneCloud& cloud = g.cloud;
   const auto& seg = g.seg;
@@ -118,7 +121,8 @@ TEST(SupportSplit, FacesOfPartsLyingSideBySideAreNoTable) {
   EXPECT_TRUE(all.pieces.count(3));
   // The share decides: 5 % (below the gaps' 5.3 %) keeps the faces out, 6 % lets them in.
   PieceMap five = make_piece_map(w, h, seg);
-  EXPECT_FALSE(split_support_surfaces(five, cloud, depth, continuity, 0.25, 0.01, 0.95, 0.05).pieces.count(2));
+  EXPECT_FALSE(
+      split_support_surfaces(five, cloud, depth, continuity, 0.25, 0.01, 0.95, 0.05).pieces.count(2));
   PieceMap six = make_piece_map(w, h, seg);
   EXPECT_TRUE(split_support_surfaces(six, cloud, depth, continuity, 0.25, 0.01, 0.95, 0.06).pieces.count(2));
 }
@@ -133,7 +137,8 @@ TEST(SupportSplit, SmallPartMergedWithTheTableIsAnObject) {
   const auto& seg = g.seg;
   const auto& depth = g.depth;
   PieceMap map = make_piece_map(w, h, seg);
-  const SupportSurfaces s = split_support_surfaces(map, cloud, depth, DepthContinuity{}, 0.25, 0.01, 0.95, 0.01);
+  const SupportSurfaces s =
+      split_support_surfaces(map, cloud, depth, DepthContinuity{}, 0.25, 0.01, 0.95, 0.01);
   ASSERT_EQ(s.planes.size(), 1u);
   std::set<std::uint32_t> box_ids;
   for (int y = 0; y < h; ++y)

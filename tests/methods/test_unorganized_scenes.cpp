@@ -54,7 +54,8 @@ SceneCloud shuffled(const SceneCloud& cloud, std::vector<int>& order, unsigned s
   return out;
 }
 
-MethodResult recognise(const SceneGrid& g, const ModelLibrary& library, std::vector<std::uint32_t>* point_labels = nullptr) {
+MethodResult recognise(const SceneGrid& g, const ModelLibrary& library,
+                       std::vector<std::uint32_t>* point_labels = nullptr) {
   SceneInput in;
   in.name = "test";
   in.cloud = g.grid;
@@ -86,7 +87,8 @@ TEST(UnorganizedMilk, ShuffledPcdAndBinaryPlyFindTheCartonAlone) {
     ASSERT_EQ(r.hypotheses.size(), 1u);
     const Hypothesis& h = r.hypotheses[0];
     EXPECT_EQ(h.model, "milk");
-    std::cout << "  t " << h.pose.translation().norm() * 1000 << " mm, r " << rotation_deg(h.pose) << " deg\n";
+    std::cout << "  t " << h.pose.translation().norm() * 1000 << " mm, r " << rotation_deg(h.pose)
+              << " deg\n";
     EXPECT_LT(h.pose.translation().norm(), 0.005);
     EXPECT_LT(rotation_deg(h.pose), 2.0);
     // Labels per point of the file, in its (shuffled) order.
@@ -114,8 +116,8 @@ PartScan scan_alone(const Catalog& catalog, const std::string& model, double dis
   KinectConfig kinect;
   kinect.min_range = 0.1;
   const Eigen::Matrix3d r(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
-  const test::TestScene s =
-      test::render_parts(catalog, {{model, test::on_table(catalog, model, r, 0.0, 0.0)}}, distance, 10, 7, kinect);
+  const test::TestScene s = test::render_parts(
+      catalog, {{model, test::on_table(catalog, model, r, 0.0, 0.0)}}, distance, 10, 7, kinect);
   pcl::PointCloud<pcl::PointXYZ>::Ptr xyz(new pcl::PointCloud<pcl::PointXYZ>);
   pcl::PointCloud<pcl::PointXYZRGBNormal> out;
   for (std::size_t i = 0; i < s.cloud->size(); ++i) {
@@ -132,7 +134,8 @@ PartScan scan_alone(const Catalog& catalog, const std::string& model, double dis
   pcl::PointCloud<pcl::Normal> normals;
   ne.compute(normals);
   for (std::size_t i = 0; i < out.size(); ++i) {
-    out[i].normal_x = normals[i].normal_x, out[i].normal_y = normals[i].normal_y, out[i].normal_z = normals[i].normal_z;
+    out[i].normal_x = normals[i].normal_x, out[i].normal_y = normals[i].normal_y,
+    out[i].normal_z = normals[i].normal_z;
   }
   pcl::io::savePLYFileBinary(file.string(), out);
   return {file, s.model_to_camera[0]};
@@ -148,8 +151,8 @@ void expect_found(const Catalog& catalog, const std::string& model, const PartSc
   const auto syms = symmetry_transformations(catalog.at(model));
   const double te = translation_error_sym(r.hypotheses[0].pose, scan.model_to_camera, syms);
   const double re = rotation_error_sym(r.hypotheses[0].pose, scan.model_to_camera, syms) * 180.0 / M_PI;
-  std::cout << model << ": " << g.file.finite_points << " points, " << r.hypotheses.size()
-            << " accepted, te " << te * 1000 << " mm, re " << re << " deg\n";
+  std::cout << model << ": " << g.file.finite_points << " points, " << r.hypotheses.size() << " accepted, te "
+            << te * 1000 << " mm, re " << re << " deg\n";
   EXPECT_LT(te, 0.005);
   EXPECT_LT(re, 3.0);
 }
@@ -178,7 +181,8 @@ TEST(UnorganizedPart, FaceplateAloneKeepsItsFaceWithPlaneRemovalOn) {
   const Eigen::Matrix3d r(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitZ()));
   const test::TestScene on_table =
       test::render_parts(catalog, {{"faceplate", test::on_table(catalog, "faceplate", r, 0.0, 0.0)}});
-  const auto table = compute_scene_features(on_table.cloud, SceneFeatureConfig{}, DescriptorConfig{}, diameter);
+  const auto table =
+      compute_scene_features(on_table.cloud, SceneFeatureConfig{}, DescriptorConfig{}, diameter);
   EXPECT_GT(table->plane_points(), 10000);
   expect_found(catalog, "faceplate", scan);
   fs::remove_all(dir);
@@ -187,10 +191,11 @@ TEST(UnorganizedPart, FaceplateAloneKeepsItsFaceWithPlaneRemovalOn) {
 TEST(UnorganizedNoColour, SegmentationFallsBackToDepthAndSegmentBasedRuns) {
   const Catalog catalog = test::repo_catalog();
   const Eigen::Matrix3d r(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
-  const test::TestScene s = test::render_parts(
-      catalog, {{"pendulum head", test::on_table(catalog, "pendulum head", r, -0.06, 0.0)},
-                {"bolt angular", test::on_table(catalog, "bolt angular", r, 0.08, 0.02)}},
-      0.7);
+  const test::TestScene s =
+      test::render_parts(catalog,
+                         {{"pendulum head", test::on_table(catalog, "pendulum head", r, -0.06, 0.0)},
+                          {"bolt angular", test::on_table(catalog, "bolt angular", r, 0.08, 0.02)}},
+                         0.7);
   std::vector<int> order;
   SceneCloud cloud = shuffled(*s.cloud, order);
   for (auto& p : cloud.points) p.r = p.g = p.b = 0;
@@ -219,7 +224,8 @@ TEST(UnorganizedNoColour, SegmentationFallsBackToDepthAndSegmentBasedRuns) {
     int n = 0;
     for (std::size_t k = 0; k < cloud.size(); ++k)
       if (s.labels[order[k]] == part) ++votes[segments[k]], ++n;
-    const auto best = std::max_element(votes.begin(), votes.end(), [](auto a, auto b) { return a.second < b.second; });
+    const auto best =
+        std::max_element(votes.begin(), votes.end(), [](auto a, auto b) { return a.second < b.second; });
     std::cout << "part " << part << ": " << n << " points, " << best->second << " in segment " << best->first
               << " (table " << table << ")\n";
     EXPECT_NE(best->first, table);

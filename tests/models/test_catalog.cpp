@@ -11,10 +11,10 @@
 #include "core/source_dir.hpp"
 #include "models/build_models.hpp"
 #include "models/catalog.hpp"
-#include "models/test_util.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
 #include "models/parts.hpp"
+#include "models/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace modelseg;
@@ -26,7 +26,7 @@ using namespace modelseg_test;
 TEST(Catalog, CommittedCatalogHasTheSevenPartsInMetres) {
   const Catalog cat = load_catalog(default_catalog_path());
   ASSERT_EQ(cat.models.size(), 7u);
-  const std::vector<std::string> names{"faceplate", "separator", "pendulum", "shaft",
+  const std::vector<std::string> names{"faceplate",    "separator",   "pendulum",     "shaft",
                                        "bolt angular", "bolt sensor", "pendulum head"};
   for (std::size_t i = 0; i < names.size(); ++i) EXPECT_EQ(cat.models[i].name, names[i]);
   for (const auto& m : cat.models) {
@@ -69,7 +69,8 @@ TEST(Catalog, BuildReproducesTheCommittedModelsByteForByte) {
     ++n;
   }
   EXPECT_EQ(n, written.size());
-  for (const auto& e : fs::directory_iterator(out)) EXPECT_FALSE(contains(e.path().string(), ".tmp")) << e.path();
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_FALSE(contains(e.path().string(), ".tmp")) << e.path();
 }
 
 TEST(Catalog, CliBuildReproducesTheCommittedModels) {
@@ -79,7 +80,8 @@ TEST(Catalog, CliBuildReproducesTheCommittedModels) {
   const std::string cmd = std::string(bin) + " models build --out " + out.string() + " > /dev/null";
   ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
   EXPECT_EQ(read_text_file(out / "models.json"), read_text_file(default_catalog_path()));
-  EXPECT_EQ(sha256_file(out / "bolt_sensor.ply"), sha256_file(fs::path(modelseg::source_dir()) / "models/bolt_sensor.ply"));
+  EXPECT_EQ(sha256_file(out / "bolt_sensor.ply"),
+            sha256_file(fs::path(modelseg::source_dir()) / "models/bolt_sensor.ply"));
 }
 
 // A valid one-model catalogue beside a copy of the shaft mesh, to break in one place.
@@ -111,7 +113,8 @@ TEST(Catalog, FixtureIsValidAndConvertsUnits) {
   EXPECT_TRUE(cat.models[0].symmetries_continuous.empty());
   f.j["models"][0]["symmetries_continuous"] = {{{"axis", {0, 0, 2}}, {"offset", {0, 0, 0}}}};
   ASSERT_EQ(load_catalog(f.write()).models[0].symmetries_continuous.size(), 1u);
-  EXPECT_TRUE(load_catalog(f.write()).models[0].symmetries_continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ()));
+  EXPECT_TRUE(
+      load_catalog(f.write()).models[0].symmetries_continuous[0].axis.isApprox(Eigen::Vector3d::UnitZ()));
   // Translations of symmetries are converted to metres.
   f.j["models"][0]["symmetries_discrete"][0][3] = 20.0;  // 20 mm
   f.j["models"][0]["units"] = "cm";
@@ -127,20 +130,32 @@ TEST(Catalog, ErrorsNameTheFileTheEntryAndTheProblem) {
     std::string expect;
   };
   const std::vector<Case> cases{
-      {[](auto& j) { j["models"][0]["colour"] = {1, 2, 3}; }, "unknown key \"colour\""},
+      {[](auto& j) {
+         j["models"][0]["colour"] = {1, 2, 3};
+       },
+       "unknown key \"colour\""},
       {[](auto& j) { j["models"][0]["file"] = "nowhere.ply"; }, "nowhere.ply not found"},
       {[](auto& j) { j["models"][0]["units"] = "inch"; }, "unknown units \"inch\""},
       {[](auto& j) { j["models"][0].erase("units"); }, "\"units\" must be"},
       {[](auto& j) { j["models"][0].erase("name"); }, "\"name\" must be a non-empty string"},
-      {[](auto& j) { j["models"][0]["symmetries_discrete"][0][0] = 2.0; }, "symmetries_discrete[0] is not a rotation"},
-      {[](auto& j) { j["models"][0]["symmetries_discrete"][0] = {1, 0, 0}; }, "symmetries_discrete[0] must be 16 numbers"},
+      {[](auto& j) { j["models"][0]["symmetries_discrete"][0][0] = 2.0; },
+       "symmetries_discrete[0] is not a rotation"},
+      {[](auto& j) {
+         j["models"][0]["symmetries_discrete"][0] = {1, 0, 0};
+       },
+       "symmetries_discrete[0] must be 16 numbers"},
       {[](auto& j) {
          j["models"][0]["symmetries_discrete"][0] = {-1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
        },
        "is a reflection"},
-      {[](auto& j) { j["models"][0]["symmetries_continuous"] = {{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}}; },
+      {[](auto& j) {
+         j["models"][0]["symmetries_continuous"] = {{{"axis", {0, 0, 0}}, {"offset", {0, 0, 0}}}};
+       },
        "axis must not be zero"},
-      {[](auto& j) { j["models"][0]["color"] = {300, 0, 0}; }, "color must be 3 integers 0..255"},
+      {[](auto& j) {
+         j["models"][0]["color"] = {300, 0, 0};
+       },
+       "color must be 3 integers 0..255"},
       {[](auto& j) { j["models"][0]["diameter"] = -1; }, "diameter must be positive"},
       {[](auto& j) { j["models"].push_back(j["models"][0]); }, "models[1] (\"shaft\"): duplicate model name"},
       {[](auto& j) { j["extra"] = 1; }, "unknown top-level key \"extra\""},

@@ -61,7 +61,8 @@ void expect_lines(const std::vector<Line>& lines, double tolerance_mm) {
   }
 }
 
-const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(), Z = Eigen::Vector3d::UnitZ();
+const Eigen::Vector3d X = Eigen::Vector3d::UnitX(), Y = Eigen::Vector3d::UnitY(),
+                      Z = Eigen::Vector3d::UnitZ();
 const double kSqrt2 = std::sqrt(2.0);
 constexpr double kTol = 0.05;   // mm: curves deviate at most 0.02 mm from the design
 constexpr double kUnder = 0.1;  // mm below a face: a chamfer there widens a hole by chamfer - 0.1
@@ -72,31 +73,59 @@ TEST(DesignDimensions, Faceplate) {
   // edge z = -153.1, lowest -192.0; bottom arc lowest -224.0, radius ~140.4 about (0, -83.6).
   const double r_bottom = std::hypot(101, -181.1 + 83.6);
   const double r_window = std::hypot(42, -181.1 + 106.1);
-  const double diag_at_64_5 = -48.1 - (90 - 64.5) * 28 / 29;   // (90,-48.1)-(61,-76.1)
-  const double lower_diag_at_64_5 = -106.1 - (64.5 - 26);       // (26,-106.1)-(101,-181.1)
+  const double diag_at_64_5 = -48.1 - (90 - 64.5) * 28 / 29;  // (90,-48.1)-(61,-76.1)
+  const double lower_diag_at_64_5 = -106.1 - (64.5 - 26);     // (26,-106.1)-(101,-181.1)
   const double arc_at_64_5 = -83.6 - std::sqrt(r_bottom * r_bottom - 64.5 * 64.5);
   const double half_chord = std::sqrt(12.5 * 12.5 - 0.1 * 0.1);  // round hole d25, 0.1 off its centre
   expect_lines(
       {
           {"faceplate", "thickness", {0, -60, 0}, Z, {-10, 10}},
           {"faceplate", "width and square holes", {0, -47.6, 0}, X, {-90, -55, -30, 30, 55, 90}},
-          {"faceplate", "square hole chamfers", {0, -47.6, 10 - kUnder}, X,
+          {"faceplate",
+           "square hole chamfers",
+           {0, -47.6, 10 - kUnder},
+           X,
            {-90, -42.5 - 12.5 - 4 + kUnder, -42.5 + 12.5 + 4 - kUnder, 42.5 - 12.5 - 4 + kUnder,
             42.5 + 12.5 + 4 - kUnder, 90}},
-          {"faceplate", "square hole along y, neck shoulder", {-42.5, 0, 0}, -Y,
-           {23.1, 47.6 - 12.5, 47.6 + 12.5, 76.1, 106.1 + (42.5 - 26), 83.6 + std::sqrt(r_bottom * r_bottom - 42.5 * 42.5)}},
-          {"faceplate", "height, shaft hole, window", {0, 0, 0}, -Y,
+          {"faceplate",
+           "square hole along y, neck shoulder",
+           {-42.5, 0, 0},
+           -Y,
+           {23.1, 47.6 - 12.5, 47.6 + 12.5, 76.1, 106.1 + (42.5 - 26),
+            83.6 + std::sqrt(r_bottom * r_bottom - 42.5 * 42.5)}},
+          {"faceplate",
+           "height, shaft hole, window",
+           {0, 0, 0},
+           -Y,
            {23.1, 106.1 - 17.5, 106.1 + 17.5, 153.1, 106.1 + r_window, 83.6 + r_bottom}},
-          {"faceplate", "shaft hole chamfer", {0, 0, -(10 - kUnder)}, -Y,
-           {23.1, 106.1 - 17.5 - 3 + kUnder, 106.1 + 17.5 + 3 - kUnder, 153.1, 106.1 + r_window, 83.6 + r_bottom}},
-          {"faceplate", "neck and shaft hole across", {0, -100, 0}, X,
+          {"faceplate",
+           "shaft hole chamfer",
+           {0, 0, -(10 - kUnder)},
+           -Y,
+           {23.1, 106.1 - 17.5 - 3 + kUnder, 106.1 + 17.5 + 3 - kUnder, 153.1, 106.1 + r_window,
+            83.6 + r_bottom}},
+          {"faceplate",
+           "neck and shaft hole across",
+           {0, -100, 0},
+           X,
            {-26, -std::sqrt(17.5 * 17.5 - 6.1 * 6.1), std::sqrt(17.5 * 17.5 - 6.1 * 6.1), 26}},
-          {"faceplate", "round hole column", {64.5, 0, 0}, -Y,
+          {"faceplate",
+           "round hole column",
+           {64.5, 0, 0},
+           -Y,
            {23.1, -diag_at_64_5, -lower_diag_at_64_5, 181.1 - 12.5, 181.1 + 12.5, -arc_at_64_5}},
-          {"faceplate", "round hole chamfer", {-64.5, 0, 10 - kUnder}, -Y,
-           {23.1, -diag_at_64_5, -lower_diag_at_64_5, 181.1 - 16.5 + kUnder, 181.1 + 16.5 - kUnder, -arc_at_64_5}},
-          {"faceplate", "round holes and window across (0.1 above their centres)", {0, -181, 0}, X,
-           {-100.9, -64.5 - half_chord, -64.5 + half_chord, -41.9, 41.9, 64.5 - half_chord, 64.5 + half_chord, 100.9}},
+          {"faceplate",
+           "round hole chamfer",
+           {-64.5, 0, 10 - kUnder},
+           -Y,
+           {23.1, -diag_at_64_5, -lower_diag_at_64_5, 181.1 - 16.5 + kUnder, 181.1 + 16.5 - kUnder,
+            -arc_at_64_5}},
+          {"faceplate",
+           "round holes and window across (0.1 above their centres)",
+           {0, -181, 0},
+           X,
+           {-100.9, -64.5 - half_chord, -64.5 + half_chord, -41.9, 41.9, 64.5 - half_chord, 64.5 + half_chord,
+            100.9}},
       },
       kTol);
 }
@@ -108,8 +137,12 @@ TEST(DesignDimensions, Separator) {
       {
           {"separator", "thickness", {0, 10, 0}, Z, {-10, 10}},
           {"separator", "length and square holes", {0, 24.5, 0}, X, {-90, -59, -26, 26, 59, 90}},
-          {"separator", "square hole chamfers", {0, 24.5, -(10 - kUnder)}, X,
-           {-90, -42.5 - 20.5 + kUnder, -42.5 + 20.5 - kUnder, 42.5 - 20.5 + kUnder, 42.5 + 20.5 - kUnder, 90}},
+          {"separator",
+           "square hole chamfers",
+           {0, 24.5, -(10 - kUnder)},
+           X,
+           {-90, -42.5 - 20.5 + kUnder, -42.5 + 20.5 - kUnder, 42.5 - 20.5 + kUnder, 42.5 + 20.5 - kUnder,
+            90}},
           {"separator", "width and square hole", {-42.5, 0, 0}, Y, {0, 24.5 - 16.5, 24.5 + 16.5, 53}},
           {"separator", "cut-out depth", {0, 0, 0}, Y, {0, 80.5 - 40}},
           {"separator", "corner chamfer", {80, 0, 0}, Y, {0, 25 + (90 - 80)}},
@@ -123,7 +156,11 @@ TEST(DesignDimensions, Pendulum) {
   expect_lines(
       {
           {"pendulum", "thickness", {100, 0, 0}, Z, {-10, 10}},
-          {"pendulum", "length, pivot hole, distal hole", {0, 0, 0}, X, {-40, -23, 23, 171.5 - 12.5, 171.5 + 12.5, 196.5}},
+          {"pendulum",
+           "length, pivot hole, distal hole",
+           {0, 0, 0},
+           X,
+           {-40, -23, 23, 171.5 - 12.5, 171.5 + 12.5, 196.5}},
           {"pendulum", "pivot end and hole across", {0, 0, 0}, Y, {-40, -23, 23, 40}},
           {"pendulum", "pivot hole chamfer", {0, 0, 10 - kUnder}, Y, {-40, -26 + kUnder, 26 - kUnder, 40}},
           {"pendulum", "arm", {100, 0, 0}, Y, {-12.5, 12.5}},
@@ -147,7 +184,10 @@ TEST(DesignDimensions, TurnedParts) {
           {"shaft", "collar flats along y", {0, 0, 5}, Y, {-22, 22}},
           {"shaft", "collar corners", {0, 0, -5}, D, {-30.3, 30.3}},
           {"shaft", "journal d33", {0, 0, 20}, X, {-16.5, 16.5}},
-          {"shaft", "journal d33 (0.7 rad off x)", {0, 0, -20}, Eigen::Vector3d(std::cos(0.7), std::sin(0.7), 0),
+          {"shaft",
+           "journal d33 (0.7 rad off x)",
+           {0, 0, -20},
+           Eigen::Vector3d(std::cos(0.7), std::sin(0.7), 0),
            {-16.5, 16.5}},
           {"shaft", "tip chamfer", {0, 0, 29}, X, {-14.5, 14.5}},
           // square peg: 60 long; collar 31 x 31, 22 long; 4 mm chamfer to a 23 x 23 shank, 12 long;
@@ -183,7 +223,8 @@ TEST(DesignDimensions, TurnedParts) {
 // 30.3 mm at the corners; a quarter turn about the axis maps the shaft onto itself, an eighth
 // turn does not.
 double collar_radius(const Mesh& shaft, double angle, double z_mm) {
-  const auto hits = ray_hits(shaft, Eigen::Vector3d(0, 0, z_mm * 1e-3), Eigen::Vector3d(std::cos(angle), std::sin(angle), 0));
+  const auto hits = ray_hits(shaft, Eigen::Vector3d(0, 0, z_mm * 1e-3),
+                             Eigen::Vector3d(std::cos(angle), std::sin(angle), 0));
   return hits.empty() ? 0.0 : hits.front() * 1e3;
 }
 
@@ -192,7 +233,8 @@ TEST(DesignDimensions, ShaftCollarCrossSectionIsSquare) {
   for (double z : {-10.0, 0.0, 7.0}) {
     for (int k = 0; k < 4; ++k) {
       EXPECT_NEAR(collar_radius(shaft, k * M_PI / 2, z), 22.0, 1e-6) << "flat " << k << " at z " << z;
-      EXPECT_NEAR(collar_radius(shaft, M_PI / 4 + k * M_PI / 2, z), 30.3, 1e-6) << "corner " << k << " at z " << z;
+      EXPECT_NEAR(collar_radius(shaft, M_PI / 4 + k * M_PI / 2, z), 30.3, 1e-6)
+          << "corner " << k << " at z " << z;
     }
     // A square: off the corner arcs, the distance to a flat is 22 / cos of the angle from its normal.
     for (double a = -0.6; a <= 0.6; a += 0.05)
@@ -207,7 +249,8 @@ TEST(DesignDimensions, ShaftCollarCrossSectionIsSquare) {
 
 double max_distance_after(const Mesh& mesh, const Pose& pose) {
   double worst = 0;
-  for (const auto& s : sample_surface(mesh, 2000, 11)) worst = std::max(worst, point_mesh_distance(mesh, pose * s.point));
+  for (const auto& s : sample_surface(mesh, 2000, 11))
+    worst = std::max(worst, point_mesh_distance(mesh, pose * s.point));
   return worst;
 }
 

@@ -24,7 +24,8 @@ const fs::path kRoot = modelseg::source_dir();
 // An ASCII PLY with a tetrahedron's vertices (mm) and `faces` face lines to follow.
 std::string tet_header(int faces) {
   return "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-         "element face " + std::to_string(faces) +
+         "element face " +
+         std::to_string(faces) +
          "\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n20 0 0\n0 20 0\n0 0 20\n";
 }
 
@@ -65,8 +66,9 @@ TEST(MeshGuards, HugeElementCountIsRefusedBeforeAssimpAllocates) {
   bytes.replace(bytes.find(from), from.size(), "element face 999999999\n");
   write_text_atomic(dir / "huge.ply", bytes);
   const std::string msg = input_error([&] { load_mesh(dir / "huge.ply", "mm", true); });
-  EXPECT_TRUE(contains(msg, "huge.ply: truncated PLY: the header's elements (up to face: 999999999) need at least "
-                            "1000000407 bytes, the file holds 1240 after the header"))
+  EXPECT_TRUE(contains(msg,
+                       "huge.ply: truncated PLY: the header's elements (up to face: 999999999) need at least "
+                       "1000000407 bytes, the file holds 1240 after the header"))
       << msg;
   fs::remove_all(dir);
 }
@@ -96,7 +98,9 @@ TEST(MeshGuards, ASecondVertexOrFaceListIsRefusedBeforeAssimpWritesPastItsArrays
   const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_two_vertex_lists.ply";
   ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
   msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
-  EXPECT_TRUE(contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header line 10 holds the control character 0")) << msg;
+  EXPECT_TRUE(
+      contains(msg, "assimp_ply_two_vertex_lists.ply: PLY header line 10 holds the control character 0"))
+      << msg;
 }
 
 // Found by fuzz_mesh_ply (after 257,990 executions): "end_header" followed by a vertical tab and
@@ -105,7 +109,8 @@ TEST(MeshGuards, TheFuzzedVerticalTabPlyIsRefused) {
   const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_vertical_tab.ply";
   ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
   const std::string msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
-  EXPECT_TRUE(contains(msg, "assimp_ply_vertical_tab.ply: PLY header line 5 holds the control character 11")) << msg;
+  EXPECT_TRUE(contains(msg, "assimp_ply_vertical_tab.ply: PLY header line 5 holds the control character 11"))
+      << msg;
 }
 
 // Found by fuzz_mesh_ply as a timeout (over 1,100 s on one input; over 60 s alone): a .ply whose
@@ -125,16 +130,23 @@ TEST(MeshGuards, AListCountTheFileCannotHoldIsRefused) {
   const fs::path fuzzed = kRoot / "fuzz" / "known_crashes" / "assimp_ply_float_count.ply";
   ASSERT_TRUE(fs::exists(fuzzed)) << fuzzed;
   std::string msg = input_error([&] { load_mesh(fuzzed, "mm", true); });
-  EXPECT_TRUE(contains(msg, "assimp_ply_float_count.ply: PLY header line \"property list float int vertex_indices\": a "
-                            "list's count type must be an integer type")) << msg;
+  EXPECT_TRUE(
+      contains(msg,
+               "assimp_ply_float_count.ply: PLY header line \"property list float int vertex_indices\": a "
+               "list's count type must be an integer type"))
+      << msg;
   const fs::path dir = temp_dir("guards_list");
   std::string body(36, '\0');  // three vertices at the origin, then a face counted 4294967294
   body += std::string("\xfe\xff\xff\xff", 4) + std::string(12, '\0');
-  write_text_atomic(dir / "uint.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
-                                      "property float y\nproperty float z\nelement face 1\nproperty list uint int "
-                                      "vertex_indices\nend_header\n" + body);
+  write_text_atomic(dir / "uint.ply",
+                    "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                    "property float y\nproperty float z\nelement face 1\nproperty list uint int "
+                    "vertex_indices\nend_header\n" +
+                        body);
   msg = input_error([&] { load_mesh(dir / "uint.ply", "mm", false); });
-  EXPECT_TRUE(contains(msg, "uint.ply: truncated PLY: element face's record 1 has a list of 4294967294 values")) << msg;
+  EXPECT_TRUE(
+      contains(msg, "uint.ply: truncated PLY: element face's record 1 has a list of 4294967294 values"))
+      << msg;
   fs::remove_all(dir);
 }
 
@@ -142,8 +154,9 @@ TEST(MeshGuards, AListCountTheFileCannotHoldIsRefused) {
 // buffer (SEGV). The header check now sees such a file too.
 TEST(MeshGuards, APlyMagicInOtherCaseIsChecked) {
   const fs::path dir = temp_dir("guards_case");
-  write_text_atomic(dir / "upper.ply", "Ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n" +
-                                           std::string(400, '\xff'));
+  write_text_atomic(dir / "upper.ply",
+                    "Ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n" +
+                        std::string(400, '\xff'));
   const std::string msg = input_error([&] { load_mesh(dir / "upper.ply", "mm", false); });
   EXPECT_TRUE(contains(msg, "upper.ply: not a PLY file (the first line is not \"ply\")")) << msg;
   fs::remove_all(dir);
@@ -164,7 +177,8 @@ TEST(MeshGuards, AnAsciiStlFacetWithoutThreeVerticesIsRefused) {
   };
   // A closed tetrahedron, four facets of three vertices (mm).
   const std::string tet =
-      "solid tet\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 20 0\nvertex 20 0 0\nendloop\nendfacet\n"
+      "solid tet\nfacet normal 0 0 -1\nouter loop\nvertex 0 0 0\nvertex 0 20 0\nvertex 20 0 "
+      "0\nendloop\nendfacet\n"
       "facet normal 0 -1 0\nouter loop\nvertex 0 0 0\nvertex 20 0 0\nvertex 0 0 20\nendloop\nendfacet\n"
       "facet normal -1 0 0\nouter loop\nvertex 0 0 0\nvertex 0 0 20\nvertex 0 20 0\nendloop\nendfacet\n"
       "facet normal 1 1 1\nouter loop\nvertex 20 0 0\nvertex 0 20 0\nvertex 0 0 20\nendloop\nendfacet\n"
@@ -174,18 +188,24 @@ TEST(MeshGuards, AnAsciiStlFacetWithoutThreeVerticesIsRefused) {
 
   write_text_atomic(dir / "two.stl", "solid a\n" + facet(3) + facet(2) + "endsolid a\n");
   std::string msg = input_error([&] { load_mesh(dir / "two.stl", "mm", false); });
-  EXPECT_TRUE(contains(msg, "two.stl: corrupt ASCII STL: line 13: the facet at line 9 has 2 vertices, expected 3")) << msg;
+  EXPECT_TRUE(
+      contains(msg, "two.stl: corrupt ASCII STL: line 13: the facet at line 9 has 2 vertices, expected 3"))
+      << msg;
 
   write_text_atomic(dir / "four.stl", "  solid a\n" + facet(4) + "endsolid a\n");
   msg = input_error([&] { load_mesh(dir / "four.stl", "mm", false); });
-  EXPECT_TRUE(contains(msg, "four.stl: corrupt ASCII STL: line 7: the facet at line 2 has more than 3 vertices")) << msg;
+  EXPECT_TRUE(
+      contains(msg, "four.stl: corrupt ASCII STL: line 7: the facet at line 2 has more than 3 vertices"))
+      << msg;
 
   // The rest of the grammar (stl_ascii.hpp), each with its line.
   const std::vector<std::pair<std::string, std::string>> bad{
       {tet.substr(0, tet.size() - 13), "line 30: the file ends where facet or endsolid was expected"},
       {"solid a\n" + facet(3) + "endsolid a\nfacet\n", "line 10: \"facet\" where \"solid\" was expected"},
-      {"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 x 0\n", "line 4: \"x\" where a number (vertex y) was expected"},
-      {"solid a\nfacet normal 0 0 1e99\n", "line 2: the number 1e99 (normal z) is not finite in single precision"},
+      {"solid a\nfacet normal 0 0 1\nouter loop\nvertex 0 x 0\n",
+       "line 4: \"x\" where a number (vertex y) was expected"},
+      {"solid a\nfacet normal 0 0 1e99\n",
+       "line 2: the number 1e99 (normal z) is not finite in single precision"},
       {"solid a\nfacet normal 0 0 1\nouter lop\n", "line 3: \"lop\" where \"loop\" was expected"},
       {tet + std::string(1, '\0'), "holds a NUL byte"},
       {"solid empty\nendsolid empty\n", "contains no triangles (an ASCII STL without facets)"}};
@@ -196,7 +216,8 @@ TEST(MeshGuards, AnAsciiStlFacetWithoutThreeVerticesIsRefused) {
   }
   // Two solids in one file, welded into one mesh of 4 vertices and 4 triangles.
   const std::string first_two = tet.substr(0, tet.find("facet normal -1 0 0"));
-  write_text_atomic(dir / "two_solids.stl", first_two + "endsolid tet\nsolid rest\n" + tet.substr(tet.find("facet normal -1 0 0")));
+  write_text_atomic(dir / "two_solids.stl",
+                    first_two + "endsolid tet\nsolid rest\n" + tet.substr(tet.find("facet normal -1 0 0")));
   const Mesh m = load_mesh(dir / "two_solids.stl", "mm", true);
   EXPECT_EQ(m.triangles.size(), 4u);
   EXPECT_EQ(m.vertices.size(), 4u);
@@ -220,9 +241,10 @@ TEST(MeshGuards, RecognizeWithTheFuzzedMeshExitsWithInputError) {
   write_text_atomic(dir / "models.json",
                     R"({"models": [{"name": "bolt", "file": "bolt.ply", "units": "mm", "diameter": 50}]})");
   const fs::path log = dir / "stderr.txt";
-  const std::string cmd = "MODELSEG_CACHE_DIR=" + (dir / "cache").string() + " " + binary + " recognize --scene " +
-                          (kRoot / "scenes" / "simple" / "simple_01.pcd").string() + " --models " + dir.string() +
-                          " --out " + (dir / "out.json").string() + " > /dev/null 2> " + log.string();
+  const std::string cmd = "MODELSEG_CACHE_DIR=" + (dir / "cache").string() + " " + binary +
+                          " recognize --scene " + (kRoot / "scenes" / "simple" / "simple_01.pcd").string() +
+                          " --models " + dir.string() + " --out " + (dir / "out.json").string() +
+                          " > /dev/null 2> " + log.string();
   const int rc = std::system(cmd.c_str());
   const std::string err = read_text_file(log);
   ASSERT_TRUE(WIFEXITED(rc)) << "killed by a signal: " << err;

@@ -14,11 +14,11 @@
 #include "core/io.hpp"
 #include "core/source_dir.hpp"
 #include "models/catalog.hpp"
-#include "models/test_util.hpp"
 #include "models/mesh_check.hpp"
 #include "models/mesh_io.hpp"
 #include "models/model_cloud.hpp"
 #include "models/parts.hpp"
+#include "models/test_util.hpp"
 
 namespace fs = std::filesystem;
 using namespace modelseg;
@@ -30,7 +30,8 @@ using namespace modelseg_test;
 fs::path committed(const std::string& file) { return fs::path(modelseg::source_dir()) / "models" / file; }
 
 // An ASCII PLY mesh.
-fs::path write_ply(const fs::path& path, const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& f) {
+fs::path write_ply(const fs::path& path, const std::vector<Eigen::Vector3d>& v,
+                   const std::vector<Eigen::Vector3i>& f) {
   std::ostringstream s;
   s << "ply\nformat ascii 1.0\nelement vertex " << v.size()
     << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << f.size()
@@ -56,7 +57,7 @@ TEST(ModelCloud, MeshModelsAreSampledInMetres) {
     EXPECT_EQ(cloud->size(), sample_count(mesh, c)) << m.name;
     double far = 0;
     for (const auto& p : *cloud) far = std::max(far, Eigen::Vector3d(p.x, p.y, p.z).norm());
-    EXPECT_LE(far, m.diameter) << m.name;       // metres, centred models
+    EXPECT_LE(far, m.diameter) << m.name;  // metres, centred models
     EXPECT_GT(far, 0.3 * m.diameter) << m.name;
   }
 }
@@ -106,8 +107,8 @@ TEST(ModelCloud, PointModelWithoutNormalsGetsOutwardNormalsFromTheCentroid) {
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     const auto& p = (*cloud)[i];
     EXPECT_NEAR(Eigen::Vector3f(p.normal_x, p.normal_y, p.normal_z).norm(), 1.0f, 1e-5);
-    agree += Eigen::Vector3f(p.normal_x, p.normal_y, p.normal_z).dot(
-                 Eigen::Vector3f((*head)[i].normal_x, (*head)[i].normal_y, (*head)[i].normal_z)) > 0.5f;
+    agree += Eigen::Vector3f(p.normal_x, p.normal_y, p.normal_z)
+                 .dot(Eigen::Vector3f((*head)[i].normal_x, (*head)[i].normal_y, (*head)[i].normal_z)) > 0.5f;
   }
   // PCA normals blur at the disc's and stub's edges, and the centroid rule can be wrong on
   // the disc's top face around the stub; the bulk must agree with the true outward normals.
@@ -153,7 +154,8 @@ TEST(ModelCloud, BadMeshesGiveErrorsNamingTheFileAndTheProblem) {
   // Open (a tetrahedron without one face) and non-manifold (a fin on an edge).
   write_ply(dir / "open.ply", kTetV, {kTetF[0], kTetF[1], kTetF[2]});
   msg = input_error([&] { load_mesh(dir / "open.ply", "mm"); });
-  EXPECT_TRUE(contains(msg, "open.ply") && contains(msg, "not a closed surface") && contains(msg, "3 boundary edges"))
+  EXPECT_TRUE(contains(msg, "open.ply") && contains(msg, "not a closed surface") &&
+              contains(msg, "3 boundary edges"))
       << msg;
   auto fin_v = kTetV;
   fin_v.emplace_back(-10, -10, 0);
@@ -170,12 +172,14 @@ TEST(ModelCloud, BadMeshesGiveErrorsNamingTheFileAndTheProblem) {
   EXPECT_TRUE(contains(msg, "flipped.ply") && contains(msg, "not consistently oriented")) << msg;
   // A mesh in millimetres declared as metres, and one in metres declared as millimetres.
   msg = input_error([&] { load_mesh(committed("shaft.ply"), "m"); });
-  EXPECT_TRUE(contains(msg, "shaft.ply") && contains(msg, "implausible size") && contains(msg, "\"mm\"")) << msg;
+  EXPECT_TRUE(contains(msg, "shaft.ply") && contains(msg, "implausible size") && contains(msg, "\"mm\""))
+      << msg;
   std::vector<Eigen::Vector3d> metres;
   for (const auto& v : kTetV) metres.push_back(v * 1e-3);
   write_ply(dir / "tet_m.ply", metres, kTetF);
   msg = input_error([&] { load_mesh(dir / "tet_m.ply", "mm"); });
-  EXPECT_TRUE(contains(msg, "tet_m.ply") && contains(msg, "implausible size") && contains(msg, "\"m\"")) << msg;
+  EXPECT_TRUE(contains(msg, "tet_m.ply") && contains(msg, "implausible size") && contains(msg, "\"m\""))
+      << msg;
   EXPECT_NO_THROW(load_mesh(dir / "tet_m.ply", "m"));
   // Unknown units.
   msg = input_error([&] { load_mesh(committed("shaft.ply"), "inch"); });
@@ -194,8 +198,9 @@ TEST(ModelCloud, BadMeshesGiveErrorsNamingTheFileAndTheProblem) {
 
 TEST(ModelCloud, BadPointModelsGiveErrorsNamingTheFile) {
   const fs::path dir = temp_dir("bad_points");
-  write_text_atomic(dir / "corrupt.pcd", "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
-                                         "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\nshort");
+  write_text_atomic(dir / "corrupt.pcd",
+                    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\n"
+                    "COUNT 1 1 1\nWIDTH 100\nHEIGHT 1\nPOINTS 100\nDATA binary\nshort");
   std::string msg = input_error([&] { load_point_model(dir / "corrupt.pcd", "m", SamplingConfig{}); });
   // Found by the header check (core/pcd_header_check.hpp) before PCL reads the body.
   EXPECT_TRUE(contains(msg, "corrupt.pcd: truncated PCD: the header claims 100 points of 12 bytes")) << msg;

@@ -70,7 +70,8 @@ TEST(ModelFields, Open3dStyleDoubleModelLoadsAsItsFloatVersionWithItsNormals) {
   test::CloudLayout mm;
   mm.xyz = test::field_type("int16");
   std::vector<test::TypedPoint> whole = points;
-  for (auto& p : whole) p.x = std::round(p.x * 1000), p.y = std::round(p.y * 1000), p.z = std::round(p.z * 1000);
+  for (auto& p : whole)
+    p.x = std::round(p.x * 1000), p.y = std::round(p.y * 1000), p.z = std::round(p.z * 1000);
   test::write_typed_cloud(dir / "mm.pcd", test::FileFormat::pcd_ascii, mm, whole);
   const ModelCloudPtr m = load_point_model(dir / "mm.pcd", "mm", config);
   ASSERT_EQ(m->size(), points.size());
@@ -79,18 +80,21 @@ TEST(ModelFields, Open3dStyleDoubleModelLoadsAsItsFloatVersionWithItsNormals) {
 }
 
 TEST(ModelFields, ACoordinateWithSeveralValuesIsRefusedByName) {
-  const fs::path dir = fs::temp_directory_path() / ("modelseg-model-fields-bad-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("modelseg-model-fields-bad-" + std::to_string(::getpid()));
   fs::create_directories(dir);
-  std::ofstream(dir / "count.pcd") << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 2 1\n"
-                                      "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
-                                      "0.01 0.02 0.02 0.3\n0.02 0.01 0.01 0.3\n";
+  std::ofstream(dir / "count.pcd")
+      << "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 2 1\n"
+         "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+         "0.01 0.02 0.02 0.3\n0.02 0.01 0.01 0.3\n";
   try {
     load_point_model(dir / "count.pcd", "m", SamplingConfig{});
     FAIL() << "no error";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), (dir / "count.pcd").string() +
-                                         ": field \"y\" has 2 values per point (a coordinate needs one: COUNT 1, a PLY "
-                                         "scalar property)");
+    EXPECT_EQ(std::string(e.what()),
+              (dir / "count.pcd").string() +
+                  ": field \"y\" has 2 values per point (a coordinate needs one: COUNT 1, a PLY "
+                  "scalar property)");
   }
   fs::remove_all(dir);
 }

@@ -39,12 +39,12 @@ TEST_P(PartMesh, EveryFaceNormalPointsAwayFromTheInterior) {
   EXPECT_EQ(wrong, 0) << "of " << m.triangles.size() << " faces";
 }
 
-INSTANTIATE_TEST_SUITE_P(AllParts, PartMesh, ::testing::ValuesIn(part_names()),
-                         [](const auto& info) {
-                           std::string s = info.param;
-                           for (auto& ch : s) if (ch == ' ') ch = '_';
-                           return s;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllParts, PartMesh, ::testing::ValuesIn(part_names()), [](const auto& info) {
+  std::string s = info.param;
+  for (auto& ch : s)
+    if (ch == ' ') ch = '_';
+  return s;
+});
 
 struct Box {
   const char* name;
@@ -54,13 +54,13 @@ struct Box {
 TEST(PartMesh, BoundingBoxesMatchTheTable) {
   // Model frames: plates centred on their design bounding box, turned parts on theirs.
   const std::vector<Box> boxes{
-      {"faceplate", {-101, -100.45, -10}, {101, 100.45, 10}},      // 202 x 200.9 (z -23.1 .. -224.0)
-      {"separator", {-90, -26.5, -10}, {90, 26.5, 10}},            // 180 x 53 x 20
-      {"pendulum", {-118.25, -40, -10}, {118.25, 40, 10}},         // 236.5 long, R40 pivot end
-      {"shaft", {-22, -22, -30}, {22, 22, 30}},                    // collar 44 x 44, 60 long
-      {"bolt angular", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},     // collar 31 x 31, 60 long
-      {"bolt sensor", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},      // collar d31, 60 long
-      {"pendulum head", {-35, -35, -22.5}, {35, 35, 22.5}},        // disc d70 x 25 + stub 20
+      {"faceplate", {-101, -100.45, -10}, {101, 100.45, 10}},   // 202 x 200.9 (z -23.1 .. -224.0)
+      {"separator", {-90, -26.5, -10}, {90, 26.5, 10}},         // 180 x 53 x 20
+      {"pendulum", {-118.25, -40, -10}, {118.25, 40, 10}},      // 236.5 long, R40 pivot end
+      {"shaft", {-22, -22, -30}, {22, 22, 30}},                 // collar 44 x 44, 60 long
+      {"bolt angular", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},  // collar 31 x 31, 60 long
+      {"bolt sensor", {-15.5, -15.5, -30}, {15.5, 15.5, 30}},   // collar d31, 60 long
+      {"pendulum head", {-35, -35, -22.5}, {35, 35, 22.5}},     // disc d70 x 25 + stub 20
   };
   for (const auto& b : boxes) {
     const MeshReport r = check_mesh(build_part(b.name));
@@ -155,12 +155,12 @@ TEST(PartMesh, FaceplateOutlineHolesAndChamfersMatchTheTable) {
   add_round_hole(v, -64.5, -181.1, 25, 4);
   add_round_hole(v, 64.5, -181.1, 25, 4);
   for (double s : {-1.0, 1.0}) {
-    add_edge(v, s * 60, -23.1, 0, 1);             // top edge
-    add_edge(v, s * 90, -35, s, 0);               // sides
-    add_edge(v, s * 75.5, -62.1, s * 28, -29);     // upper diagonals (90,-48.1)-(61,-76.1)
-    add_edge(v, s * 45, -76.1, 0, -1);            // neck shoulders
-    add_edge(v, s * 26, -90, s, 0);               // neck
-    add_edge(v, s * 63.5, -143.6, s, 1);          // lower diagonals (26,-106.1)-(101,-181.1)
+    add_edge(v, s * 60, -23.1, 0, 1);           // top edge
+    add_edge(v, s * 90, -35, s, 0);             // sides
+    add_edge(v, s * 75.5, -62.1, s * 28, -29);  // upper diagonals (90,-48.1)-(61,-76.1)
+    add_edge(v, s * 45, -76.1, 0, -1);          // neck shoulders
+    add_edge(v, s * 26, -90, s, 0);             // neck
+    add_edge(v, s * 63.5, -143.6, s, 1);        // lower diagonals (26,-106.1)-(101,-181.1)
     // bottom arc, radius ~140.4 about (0,-83.6)
     const double a = -M_PI / 2 + s * 0.5, r = 140.38;
     add_edge(v, r * std::cos(a), -83.6 + r * std::sin(a), std::cos(a), std::sin(a));
@@ -182,8 +182,8 @@ TEST(PartMesh, SeparatorOutlineHolesAndChamfersMatchTheTable) {
   std::vector<Probe> v;
   add_square_hole(v, -42.5, 24.5, 33, 4);
   add_square_hole(v, 42.5, 24.5, 33, 4);
-  add_edge(v, 0, 0, 0, -1);         // straight edge
-  add_edge(v, 0, 40.5, 0, 1);       // bottom of the R40 cut-out (depth 12.5)
+  add_edge(v, 0, 0, 0, -1);    // straight edge
+  add_edge(v, 0, 40.5, 0, 1);  // bottom of the R40 cut-out (depth 12.5)
   for (double s : {-1.0, 1.0}) {
     add_edge(v, s * 90, 10, s, 0);  // ends
     add_edge(v, s * 76, 39, s, 1);  // 28 x 28 corner chamfers (90,25)-(62,53)
@@ -198,9 +198,9 @@ TEST(PartMesh, PendulumOutlineAndHolesMatchTheTable) {
   std::vector<Probe> v;
   add_square_hole(v, 0, 0, 46, 3);
   add_round_hole(v, 171.5, 0, 25, 0);
-  add_edge(v, -40, 0, -1, 0);       // pivot end R40
+  add_edge(v, -40, 0, -1, 0);  // pivot end R40
   add_edge(v, 0, 40, 0, 1);
-  add_edge(v, 196.5, 0, 1, 0);      // boss d50 centred 171.5
+  add_edge(v, 196.5, 0, 1, 0);  // boss d50 centred 171.5
   add_edge(v, 171.5, -25, 0, -1);
   for (double s : {-1.0, 1.0}) add_edge(v, 100, s * 12.5, 0, s);  // arm 25 wide
   expect_probes("pendulum", v);
@@ -220,14 +220,14 @@ void add_radius(std::vector<Probe>& v, double r, double z, bool square) {
 TEST(PartMesh, TurnedPartsProfilesMatchTheTable) {
   std::vector<Probe> shaft;
   for (double zs : {-1.0, 1.0}) {
-    add_radius(shaft, 22, zs * 5, true);          // square collar 44 x 44, 21 long
-    add_radius(shaft, 16.5, zs * 18, false);      // journals d33 x 19.5
-    add_radius(shaft, 15, zs * 28.5, false);      // tip chamfer d33 -> d27 over 3 mm
+    add_radius(shaft, 22, zs * 5, true);      // square collar 44 x 44, 21 long
+    add_radius(shaft, 16.5, zs * 18, false);  // journals d33 x 19.5
+    add_radius(shaft, 15, zs * 28.5, false);  // tip chamfer d33 -> d27 over 3 mm
     shaft.push_back({0, 0, zs * 29.5, true});
     shaft.push_back({0, 0, zs * 30.5, false});
-    shaft.push_back({20, 0, zs * 10, true});      // collar ends at +-10.5
+    shaft.push_back({20, 0, zs * 10, true});  // collar ends at +-10.5
     shaft.push_back({20, 0, zs * 11, false});
-    shaft.push_back({21, 21, zs * 10, true});     // rounded corners 30.3 from the axis
+    shaft.push_back({21, 21, zs * 10, true});  // rounded corners 30.3 from the axis
     shaft.push_back({21.6, 21.6, zs * 10, false});
   }
   expect_probes("shaft", shaft);
@@ -235,10 +235,10 @@ TEST(PartMesh, TurnedPartsProfilesMatchTheTable) {
     const bool square = part == "bolt angular";
     std::vector<Probe> peg;
     for (double zs : {-1.0, 1.0}) {
-      add_radius(peg, 15.5, zs * 5, square);      // collar 31, 22 long
-      add_radius(peg, 13.5, zs * 13, square);     // 4 mm chamfer 31 -> 23
-      add_radius(peg, 11.5, zs * 21, square);     // shank 23, 12 long
-      add_radius(peg, 10, zs * 28.5, square);     // tip chamfer 23 -> 17
+      add_radius(peg, 15.5, zs * 5, square);   // collar 31, 22 long
+      add_radius(peg, 13.5, zs * 13, square);  // 4 mm chamfer 31 -> 23
+      add_radius(peg, 11.5, zs * 21, square);  // shank 23, 12 long
+      add_radius(peg, 10, zs * 28.5, square);  // tip chamfer 23 -> 17
       peg.push_back({0, 0, zs * 29.5, true});
       peg.push_back({0, 0, zs * 30.5, false});
       peg.push_back({14.5, 0, zs * 10.5, true});   // collar ends at +-11 ...

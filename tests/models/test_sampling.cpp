@@ -51,7 +51,8 @@ TEST(Sampling, PointsLieOnTheSurfaceWithOutwardUnitNormals) {
       worst = std::max(worst, point_mesh_distance(mesh, pos(p)));
       EXPECT_NEAR(nrm(p).norm(), 1.0, 1e-6);
       // 0.1 mm off the surface along the normal is outside, against it inside.
-      if (inside_by_ray_parity(mesh, pos(p) + 1e-4 * nrm(p)) || !inside_by_ray_parity(mesh, pos(p) - 1e-4 * nrm(p)))
+      if (inside_by_ray_parity(mesh, pos(p) + 1e-4 * nrm(p)) ||
+          !inside_by_ray_parity(mesh, pos(p) - 1e-4 * nrm(p)))
         ++inward;
     }
     EXPECT_LT(worst, 1e-6) << name << ": farthest sample from the surface (m)";
@@ -67,7 +68,8 @@ TEST(Sampling, SamplesAreAreaUniform) {
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& f = mesh.triangles[t];
     const double a =
-        0.5 * (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).norm();
+        0.5 *
+        (mesh.vertices[f[1]] - mesh.vertices[f[0]]).cross(mesh.vertices[f[2]] - mesh.vertices[f[0]]).norm();
     total += a;
     if (triangle_normal(mesh, t).z() > 0.999) top += a;
   }

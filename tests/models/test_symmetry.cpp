@@ -64,7 +64,7 @@ TEST(Symmetry, RotationsThatAreNotSymmetriesDoNotMapTheMeshOntoItself) {
       {"pendulum head", rotation_about(Eigen::Vector3d::UnitX(), o, M_PI)},  // stub to the other face
       {"bolt angular", rotation_about(Eigen::Vector3d::UnitZ(), o, M_PI / 4)},
       {"shaft", rotation_about(Eigen::Vector3d::UnitY(), o, M_PI / 2)},
-      {"shaft", rotation_about(Eigen::Vector3d::UnitZ(), o, M_PI / 4)},      // square collar
+      {"shaft", rotation_about(Eigen::Vector3d::UnitZ(), o, M_PI / 4)},  // square collar
   };
   for (const auto& c : cases) {
     const auto& m = committed().at(c.name);

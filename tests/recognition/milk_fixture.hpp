@@ -25,8 +25,8 @@ inline std::filesystem::path realdata_dir() {
 
 struct MilkData {
   SceneCloudPtr scene;
-  ModelCloudPtr model;                 ///< milk.pcd, no normals
-  std::vector<char> truth;             ///< per scene point: equal to a model point
+  ModelCloudPtr model;      ///< milk.pcd, no normals
+  std::vector<char> truth;  ///< per scene point: equal to a model point
   int truth_count = 0;
 };
 
@@ -36,7 +36,7 @@ inline MilkData load_milk() {
   const auto dir = realdata_dir();
   if (dir.empty()) return d;
   d.scene = std::make_shared<SceneCloud>();
-  if (pcl::io::loadPCDFile(( dir / "pcl_milk" / "milk_cartoon_all_small_clorox.pcd").string(), *d.scene) != 0)
+  if (pcl::io::loadPCDFile((dir / "pcl_milk" / "milk_cartoon_all_small_clorox.pcd").string(), *d.scene) != 0)
     throw std::runtime_error("cannot read the milk scene");
   pcl::PointCloud<pcl::PointXYZ> xyz;
   if (pcl::io::loadPCDFile((dir / "pcl_milk" / "milk.pcd").string(), xyz) != 0)

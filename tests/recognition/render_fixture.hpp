@@ -16,7 +16,9 @@
 
 namespace modelseg::test {
 
-inline Catalog repo_catalog() { return load_catalog(std::filesystem::path(modelseg::source_dir()) / "models" / "models.json"); }
+inline Catalog repo_catalog() {
+  return load_catalog(std::filesystem::path(modelseg::source_dir()) / "models" / "models.json");
+}
 
 /// A cache folder for the tests' model libraries (shared between runs; keyed, so always valid).
 inline std::filesystem::path test_cache_dir() {
@@ -72,8 +74,8 @@ inline TestScene render_parts(const Catalog& catalog, const std::vector<PlacedPa
 }
 
 /// A pose on the table: rotation `r` (model to world), the model's lowest point on z = 0, at (x, y).
-inline Pose on_table(const Catalog& catalog, const std::string& model, const Eigen::Matrix3d& r,
-                     double x, double y) {
+inline Pose on_table(const Catalog& catalog, const std::string& model, const Eigen::Matrix3d& r, double x,
+                     double y) {
   const ModelInfo& info = catalog.at(model);
   const Mesh mesh = load_mesh(info.file, info.units);
   double lowest = 1e9;

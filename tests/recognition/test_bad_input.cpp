@@ -32,8 +32,12 @@ ModelLibraryPtr small_library() {
       for (int f = 0; f < 3; ++f) {
         ModelPoint p;
         const float a = 0.001f * i, b = 0.001f * j;
-        p.getVector3fMap() = f == 0 ? Eigen::Vector3f(a, b, 0) : f == 1 ? Eigen::Vector3f(a, 0, b) : Eigen::Vector3f(0, a, b);
-        p.getNormalVector3fMap() = f == 0 ? Eigen::Vector3f(0, 0, -1) : f == 1 ? Eigen::Vector3f(0, -1, 0) : Eigen::Vector3f(-1, 0, 0);
+        p.getVector3fMap() = f == 0   ? Eigen::Vector3f(a, b, 0)
+                             : f == 1 ? Eigen::Vector3f(a, 0, b)
+                                      : Eigen::Vector3f(0, a, b);
+        p.getNormalVector3fMap() = f == 0   ? Eigen::Vector3f(0, 0, -1)
+                                   : f == 1 ? Eigen::Vector3f(0, -1, 0)
+                                            : Eigen::Vector3f(-1, 0, 0);
         cloud->push_back(p);
       }
   in.cloud = cloud;
@@ -83,15 +87,18 @@ TEST(BadInput, UnorganizedScene) {
   ASSERT_FALSE(f->warnings().empty());
   EXPECT_NE(f->warnings()[0].find("not organized"), std::string::npos);
   EXPECT_TRUE(generate_hypotheses(*f, *lib, nullptr, 3, HypothesisGeneratorConfig{}).empty());
-  EXPECT_THROW(verify_hypotheses(*f, CameraIntrinsics{}, {}, *lib, VerificationConfig{}), std::invalid_argument);
+  EXPECT_THROW(verify_hypotheses(*f, CameraIntrinsics{}, {}, *lib, VerificationConfig{}),
+               std::invalid_argument);
 }
 
 TEST(BadInput, HypothesisOfAnUnknownModel) {
   const ModelLibraryPtr lib = small_library();
-  const SceneFeaturesPtr f = compute_scene_features(nan_scene(), SceneFeatureConfig{}, lib->config().descriptor);
+  const SceneFeaturesPtr f =
+      compute_scene_features(nan_scene(), SceneFeatureConfig{}, lib->config().descriptor);
   Hypothesis h;
   h.model = "ghost";
-  EXPECT_THROW(verify_hypotheses(*f, CameraIntrinsics{}, {h}, *lib, VerificationConfig{}), std::invalid_argument);
+  EXPECT_THROW(verify_hypotheses(*f, CameraIntrinsics{}, {h}, *lib, VerificationConfig{}),
+               std::invalid_argument);
 }
 
 TEST(BadInput, MismatchedDescriptorRadius) {

@@ -43,7 +43,8 @@ bool same_model_descriptors(const detail::LibraryModel& a, const detail::Library
 // (scene point, model keypoint) of each correspondence of model `m`.
 std::set<std::pair<int, int>> pairs(const SceneMatches& matches, const SceneFeatures& scene, int m) {
   std::set<std::pair<int, int>> out;
-  for (const auto& c : matches.per_model[m]) out.insert({scene.keypoints()[c.scene_keypoint], c.model_keypoint});
+  for (const auto& c : matches.per_model[m])
+    out.insert({scene.keypoints()[c.scene_keypoint], c.model_keypoint});
   return out;
 }
 
@@ -56,8 +57,9 @@ class DescriptorScales : public ::testing::Test {
     main_ = build_model_library(catalog, names, library_config(kMain, 0.0));
     small_ = build_model_library(catalog, names, library_config(kSmall, 0.0));
     scene_ = test::render_parts(
-        catalog, {{"separator", test::on_table(catalog, "separator", Eigen::Matrix3d::Identity(), 0.0, 0.0)},
-                  {"bolt angular", test::on_table(catalog, "bolt angular", Eigen::Matrix3d::Identity(), 0.0, 0.12)}});
+        catalog,
+        {{"separator", test::on_table(catalog, "separator", Eigen::Matrix3d::Identity(), 0.0, 0.0)},
+         {"bolt angular", test::on_table(catalog, "bolt angular", Eigen::Matrix3d::Identity(), 0.0, 0.12)}});
   }
   static SceneFeaturesPtr features(const ModelLibrary& library) {
     SceneFeatureConfig config;

@@ -114,7 +114,8 @@ TEST(GridRadiusSearch, SameNeighboursAsTheKdTreeOnTheSceneSurface) {
       ++compared;
     }
   }
-  std::cout << "[ grid ] " << compared << " queries, " << total << " neighbours, all equal to the kd-tree's\n";
+  std::cout << "[ grid ] " << compared << " queries, " << total
+            << " neighbours, all equal to the kd-tree's\n";
   // Unsorted: the same sets (in pixel order).
   grid->setSortedResults(false);
   tree.setSortedResults(false);
@@ -146,7 +147,8 @@ TEST(GridRadiusSearch, SameNeighboursAsTheKdTreeOnAPackedPatch) {
   tree.setInputCloud(patch);
   std::size_t total = 0;
   for (int k : every(*d.cloud, 211)) {  // inside the band and beyond it
-    const Neighbours a = search(*grid, (*d.cloud)[k], 0.035), b = by_index(search(tree, (*d.cloud)[k], 0.035));
+    const Neighbours a = search(*grid, (*d.cloud)[k], 0.035),
+                     b = by_index(search(tree, (*d.cloud)[k], 0.035));
     ASSERT_EQ(a, b) << "query " << k;
     total += a.size();
   }
@@ -210,7 +212,8 @@ TEST(GridRadiusSearch, ShotEqualsTheKdTrees) {
 // SHOT as PCL's classes compute it when each step searches a kd-tree itself (compute_shot before
 // the support cache): the reference for the cache's exactness.
 std::vector<int> shot_searching_each_time(const detail::SceneData& d, const std::vector<int>& keypoints,
-                                          const DescriptorConfig& config, pcl::PointCloud<pcl::SHOT352>& out) {
+                                          const DescriptorConfig& config,
+                                          pcl::PointCloud<pcl::SHOT352>& out) {
   pcl::PointCloud<ScenePoint>::Ptr kp(new pcl::PointCloud<ScenePoint>);
   pcl::copyPointCloud(*d.surface, keypoints, *kp);
   detail::QuietPcl quiet;
@@ -261,12 +264,14 @@ TEST(SupportCache, SameShotAsSearchingEachTime) {
   config.threads = 2;
   pcl::PointCloud<pcl::SHOT352> reference, cached;
   const std::vector<int> finite = shot_searching_each_time(d, keypoints, config, reference);
-  const std::vector<int> kept = detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, config, cached);
+  const std::vector<int> kept =
+      detail::compute_shot<ScenePoint, pcl::Normal>(d.surface, d.normals, keypoints, config, cached);
   ASSERT_GT(kept.size(), 150u);
   ASSERT_EQ(kept, finite);  // no all-zero descriptor among these
   for (std::size_t i = 0; i < kept.size(); ++i)
     for (int j = 0; j < kDescriptorLength; ++j)
-      ASSERT_EQ(cached[i].descriptor[j], reference[kept[i]].descriptor[j]) << "keypoint " << i << " bin " << j;
+      ASSERT_EQ(cached[i].descriptor[j], reference[kept[i]].descriptor[j])
+          << "keypoint " << i << " bin " << j;
 }
 
 // A local reference frame narrower or wider than the histogram's support (frame_radius): the
@@ -305,7 +310,8 @@ TEST(SupportCache, SameShotAsSearchingEachTimeWithItsOwnFrameRadius) {
       if (p < 0) continue;
       float d2 = 0.f;
       for (int j = 0; j < kDescriptorLength; ++j)
-        d2 += (cached[i].descriptor[j] - plain[p].descriptor[j]) * (cached[i].descriptor[j] - plain[p].descriptor[j]);
+        d2 += (cached[i].descriptor[j] - plain[p].descriptor[j]) *
+              (cached[i].descriptor[j] - plain[p].descriptor[j]);
       ++both;
       moved += d2 > 0.01f;
     }
@@ -324,8 +330,8 @@ TEST(SupportCache, AnswersItsQueriesFromMemoryAndForwardsTheRest) {
   detail::SupportCache<ScenePoint> cache(tree, kp, 0.035, 2);
   pcl::search::KdTree<ScenePoint> sorted(true);
   sorted.setInputCloud(d.surface);
-  const auto answer = [](const pcl::search::Search<ScenePoint>& s, const pcl::PointCloud<ScenePoint>& c, int i,
-                         double r) {
+  const auto answer = [](const pcl::search::Search<ScenePoint>& s, const pcl::PointCloud<ScenePoint>& c,
+                         int i, double r) {
     pcl::Indices idx;
     std::vector<float> d2;
     s.radiusSearch(c, i, r, idx, d2);

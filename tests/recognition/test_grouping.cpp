@@ -56,11 +56,13 @@ struct PclGroups {
   std::vector<pcl::Correspondences> clusters;
 };
 PclGroups pcl_grouping(const Synthetic& s, int threshold, double size) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr m(new pcl::PointCloud<pcl::PointXYZ>), sc(new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr m(new pcl::PointCloud<pcl::PointXYZ>),
+      sc(new pcl::PointCloud<pcl::PointXYZ>);
   for (const auto& p : s.model) m->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   for (const auto& p : s.scene) sc->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   pcl::CorrespondencesPtr c(new pcl::Correspondences);
-  for (const auto& x : s.corr) c->push_back(pcl::Correspondence(x.model_keypoint, x.scene_keypoint, x.distance));
+  for (const auto& x : s.corr)
+    c->push_back(pcl::Correspondence(x.model_keypoint, x.scene_keypoint, x.distance));
   pcl::GeometricConsistencyGrouping<pcl::PointXYZ, pcl::PointXYZ> gc;
   gc.setGCSize(size);
   gc.setGCThreshold(threshold);
@@ -186,7 +188,8 @@ Synthetic cluttered(int n, int junk, unsigned seed) {
 std::size_t correct_inliers(const std::vector<CorrespondenceGroup>& groups) {
   std::size_t best = 0;
   for (const auto& g : groups)
-    if ((g.pose.translation() - test_pose().translation()).norm() < 0.002 && rotation_deg(g.pose, test_pose()) < 1.0)
+    if ((g.pose.translation() - test_pose().translation()).norm() < 0.002 &&
+        rotation_deg(g.pose, test_pose()) < 1.0)
       best = std::max(best, g.inliers.size());
   return best;
 }
@@ -299,7 +302,8 @@ TEST(Grouping, PoseAdmissionPairsDistinctSceneKeypoints) {
 namespace modelseg {
 namespace {
 
-void expect_same_groups(const std::vector<CorrespondenceGroup>& a, const std::vector<CorrespondenceGroup>& b) {
+void expect_same_groups(const std::vector<CorrespondenceGroup>& a,
+                        const std::vector<CorrespondenceGroup>& b) {
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t g = 0; g < a.size(); ++g) {
     ASSERT_EQ(a[g].members.size(), b[g].members.size());
@@ -332,7 +336,8 @@ TEST(Grouping, GrouperAtManyThresholdsEqualsGroupingAfresh) {
       const int offset = static_cast<int>(s.scene.size());
       for (std::size_t i = 0; i < second.scene.size(); ++i)
         s.scene.push_back(second.scene[i] + Eigen::Vector3f(0.2f, 0.f, 0.f));
-      for (const auto& c : second.corr) s.corr.push_back({c.model_keypoint, offset + c.scene_keypoint, c.distance});
+      for (const auto& c : second.corr)
+        s.corr.push_back({c.model_keypoint, offset + c.scene_keypoint, c.distance});
       std::size_t groups_at_3 = 0;
       CorrespondenceGrouper down(s.model, s.scene, s.corr, config);
       for (int t = 12; t >= 3; --t) {
@@ -342,7 +347,8 @@ TEST(Grouping, GrouperAtManyThresholdsEqualsGroupingAfresh) {
         if (t == 3) groups_at_3 = fresh.size();
       }
       CorrespondenceGrouper up(s.model, s.scene, s.corr, config);
-      for (int t : {3, 7, 12, 5, 3}) expect_same_groups(up.groups(t), group_correspondences(s.model, s.scene, s.corr, t, config));
+      for (int t : {3, 7, 12, 5, 3})
+        expect_same_groups(up.groups(t), group_correspondences(s.model, s.scene, s.corr, t, config));
       EXPECT_GE(groups_at_3, 2u);  // both objects, and groups of wrong matches: a real test
     }
 }
@@ -383,13 +389,14 @@ TEST(Grouping, TripletSpreadVerdictIsTheEigenSolversEvenAtTheLimit) {
     ++checked;
   };
   for (int k = 0; k < 2000; ++k) {
-    const Eigen::Vector3f a(u(rng), u(rng), u(rng)), dir = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
+    const Eigen::Vector3f a(u(rng), u(rng), u(rng)),
+        dir = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
     const Eigen::Vector3f off = dir.unitOrthogonal();
     const float len = 0.02f + std::fabs(u(rng));
     auto triplet = [&](float h) {
       return std::vector<Eigen::Vector3f>{a, a + len * dir, a + 0.5f * len * dir + h * off};
     };
-    expect_same(triplet(0.0f));                   // collinear
+    expect_same(triplet(0.0f));                      // collinear
     expect_same(triplet(std::fabs(u(rng)) * 0.2f));  // anywhere
     // The offset where the verdict flips, and float offsets just around it.
     float lo = 0.0f, hi = 0.1f;

@@ -46,13 +46,14 @@ TEST(IcpOcclusion, HiddenModelPointsPairWithNothing) {
   EXPECT_LT(error_mm(refine_pose_icp(*features, *library, 0, truth, aware)), 12.0);
   // From 4 mm off along each camera axis (measured: blind 49, 105, 7 mm; aware 13, 2, 5 mm).
   double worst_blind = 0.0, worst_aware = 0.0;
-  for (const Eigen::Vector3d& off : {Eigen::Vector3d(0.004, 0, 0), Eigen::Vector3d(0, 0.004, 0),
-                                     Eigen::Vector3d(0, 0, 0.004)}) {
+  for (const Eigen::Vector3d& off :
+       {Eigen::Vector3d(0.004, 0, 0), Eigen::Vector3d(0, 0.004, 0), Eigen::Vector3d(0, 0, 0.004)}) {
     Pose start = truth;
     start.translation() += off;
     const double b = error_mm(refine_pose_icp(*features, *library, 0, start, blind, &stub));
     const double a = error_mm(refine_pose_icp(*features, *library, 0, start, aware, &stub));
-    std::cout << "  start " << 1000 * off.transpose() << " mm off: blind " << b << " mm, aware " << a << " mm\n";
+    std::cout << "  start " << 1000 * off.transpose() << " mm off: blind " << b << " mm, aware " << a
+              << " mm\n";
     worst_blind = std::max(worst_blind, b);
     worst_aware = std::max(worst_aware, a);
   }

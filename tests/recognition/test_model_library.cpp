@@ -2,8 +2,8 @@
 // on-disk cache (hit, stale, corrupt), and models too small to describe.
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include <pcl/point_cloud.h>
@@ -127,11 +127,13 @@ TEST(Library, ModelTooSmallForADescriptorIsAnInputError) {
 }
 
 TEST(Library, UnknownModelNameIsAnInputError) {
-  EXPECT_THROW(build_model_library(test::repo_catalog(), {"no such part"}, test::test_library_config()), InputError);
+  EXPECT_THROW(build_model_library(test::repo_catalog(), {"no such part"}, test::test_library_config()),
+               InputError);
 }
 
 TEST(Library, ViewKeypointsLieOnTheModel) {
-  const ModelLibraryPtr lib = build_model_library(test::repo_catalog(), {"faceplate"}, test::test_library_config());
+  const ModelLibraryPtr lib =
+      build_model_library(test::repo_catalog(), {"faceplate"}, test::test_library_config());
   const auto& m = lib->model(0);
   ASSERT_GT(m.keypoints.size(), 100u);
   // Each keypoint (from a rendered view, mapped back) is within 3 mm of a dense surface sample

@@ -26,8 +26,7 @@ class OccludedFaceplate : public ::testing::Test {
     const Eigen::Matrix3d r = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     model_to_world_ = test::on_table(catalog, "faceplate", r, 0.0, 0.0);
     scene_ = new test::TestScene(test::render_parts(catalog, {{"faceplate", model_to_world_}}));
-    library_ = new ModelLibraryPtr(
-        build_model_library(catalog, {"faceplate"}, test::test_library_config()));
+    library_ = new ModelLibraryPtr(build_model_library(catalog, {"faceplate"}, test::test_library_config()));
     // The box: every pixel left of the plate's middle column, within its rows (10 px margin),
     // moved along its ray onto a fronto-parallel face 15 cm in front of the plate's nearest point.
     const SceneCloud& cloud = *scene_->cloud;
@@ -154,9 +153,8 @@ TEST_F(OccludedFaceplate, TakenPointsSupportNothing) {
   // The plate's points all taken by an earlier hypothesis: the true pose has no support left.
   const VerificationResult gone = verify(*open_, truth(), {}, &plate);
   // Left: model points at the plate's rim, supported by table points next to it.
-  std::cout << "taken: supported " << gone.evaluated[0].supported << " of "
-            << gone.evaluated[0].visible << " visible (nothing taken: "
-            << all.evaluated[0].supported << ")\n";
+  std::cout << "taken: supported " << gone.evaluated[0].supported << " of " << gone.evaluated[0].visible
+            << " visible (nothing taken: " << all.evaluated[0].supported << ")\n";
   EXPECT_TRUE(gone.accepted.empty());
   EXPECT_LT(gone.evaluated[0].supported, 0.15 * all.evaluated[0].supported);
   EXPECT_EQ(gone.evaluated[0].visible, all.evaluated[0].visible);
@@ -194,8 +192,7 @@ TEST_F(OccludedFaceplate, IcpPairsOnlyWithItsPartners) {
   const Pose visible_half = refine_pose_icp(**boxed_, **library_, 0, start, config, &not_box);
   EXPECT_LT((visible_half.translation() - truth().translation()).norm(), 0.003);
   std::vector<std::uint8_t> wrong_size(10, 0);
-  EXPECT_THROW(refine_pose_icp(**open_, **library_, 0, start, config, &wrong_size),
-               std::invalid_argument);
+  EXPECT_THROW(refine_pose_icp(**open_, **library_, 0, start, config, &wrong_size), std::invalid_argument);
 }
 
 }  // namespace

@@ -16,8 +16,8 @@
 #include "recognition/hypothesis_verification.hpp"
 #include "recognition/icp_refinement.hpp"
 #include "recognition/normal_aware_sampling.hpp"
-#include "recognition/point_pair_generator.hpp"
 #include "recognition/point_pair_features.hpp"
+#include "recognition/point_pair_generator.hpp"
 #include "recognition/point_pair_model.hpp"
 #include "recognition/pose_clustering.hpp"
 #include "recognition/render_fixture.hpp"
@@ -65,7 +65,8 @@ TEST(PointPairFeature, HandComputedPairs) {
 
 TEST(PointPairFeature, InvariantUnderRigidMotion) {
   const Eigen::Vector3f m1(0.01f, -0.02f, 0.5f), m2(0.04f, 0.03f, 0.48f);
-  const Eigen::Vector3f n1 = Eigen::Vector3f(0.2f, 0.3f, -1).normalized(), n2 = Eigen::Vector3f(1, -0.4f, 0.1f).normalized();
+  const Eigen::Vector3f n1 = Eigen::Vector3f(0.2f, 0.3f, -1).normalized(),
+                        n2 = Eigen::Vector3f(1, -0.4f, 0.1f).normalized();
   const Eigen::Matrix3f r = rot_axis(73, {1, 2, 3}).cast<float>();
   const Eigen::Vector3f t(0.3f, -0.1f, 0.2f);
   const PointPairFeature a = point_pair_feature(m1, n1, m2, n2);
@@ -84,12 +85,13 @@ TEST(PointPairFeature, Quantisation) {
   q.angle_bins = 30;  // 12 degree steps: [0, pi] in bins 0 .. 14
   PointPairFeature f;
   f.distance = 0.055;
-  f.angle_n1_d = 0.5;          // 0.5 / 0.20944 = 2.39
-  f.angle_n2_d = kPi;          // exactly pi: the last bin below pi, 14 (not 15)
+  f.angle_n1_d = 0.5;  // 0.5 / 0.20944 = 2.39
+  f.angle_n2_d = kPi;  // exactly pi: the last bin below pi, 14 (not 15)
   f.angle_n1_n2 = 0.0;
   const FeatureBins b = quantise_feature(f, q);
   EXPECT_EQ(b, (FeatureBins{5, 2, 14, 0}));
-  EXPECT_EQ(pack_feature_key(b), (std::uint64_t(5) << 48) | (std::uint64_t(2) << 32) | (std::uint64_t(14) << 16));
+  EXPECT_EQ(pack_feature_key(b),
+            (std::uint64_t(5) << 48) | (std::uint64_t(2) << 32) | (std::uint64_t(14) << 16));
   EXPECT_NE(pack_feature_key({5, 2, 14, 0}), pack_feature_key({5, 2, 0, 14}));
 
   std::array<std::uint64_t, 16> keys;
@@ -118,9 +120,9 @@ TEST(PointPairFeature, AlphaBinsWrapAroundPi) {
   const int bins = 30;
   EXPECT_EQ(alpha_bin(kPi - 0.01, bins), 29);
   EXPECT_EQ(alpha_bin(-kPi + 0.01, bins), 0);
-  EXPECT_EQ(alpha_bin(kPi + 0.01, bins), 0);      // wraps to -pi + 0.01
-  EXPECT_EQ(alpha_bin(-kPi - 0.01, bins), 29);    // wraps to pi - 0.01
-  EXPECT_EQ(alpha_bin(kPi, bins), 0);             // pi is -pi
+  EXPECT_EQ(alpha_bin(kPi + 0.01, bins), 0);    // wraps to -pi + 0.01
+  EXPECT_EQ(alpha_bin(-kPi - 0.01, bins), 29);  // wraps to pi - 0.01
+  EXPECT_EQ(alpha_bin(kPi, bins), 0);           // pi is -pi
   // A difference of two alphas spans (-2 pi, 2 pi): (pi - 0.05) - (-pi + 0.05) = 2 pi - 0.1 is
   // the angle -0.1, bin 14 (-0.1 + pi = 3.0416 = 14.52 steps).
   EXPECT_EQ(alpha_bin((kPi - 0.05) - (-kPi + 0.05), bins), 14);
@@ -144,8 +146,8 @@ TEST(PointPairFeature, VotePoseRecoversTheMotion) {
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Vector3f m1(u(rng), u(rng), u(rng)), m2(u(rng), u(rng), u(rng));
     const Eigen::Vector3f n1 = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
-    const Eigen::Isometry3f t = make_pose(rot_axis(180 * u(rng), {u(rng), u(rng), u(rng)}),
-                                          {u(rng), u(rng), u(rng)}).cast<float>();
+    const Eigen::Isometry3f t =
+        make_pose(rot_axis(180 * u(rng), {u(rng), u(rng), u(rng)}), {u(rng), u(rng), u(rng)}).cast<float>();
     const Eigen::Isometry3f fm = reference_frame(m1, n1);
     const Eigen::Isometry3f fs = reference_frame(t * m1, t.linear() * n1);
     const double alpha = wrap_angle(double(pair_alpha(fs, t * m2)) - pair_alpha(fm, m2));
@@ -204,8 +206,8 @@ TEST(PointPairTable, TrainedModelStoresEveryPairWithinTheDiameter) {
 TEST(NormalAwareSampling, KeepsDistinctNormalsWithinAVoxel) {
   // One 1 cm voxel [0, 0.01)^3 with three points: nearest the centre (normal z), one with z
   // tilted 5 degrees, one with normal x; a second voxel with one point.
-  const std::vector<Eigen::Vector3f> p = {{0.004f, 0.005f, 0.005f}, {0.005f, 0.005f, 0.005f},
-                                          {0.001f, 0.001f, 0.001f}, {0.015f, 0.005f, 0.005f}};
+  const std::vector<Eigen::Vector3f> p = {
+      {0.004f, 0.005f, 0.005f}, {0.005f, 0.005f, 0.005f}, {0.001f, 0.001f, 0.001f}, {0.015f, 0.005f, 0.005f}};
   const std::vector<Eigen::Vector3f> n = {rot_axis(5, {1, 0, 0}).cast<float>() * Eigen::Vector3f::UnitZ(),
                                           Eigen::Vector3f::UnitZ(), Eigen::Vector3f::UnitX(),
                                           Eigen::Vector3f::UnitY()};
@@ -220,7 +222,8 @@ TEST(PoseClustering, RotationDistanceIsTheFullAngle) {
   // Rotations of the same size (30 degrees) about x and about y differ by 0.7362 rad.
   EXPECT_NEAR(rotation_distance(rot_axis(30, {1, 0, 0}), rot_axis(30, {0, 1, 0})), 0.7362001655, 1e-9);
   EXPECT_NEAR(rotation_distance(rot_axis(10, {0, 0, 1}), rot_axis(-170, {0, 0, 1})), kPi, 1e-9);
-  EXPECT_NEAR(rotation_distance(rot_axis(0.001, {1, 1, 0}), Eigen::Matrix3d::Identity()), 0.001 * kDeg, 1e-12);
+  EXPECT_NEAR(rotation_distance(rot_axis(0.001, {1, 1, 0}), Eigen::Matrix3d::Identity()), 0.001 * kDeg,
+              1e-12);
   // So they are two clusters (a comparison of the angles' sizes would merge them).
   const std::vector<WeightedPose> poses = {{make_pose(rot_axis(30, {1, 0, 0}), {0, 0, 0.5}), 5},
                                            {make_pose(rot_axis(30, {0, 1, 0}), {0, 0, 0.5}), 4}};
@@ -237,7 +240,8 @@ TEST(PoseClustering, AveragesQAndMinusQ) {
   EXPECT_NEAR(rotation_distance(m.toRotationMatrix(), rot_axis(20, {0, 0, 1})), 0.0, 1e-9);
   // Weighted 3 : 1 towards 10 degrees: nlerp of the half-angles, atan of the weighted sines/cosines.
   const Eigen::Quaterniond w = average_rotation({a, b}, {3, 1});
-  const double half = std::atan2(3 * std::sin(5 * kDeg) + std::sin(15 * kDeg), 3 * std::cos(5 * kDeg) + std::cos(15 * kDeg));
+  const double half =
+      std::atan2(3 * std::sin(5 * kDeg) + std::sin(15 * kDeg), 3 * std::cos(5 * kDeg) + std::cos(15 * kDeg));
   EXPECT_NEAR(rotation_distance(w.toRotationMatrix(), rot_axis(2 * half / kDeg, {0, 0, 1})), 0.0, 1e-9);
 }
 
@@ -318,8 +322,9 @@ Rendered render_part(const std::string& part, const Eigen::Matrix3d& r) {
   out.scene = test::render_parts(out.catalog, {{part, test::on_table(out.catalog, part, r, 0.02, -0.01)}});
   out.library = build_model_library(out.catalog, {part}, test::test_library_config());
   out.models = train_point_pair_models(*out.library, PointPairModelConfig{});
-  out.features = compute_scene_features(out.scene.cloud, SceneFeatureConfig{}, out.library->config().descriptor,
-                                        largest_model_diameter(*out.library));
+  out.features =
+      compute_scene_features(out.scene.cloud, SceneFeatureConfig{}, out.library->config().descriptor,
+                             largest_model_diameter(*out.library));
   return out;
 }
 
@@ -335,28 +340,31 @@ Found vote_refine_verify(const std::string& part, const Eigen::Matrix3d& rotatio
                          const PointPairVotingConfig& voting = {}, std::int64_t* votes = nullptr) {
   const Rendered r = render_part(part, rotation);
   PointPairStats stats;
-  std::vector<Hypothesis> hyps = point_pair_hypotheses(*r.features, *r.library, *r.models, voting,
-                                                       PoseClusteringConfig{}, &stats);
+  std::vector<Hypothesis> hyps =
+      point_pair_hypotheses(*r.features, *r.library, *r.models, voting, PoseClusteringConfig{}, &stats);
   if (votes) *votes = stats.voting[0].votes;
-  std::cout << "  " << stats.scene_points << " scene points, " << stats.voting[0].sampled_points << " sampled, "
-            << stats.voting[0].reference_points << " reference points, " << stats.poses[0] << " poses, "
-            << stats.clusters[0] << " clusters\n";
+  std::cout << "  " << stats.scene_points << " scene points, " << stats.voting[0].sampled_points
+            << " sampled, " << stats.voting[0].reference_points << " reference points, " << stats.poses[0]
+            << " poses, " << stats.clusters[0] << " clusters\n";
   Found f;
   if (hyps.empty()) return f;
-  for (std::size_t k = 1; k < hyps.size(); ++k) EXPECT_LE(hyps[k].correspondences, hyps[k - 1].correspondences);
+  for (std::size_t k = 1; k < hyps.size(); ++k)
+    EXPECT_LE(hyps[k].correspondences, hyps[k - 1].correspondences);
   const auto syms = symmetry_transformations(r.catalog.at(part));
   const Pose& gt = r.scene.model_to_camera[0];
   f.te_voted = translation_error_sym(hyps[0].pose, gt, syms);
   f.re_voted = rotation_error_sym(hyps[0].pose, gt, syms) / kDeg;
   for (Hypothesis& h : hyps) h.pose = refine_pose_icp(*r.features, *r.library, 0, h.pose, IcpConfig{});
-  const VerificationResult v = verify_hypotheses(*r.features, r.scene.camera, hyps, *r.library, VerificationConfig{});
+  const VerificationResult v =
+      verify_hypotheses(*r.features, r.scene.camera, hyps, *r.library, VerificationConfig{});
   f.accepted = static_cast<int>(v.accepted.size());
   if (!v.accepted.empty()) {
     f.te = translation_error_sym(v.accepted[0].pose, gt, syms);
     f.re = rotation_error_sym(v.accepted[0].pose, gt, syms) / kDeg;
   }
-  std::cout << "  best cluster (" << hyps[0].correspondences << " votes): te " << f.te_voted * 1000 << " mm, re "
-            << f.re_voted << " deg; accepted after ICP: te " << f.te * 1000 << " mm, re " << f.re << " deg\n";
+  std::cout << "  best cluster (" << hyps[0].correspondences << " votes): te " << f.te_voted * 1000
+            << " mm, re " << f.re_voted << " deg; accepted after ICP: te " << f.te * 1000 << " mm, re "
+            << f.re << " deg\n";
   return f;
 }
 

@@ -19,7 +19,9 @@ namespace {
 
 const double kDeg = M_PI / 180.0;
 
-Eigen::Matrix3d rot_z(double deg) { return Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+Eigen::Matrix3d rot_z(double deg) {
+  return Eigen::AngleAxisd(deg * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+}
 
 struct BoltBesidePlate {
   Catalog catalog = test::repo_catalog();
@@ -68,8 +70,8 @@ TEST(PoseRescoring, FitRanksTheBoltsTruePoseFirstWhereVotesRankItFourth) {
   const BoltBesidePlate r = render_bolt_beside_plate();
   ASSERT_GT(r.bolt.size(), 100u);
   const int by_votes = first_correct(r, r.bolt);
-  std::cout << "  " << r.bolt.size() << " clusters of the bolt; its true pose at votes rank " << by_votes << " ("
-            << (by_votes >= 0 ? r.bolt[by_votes].correspondences : -1) << " votes, the first "
+  std::cout << "  " << r.bolt.size() << " clusters of the bolt; its true pose at votes rank " << by_votes
+            << " (" << (by_votes >= 0 ? r.bolt[by_votes].correspondences : -1) << " votes, the first "
             << r.bolt[0].correspondences << ")\n";
   ASSERT_EQ(by_votes, 3);
   EXPECT_LT(r.bolt[by_votes].correspondences, 0.7 * r.bolt[0].correspondences);
@@ -78,8 +80,8 @@ TEST(PoseRescoring, FitRanksTheBoltsTruePoseFirstWhereVotesRankItFourth) {
   const std::vector<Hypothesis> fit =
       keep_best_supported(*r.features, r.scene.camera, *r.library, r.bolt, support, 1, true);
   ASSERT_EQ(fit.size(), 1u);
-  std::cout << "  fit's first: " << fit[0].supported << " of " << fit[0].visible << " visible points supported, "
-            << fit[0].correspondences << " votes\n";
+  std::cout << "  fit's first: " << fit[0].supported << " of " << fit[0].visible
+            << " visible points supported, " << fit[0].correspondences << " votes\n";
   EXPECT_TRUE(r.correct(fit[0].pose));
   EXPECT_GT(fit[0].supported, 0.95 * fit[0].visible);
   // The old ranking keeps a false pose at max_clusters 1.
@@ -104,14 +106,14 @@ TEST(PoseRescoring, SurfaceSupportOfTheTrueAndAShiftedPose) {
   shifted.pose.translation() += r.gt.linear() * Eigen::Vector3d(0.03, 0, 0);
   const std::vector<SurfaceSupport> s =
       surface_support(*r.features, r.scene.camera, {truth, shifted}, *r.library, VerificationConfig{});
-  std::cout << "  true pose " << s[0].supported << " / " << s[0].visible << ", shifted " << s[1].supported << " / "
-            << s[1].visible << "\n";
+  std::cout << "  true pose " << s[0].supported << " / " << s[0].visible << ", shifted " << s[1].supported
+            << " / " << s[1].visible << "\n";
   ASSERT_GT(s[0].visible, 100);
   EXPECT_GT(s[0].supported, 0.95 * s[0].visible);
   EXPECT_LT(s[1].supported, 0.2 * s[1].visible);
   // The same counts as the full verification.
-  const VerificationResult v = verify_hypotheses(*r.features, r.scene.camera, {truth, shifted}, *r.library,
-                                                 VerificationConfig{});
+  const VerificationResult v =
+      verify_hypotheses(*r.features, r.scene.camera, {truth, shifted}, *r.library, VerificationConfig{});
   for (int i = 0; i < 2; ++i) {
     EXPECT_EQ(v.evaluated[i].visible, s[i].visible);
     EXPECT_EQ(v.evaluated[i].supported, s[i].supported);

@@ -18,8 +18,9 @@ namespace {
 TEST(ProjectedMatching, FindsTheBruteForceCorrespondencesAndBoundsAreLowerBounds) {
   const Catalog catalog = test::repo_catalog();
   const auto scene = test::render_parts(
-      catalog, {{"shaft", test::on_table(catalog, "shaft", Eigen::Matrix3d::Identity(), 0.03, 0.0)},
-                {"bolt sensor", test::on_table(catalog, "bolt sensor", Eigen::Matrix3d::Identity(), -0.05, 0.02)}});
+      catalog,
+      {{"shaft", test::on_table(catalog, "shaft", Eigen::Matrix3d::Identity(), 0.03, 0.0)},
+       {"bolt sensor", test::on_table(catalog, "bolt sensor", Eigen::Matrix3d::Identity(), -0.05, 0.02)}});
   const ModelLibraryPtr library =
       build_model_library(catalog, {"shaft", "bolt sensor"}, test::test_library_config());
   const SceneFeaturesPtr features =
@@ -38,7 +39,8 @@ TEST(ProjectedMatching, FindsTheBruteForceCorrespondencesAndBoundsAreLowerBounds
     const SceneMatches got = match_scene(*features, *library, nullptr, projected);
     ASSERT_EQ(got.per_model.size(), want.per_model.size());
     for (std::size_t m = 0; m < want.per_model.size(); ++m) {
-      ASSERT_EQ(got.per_model[m].size(), want.per_model[m].size()) << "model " << m << ", " << dims << " axes";
+      ASSERT_EQ(got.per_model[m].size(), want.per_model[m].size())
+          << "model " << m << ", " << dims << " axes";
       for (std::size_t i = 0; i < want.per_model[m].size(); ++i) {
         const auto &g = got.per_model[m][i], &w = want.per_model[m][i];
         EXPECT_EQ(g.scene_keypoint, w.scene_keypoint);

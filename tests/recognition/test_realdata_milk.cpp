@@ -6,12 +6,12 @@
 
 #include <omp.h>
 
-#include "recognition/hypothesis_generation.hpp"
-#include "recognition/hypothesis_verification.hpp"
-#include "recognition/knn_labeling.hpp"
 #include "recognition/camera_fit.hpp"
 #include "recognition/detail/library_data.hpp"
 #include "recognition/detail/scene_data.hpp"
+#include "recognition/hypothesis_generation.hpp"
+#include "recognition/hypothesis_verification.hpp"
+#include "recognition/knn_labeling.hpp"
 #include "recognition/milk_fixture.hpp"
 
 namespace modelseg {
@@ -46,8 +46,8 @@ TEST_F(Milk, GroundTruthIsTheExactSubset) {
   EXPECT_EQ(data_->truth_count, 13704);
   const auto cam = fit_intrinsics(*data_->scene);
   ASSERT_TRUE(cam.has_value());
-  std::cout << "fitted camera fx " << cam->fx << " fy " << cam->fy << " cx " << cam->cx << " cy "
-            << cam->cy << "\n";
+  std::cout << "fitted camera fx " << cam->fx << " fy " << cam->fy << " cx " << cam->cx << " cy " << cam->cy
+            << "\n";
 }
 
 struct PipelineRun {
@@ -57,7 +57,7 @@ struct PipelineRun {
 };
 
 PipelineRun run_pipeline(const SceneCloudPtr& scene, const ModelLibrary& library, const CameraIntrinsics& cam,
-                 int threshold) {
+                         int threshold) {
   PipelineRun r;
   const auto f = compute_scene_features(scene, SceneFeatureConfig{}, library.config().descriptor);
   for (const auto& t : f->timings()) std::cout << t.stage << " " << t.wall_s << " s\n";
@@ -65,8 +65,8 @@ PipelineRun run_pipeline(const SceneCloudPtr& scene, const ModelLibrary& library
   GenerationStats stats;
   r.generated = generate_hypotheses(*f, library, nullptr, threshold, HypothesisGeneratorConfig{}, &stats);
   for (const auto& t : stats.timings) std::cout << t.stage << " " << t.wall_s << " s\n";
-  std::cout << "correspondences " << stats.correspondences << " groups " << stats.groups
-            << " hypotheses " << stats.hypotheses << "\n";
+  std::cout << "correspondences " << stats.correspondences << " groups " << stats.groups << " hypotheses "
+            << stats.hypotheses << "\n";
   r.verified = verify_hypotheses(*f, cam, r.generated, library, VerificationConfig{});
   r.labels = label_points_knn(*f, r.verified.accepted, library, LabelingConfig{});
   return r;
@@ -75,9 +75,9 @@ PipelineRun run_pipeline(const SceneCloudPtr& scene, const ModelLibrary& library
 TEST_F(Milk, PipelineFindsTheCartonAlone) {
   const PipelineRun run = run_pipeline(data_->scene, **library_, camera(), 5);
   for (const auto& h : run.verified.evaluated)
-    std::cout << (h.accepted ? "+ " : "- ") << h.model << " score " << h.score << " visible " << h.visible << " supported " << h.supported
-              << " explained " << h.explained << " clutter " << h.clutter << " corr " << h.correspondences
-              << " t " << h.pose.translation().norm() * 1000 << " mm, rot "
+    std::cout << (h.accepted ? "+ " : "- ") << h.model << " score " << h.score << " visible " << h.visible
+              << " supported " << h.supported << " explained " << h.explained << " clutter " << h.clutter
+              << " corr " << h.correspondences << " t " << h.pose.translation().norm() * 1000 << " mm, rot "
               << rotation_deg(h.pose) << " deg\n";
   const auto& r = run;
   ASSERT_EQ(r.verified.accepted.size(), 1u);
@@ -131,11 +131,12 @@ TEST_F(Milk, LowerGroupingThresholdMultipliesHypotheses) {
   std::vector<std::size_t> counts;
   for (int t : {40, 20, 10, 5, 3}) {
     counts.push_back(group_correspondences((*library_)->model(0).keypoints, f->data().keypoint_positions,
-                                           m.per_model[0], t, g).size());
+                                           m.per_model[0], t, g)
+                         .size());
     std::cout << "threshold " << t << ": " << counts.back() << " groups\n";
   }
   for (std::size_t i = 1; i < counts.size(); ++i) EXPECT_GE(counts[i], counts[i - 1]);
-  EXPECT_GE(counts.front(), 1u);               // the carton's large group
+  EXPECT_GE(counts.front(), 1u);  // the carton's large group
   EXPECT_GE(counts.back(), 20 * counts.front());
 }
 

@@ -29,8 +29,10 @@ TEST_P(RenderedPart, IsFoundAtItsPose) {
   const ModelLibraryPtr library = build_model_library(catalog, {c.model}, test::test_library_config());
   const SceneFeaturesPtr features =
       compute_scene_features(scene.cloud, SceneFeatureConfig{}, library->config().descriptor);
-  const std::vector<Hypothesis> hyps = generate_hypotheses(*features, *library, nullptr, 5, HypothesisGeneratorConfig{});
-  const VerificationResult v = verify_hypotheses(*features, scene.camera, hyps, *library, VerificationConfig{});
+  const std::vector<Hypothesis> hyps =
+      generate_hypotheses(*features, *library, nullptr, 5, HypothesisGeneratorConfig{});
+  const VerificationResult v =
+      verify_hypotheses(*features, scene.camera, hyps, *library, VerificationConfig{});
   std::cout << c.model << ": " << features->keypoints().size() << " keypoints, " << hyps.size()
             << " hypotheses, " << v.accepted.size() << " accepted\n";
   ASSERT_EQ(v.accepted.size(), 1u);
@@ -54,7 +56,12 @@ Eigen::Matrix3d rot(double deg_z, double deg_x = 0) {
 INSTANTIATE_TEST_SUITE_P(Parts, RenderedPart,
                          ::testing::Values(Case{"faceplate", rot(30)}, Case{"pendulum", rot(-20)},
                                            Case{"pendulum head", rot(40)}),
-                         [](const auto& info) { std::string n = info.param.model; for (char& ch : n) if (ch == ' ') ch = '_'; return n; });
+                         [](const auto& info) {
+                           std::string n = info.param.model;
+                           for (char& ch : n)
+                             if (ch == ' ') ch = '_';
+                           return n;
+                         });
 
 }  // namespace
 }  // namespace modelseg

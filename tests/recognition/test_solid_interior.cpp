@@ -87,7 +87,8 @@ TEST_F(PegInFaceplate, APegTurnedAcrossItsHolePenetratesThePlate) {
   // above the mid-plane): half the collar and a shank inside the plate (13 % of the peg's sparse
   // points deeper than 3 mm).
   Pose turned = in_hole();
-  turned.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix() * turned.linear();
+  turned.linear() =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitX()).toRotationMatrix() * turned.linear();
   turned.translation().z() = 0.010;
   const double share = peg_inside(turned);
   EXPECT_GT(share, 0.1) << share;

@@ -44,22 +44,20 @@ double height(const Scene& s, int i) {
   return (s.truth.camera_to_world * Eigen::Vector3d(p.x, p.y, p.z)).z();
 }
 
-bool finite(const ScenePoint& p) {
-  return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-}
+bool finite(const ScenePoint& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z); }
 
 // The instance's points above the table (the patch a segment-based run would describe).
 std::vector<int> instance_points(const Scene& s, std::uint32_t id, double min_height) {
   std::vector<int> out;
   for (std::size_t i = 0; i < s.labels.size(); ++i)
-    if (s.labels[i] == id && finite((*s.cloud)[i]) && height(s, int(i)) > min_height)
-      out.push_back(int(i));
+    if (s.labels[i] == id && finite((*s.cloud)[i]) && height(s, int(i)) > min_height) out.push_back(int(i));
   return out;
 }
 
 float squared_distance(const pcl::SHOT352& a, const pcl::SHOT352& b) {
   float d = 0.f;
-  for (int k = 0; k < kDescriptorLength; ++k) d += (a.descriptor[k] - b.descriptor[k]) * (a.descriptor[k] - b.descriptor[k]);
+  for (int k = 0; k < kDescriptorLength; ++k)
+    d += (a.descriptor[k] - b.descriptor[k]) * (a.descriptor[k] - b.descriptor[k]);
   return d;
 }
 
@@ -109,8 +107,8 @@ TEST(SubsetFeatures, SupportNeverLeavesThePatch) {
     const auto& p = (*s.cloud)[a->keypoints()[k]];
     pcl::Indices nn;
     std::vector<float> d2;
-    border += tree.radiusSearch(pcl::PointXYZ(p.x, p.y, p.z),
-                                float(DescriptorConfig{}.support_radius), nn, d2, 1) > 0;
+    border += tree.radiusSearch(pcl::PointXYZ(p.x, p.y, p.z), float(DescriptorConfig{}.support_radius), nn,
+                                d2, 1) > 0;
   }
   std::cout << "  " << a->keypoints().size() << " patch keypoints, " << border
             << " with foreign points within the support radius\n";
@@ -131,8 +129,7 @@ TEST(SubsetFeatures, DifferNearTheBorderAgreeFarFromIt) {
   std::map<std::pair<std::uint32_t, std::uint32_t>, int> border;
   auto pair = [&](int i, int j) {
     const auto a = s.labels[i], b = s.labels[j];
-    if (a && b && a != b && continuity.continuous((*s.cloud)[i].z, (*s.cloud)[j].z))
-      ++border[{a, b}];
+    if (a && b && a != b && continuity.continuous((*s.cloud)[i].z, (*s.cloud)[j].z)) ++border[{a, b}];
   };
   for (int y = 0; y + 1 < h; ++y)
     for (int x = 0; x + 1 < w; ++x) {
@@ -175,8 +172,7 @@ TEST(SubsetFeatures, DifferNearTheBorderAgreeFarFromIt) {
     tree.radiusSearch(pcl::PointXYZ(p.x, p.y, p.z), float(descriptor.support_radius), nn, d2);
     int n_foreign = 0;
     for (int j : nn) n_foreign += foreign[j];
-    const float d = squared_distance((*sub->data().descriptors)[k],
-                                     (*scene->data().descriptors)[it->second]);
+    const float d = squared_distance((*sub->data().descriptors)[k], (*scene->data().descriptors)[it->second]);
     if (n_foreign == 0) far_d.push_back(d);
     if (n_foreign >= 0.3 * double(nn.size())) near_d.push_back(d);
   }
@@ -188,8 +184,8 @@ TEST(SubsetFeatures, DifferNearTheBorderAgreeFarFromIt) {
   ASSERT_GE(near_d.size(), 5u);
   std::cout << "  instances " << best->first.first << " and " << best->first.second << " (border "
             << best->second << " px): " << far_d.size() << " far keypoints, median squared "
-            << "distance " << median(far_d) << "; " << near_d.size() << " near, median "
-            << median(near_d) << "\n";
+            << "distance " << median(far_d) << "; " << near_d.size() << " near, median " << median(near_d)
+            << "\n";
   // Far: the same support (measured: equal bit for bit), up to the table plane's definition
   // (RANSAC there, ground truth here) and the order of the sums.
   EXPECT_LT(*std::max_element(far_d.begin(), far_d.end()), 1e-3f);

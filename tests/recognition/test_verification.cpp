@@ -25,7 +25,8 @@ class MilkVerification : public ::testing::Test {
     library_ = new ModelLibraryPtr(test::milk_library(*data_));
     SceneFeatureConfig sc;
     sc.keypoint_spacing = 0.2;  // verification needs the normals, not the descriptors
-    features_ = new SceneFeaturesPtr(compute_scene_features(data_->scene, sc, (*library_)->config().descriptor));
+    features_ =
+        new SceneFeaturesPtr(compute_scene_features(data_->scene, sc, (*library_)->config().descriptor));
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
     for (const auto& p : *data_->model) c += p.getVector3fMap().cast<double>();
     centre_ = c / double(data_->model->size());
@@ -68,17 +69,19 @@ TEST_F(MilkVerification, TruePoseIsAccepted) {
 }
 
 TEST_F(MilkVerification, ShiftedThreeCentimetresIsRejected) {
-  for (const Eigen::Vector3d& d : {Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(0, 0.03, 0), Eigen::Vector3d(0, 0, -0.03)}) {
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0.03, 0, 0), Eigen::Vector3d(0, 0.03, 0), Eigen::Vector3d(0, 0, -0.03)}) {
     Pose p = Pose::Identity();
     p.translation() = d;
     const VerificationResult v = verify({at(p)});
-    EXPECT_TRUE(v.accepted.empty()) << "shift " << d.transpose() << ": supported "
-                                    << v.evaluated[0].supported << " of " << v.evaluated[0].visible;
+    EXPECT_TRUE(v.accepted.empty()) << "shift " << d.transpose() << ": supported " << v.evaluated[0].supported
+                                    << " of " << v.evaluated[0].visible;
   }
 }
 
 TEST_F(MilkVerification, RotatedThirtyDegreesIsRejected) {
-  for (const Eigen::Vector3d axis : {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
+  for (const Eigen::Vector3d axis :
+       {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}) {
     // About the carton's centre.
     Pose p = Pose::Identity();
     p.linear() = Eigen::AngleAxisd(30.0 * M_PI / 180.0, axis).toRotationMatrix();
@@ -116,8 +119,8 @@ TEST_F(MilkVerification, SubsetRestrictsTheExplainedPoints) {
   for (std::size_t i = 0; i < data_->truth.size(); ++i)
     if (data_->truth[i] && (*data_->scene)[i].x < centre_.x()) subset.push_back(static_cast<int>(i));
   const VerificationResult all = verify({at(Pose::Identity())});
-  const VerificationResult half = verify_hypotheses(**features_, (*features_)->camera(), {at(Pose::Identity())},
-                                                    **library_, VerificationConfig{}, &subset);
+  const VerificationResult half = verify_hypotheses(
+      **features_, (*features_)->camera(), {at(Pose::Identity())}, **library_, VerificationConfig{}, &subset);
   ASSERT_EQ(half.accepted.size(), 1u);
   EXPECT_LE(half.accepted[0].explained, static_cast<int>(subset.size()));
   EXPECT_LT(half.accepted[0].explained, 0.7 * all.accepted[0].explained);
@@ -176,7 +179,7 @@ TEST_F(MilkVerification, MemoReusesEvaluationsAndChangesNoResult) {
       {{h[2], h[2], h[7]}, nullptr, nullptr, 10, 7},  // a hypothesis twice in one call: once
       {{h[0], h[1], h[2]}, &left, nullptr, 13, 7},    // another subset: evaluated anew
       {{h[1], h[2], h[3]}, &left, nullptr, 14, 9},
-      {{h[1], h[2], h[3]}, &left, &taken, 17, 9},     // a taken mask: anew
+      {{h[1], h[2], h[3]}, &left, &taken, 17, 9},  // a taken mask: anew
       {{h[3], h[1]}, &left, &taken, 17, 11},
       {{h[3], h[1]}, nullptr, nullptr, 19, 11},
   };
@@ -297,7 +300,8 @@ TEST(RenderedVerification, FaceplateTrueAcceptedShiftedRejected) {
   Hypothesis turned = truth;  // 30 degrees about the plate's own axis (not a symmetry)
   turned.pose = truth.pose * Pose(Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitZ()));
   EXPECT_EQ(verify_hypotheses(*f, scene.camera, {truth}, *library, VerificationConfig{}).accepted.size(), 1u);
-  EXPECT_TRUE(verify_hypotheses(*f, scene.camera, {shifted}, *library, VerificationConfig{}).accepted.empty());
+  EXPECT_TRUE(
+      verify_hypotheses(*f, scene.camera, {shifted}, *library, VerificationConfig{}).accepted.empty());
   EXPECT_TRUE(verify_hypotheses(*f, scene.camera, {turned}, *library, VerificationConfig{}).accepted.empty());
 }
 

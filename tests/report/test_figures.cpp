@@ -159,8 +159,10 @@ TEST(Figures, ModelColourAndLegendDependOnTheCatalogueIndexOnly) {
 TEST(Figures, GalleryListsOnlyMissedInstancesWithTheStagesOfInstancesCsv) {
   std::vector<SceneRecord> records{
       attributed("s1", "point-based",
-                 {{1, "shaft", "found", ""}, {2, "shaft", "rejected", "clutter"},
-                  {3, "faceplate", "no_correspondences", ""}, {4, "faceplate", "", ""}}),
+                 {{1, "shaft", "found", ""},
+                  {2, "shaft", "rejected", "clutter"},
+                  {3, "faceplate", "no_correspondences", ""},
+                  {4, "faceplate", "", ""}}),
       attributed("s2", "point-based",
                  {{1, "shaft", "rejected", "support"}, {2, "shaft", "rejected", "clutter"}}),
   };
@@ -240,9 +242,9 @@ TEST(Figures, GalleryCropShowsTheOutlineAndTheNearestHypothesis) {
     const std::size_t i = 3 * (std::size_t(y) * img.width + (x - 8));
     return Rgb{img.rgb[i], img.rgb[i + 1], img.rgb[i + 2]};
   };
-  EXPECT_EQ(px(20, 10), (Rgb{0, 255, 0}));    // outline corner
-  EXPECT_EQ(px(25, 15), (Rgb{100, 100, 100})); // inside: the colour image
-  EXPECT_EQ(px(31, 20), (Rgb{255, 0, 255}));   // the hypothesis's point: u = 50*0.02+29.5 -> 31
+  EXPECT_EQ(px(20, 10), (Rgb{0, 255, 0}));      // outline corner
+  EXPECT_EQ(px(25, 15), (Rgb{100, 100, 100}));  // inside: the colour image
+  EXPECT_EQ(px(31, 20), (Rgb{255, 0, 255}));    // the hypothesis's point: u = 50*0.02+29.5 -> 31
   const std::string md = gallery_markdown(entries, {"point-based", "segment-based"});
   EXPECT_NE(md.find("### segment-based"), std::string::npos);
   EXPECT_EQ(md.find("### point-based"), std::string::npos);

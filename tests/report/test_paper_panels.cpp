@@ -7,9 +7,9 @@
 #include "core/error.hpp"
 #include "core/io.hpp"
 #include "dataset/png_io.hpp"
+#include "report/panels.hpp"
 #include "report/paper.hpp"
 #include "report/paper_tables.hpp"
-#include "report/panels.hpp"
 
 using namespace modelseg;
 namespace fs = std::filesystem;
@@ -70,9 +70,9 @@ TEST(Panels, ColoursLabelsSideBySideAndWritesPng) {
     const std::size_t i = 3 * (std::size_t(y) * im.width + x);
     return Rgb{im.rgb[i], im.rgb[i + 1], im.rgb[i + 2]};
   };
-  EXPECT_EQ(px(img, 0, 0), (Rgb{0, 0, 0}));    // unexplained: black
+  EXPECT_EQ(px(img, 0, 0), (Rgb{0, 0, 0}));  // unexplained: black
   EXPECT_EQ(px(img, 1, 0), (Rgb{255, 0, 0}));
-  EXPECT_EQ(px(img, 2, 0), (Rgb{0, 0, 0}));    // invalid point: black
+  EXPECT_EQ(px(img, 2, 0), (Rgb{0, 0, 0}));  // invalid point: black
   EXPECT_EQ(px(img, 3, 0), (Rgb{0, 0, 255}));
   EXPECT_THROW(colour_labels({1}, {}, w, h, palette_colour), std::invalid_argument);
 

@@ -81,10 +81,12 @@ TEST(Tables, InstancesCsvCarriesTheStageOnEveryRowOfAnInstance) {
   const std::string csv = instances_csv(rs);
   EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,matched,1,,found,"));
   EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,1,faceplate,mssd,0.004,m,found,"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,matched,0,,rejected,inlier_fraction"));
-  EXPECT_TRUE(has_line(csv, "point-based,simple,simple_01,2,bolt sensor,correct_correspondences,4,keypoints,rejected,inlier_fraction"));
+  EXPECT_TRUE(
+      has_line(csv, "point-based,simple,simple_01,2,bolt sensor,matched,0,,rejected,inlier_fraction"));
+  EXPECT_TRUE(has_line(csv,
+                       "point-based,simple,simple_01,2,bolt "
+                       "sensor,correct_correspondences,4,keypoints,rejected,inlier_fraction"));
 }
-
 
 TEST(Tables, AttributionCountsTheWrongPosesByTheDiscardedCorrectHypothesis) {
   auto rs = records();
@@ -170,16 +172,18 @@ TEST(Tables, WithoutThePaperTheColumnsAreLeftOut) {
 TEST(Tables, ReportMarkdownHasEveryPart) {
   const Aggregates a = aggregate(records(), {"simple"}, {"faceplate", "bolt sensor"});
   const PaperResults p = paper();
-  const nlohmann::json run = {{"version", "0.1.0"}, {"git_commit", "abc"}, {"wall_s", 12.5},
+  const nlohmann::json run = {{"version", "0.1.0"},
+                              {"git_commit", "abc"},
+                              {"wall_s", 12.5},
                               {"machine", {{"hostname", "h"}, {"cores", 2}}}};
   const std::string md = report_markdown(a, &p, run, {"figure6.png", "panels/simple_01.png"});
   for (const char* part :
        {"# modelseg benchmark report", "## Recognition rate per model (the paper's Table 1)",
         "| faceplate | 100.00 | 90.00 | 10.00 | 100.00 |", "average as printed in the paper",
         "> The printed average is not the mean of the rows.", "![Figure 6](figure6.png)",
-        "| bolt sensor | 0.00 (66.67) | 0.00 |", "## Detections", "| point-based | faceplate | bolt sensor | 1 |",
-        "## Segmentation scores", "| model-free | simple | 0.400 |", "## Timings", "129.37",
-        "## Errors", "None: every scene ran.", "![panels/simple_01.png](panels/simple_01.png)",
-        "12.5 s"})
+        "| bolt sensor | 0.00 (66.67) | 0.00 |", "## Detections",
+        "| point-based | faceplate | bolt sensor | 1 |", "## Segmentation scores",
+        "| model-free | simple | 0.400 |", "## Timings", "129.37", "## Errors", "None: every scene ran.",
+        "![panels/simple_01.png](panels/simple_01.png)", "12.5 s"})
     EXPECT_NE(md.find(part), std::string::npos) << "missing: " << part << "\n" << md;
 }

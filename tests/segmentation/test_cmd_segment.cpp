@@ -86,9 +86,7 @@ TEST(SegmentCommand, BadInputFailsAndWritesNothing) {
   if (!binary()) GTEST_SKIP() << "MODELSEG_BINARY not set: the CLI is not built";
   TempDir dir;
   const fs::path out = dir.path / "labels.pcd";
-  EXPECT_EQ(run("segment --scene " + (dir.path / "missing.pcd").string() + " --out " +
-                out.string()),
-            2);
+  EXPECT_EQ(run("segment --scene " + (dir.path / "missing.pcd").string() + " --out " + out.string()), 2);
   // Not organized: segmented through a virtual camera, one label per point of the file.
   SceneCloud flat = two_colour_scene();
   flat.width = flat.size();
@@ -109,9 +107,9 @@ TEST(SegmentCommand, BadInputFailsAndWritesNothing) {
   const fs::path scene = dir.path / "scene.pcd", config = dir.path / "bad.json";
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(scene.string(), two_colour_scene()), 0);
   std::ofstream(config) << R"({"segmentation": {"pixel_colour_threshold": -1}})";
-  EXPECT_EQ(run("segment --scene " + scene.string() + " --out " + out.string() + " --config " +
-                config.string()),
-            2);
+  EXPECT_EQ(
+      run("segment --scene " + scene.string() + " --out " + out.string() + " --config " + config.string()),
+      2);
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -121,12 +119,11 @@ TEST(SegmentCommand, FileMethodReadsTheLabelsBesideTheScene) {
   if (!binary()) GTEST_SKIP() << "MODELSEG_BINARY not set: the CLI is not built";
   TempDir dir;
   const SceneCloud scene = two_colour_scene();
-  const fs::path in = dir.path / "scene.pcd", out = dir.path / "labels.pcd",
-                 config = dir.path / "file.json";
+  const fs::path in = dir.path / "scene.pcd", out = dir.path / "labels.pcd", config = dir.path / "file.json";
   ASSERT_EQ(pcl::io::savePCDFileBinaryCompressed(in.string(), scene), 0);
   std::ofstream(config) << R"({"segmentation": {"method": "file"}})";
-  const std::string args = "segment --scene " + in.string() + " --out " + out.string() +
-                           " --config " + config.string();
+  const std::string args =
+      "segment --scene " + in.string() + " --out " + out.string() + " --config " + config.string();
   EXPECT_EQ(run(args), 2);  // no scene.segments.png yet
   EXPECT_FALSE(fs::exists(out));
   write_png_gray16(dir.path / "scene.segments.png", 320, 240, std::vector<std::uint16_t>(320 * 240, 1));

@@ -64,8 +64,8 @@ std::pair<double, double> recovery(const std::vector<std::uint32_t>& labels, int
       ++n;
     }
   }
-  auto best = std::max_element(inside.begin(), inside.end(),
-                               [](auto& a, auto& b) { return a.second < b.second; });
+  auto best =
+      std::max_element(inside.begin(), inside.end(), [](auto& a, auto& b) { return a.second < b.second; });
   return {double(best->second) / n, double(best->second) / all[best->first]};
 }
 

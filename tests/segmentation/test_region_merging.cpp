@@ -18,9 +18,8 @@ RegionSet make(int w, int h, const std::vector<int>& ids, const std::vector<floa
     colour[i] = {g, 0.0f, 0.0f};
   }
   // cut_right[i]: a depth discontinuity between pixel i and its right neighbour.
-  return modelseg::build_regions(w, h, ids, n, colour, [&](int i, int j) {
-    return cut_right.empty() || !(j == i + 1 && cut_right[i]);
-  });
+  return modelseg::build_regions(
+      w, h, ids, n, colour, [&](int i, int j) { return cut_right.empty() || !(j == i + 1 && cut_right[i]); });
 }
 
 }  // namespace

@@ -93,10 +93,12 @@ TEST(SceneFieldTypes, FloatAndUshortColourSegmentAsPackedColourDoes) {
   EXPECT_NE(w[0].find("no colour"), std::string::npos) << w[0];
 }
 
-std::string label_pcd(const std::string& size, const std::string& type, const std::vector<std::string>& labels) {
-  std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 " + size + "\nTYPE F F F " + type +
-                  "\nCOUNT 1 1 1 1\nWIDTH " + std::to_string(labels.size()) + "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " +
-                  std::to_string(labels.size()) + "\nDATA ascii\n";
+std::string label_pcd(const std::string& size, const std::string& type,
+                      const std::vector<std::string>& labels) {
+  std::string s = "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 " + size + "\nTYPE F F F " +
+                  type + "\nCOUNT 1 1 1 1\nWIDTH " + std::to_string(labels.size()) +
+                  "\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS " + std::to_string(labels.size()) +
+                  "\nDATA ascii\n";
   for (const auto& l : labels) s += "0 0 1 " + l + "\n";
   return s;
 }
@@ -124,13 +126,15 @@ TEST(SceneFieldTypes, LabelsOfAnyNumericTypeReadTheSame) {
     return std::string("read without an error");
   };
   std::ofstream(dir.path / "negative.pcd") << label_pcd("4", "I", {"1", "-2"});
-  EXPECT_EQ(error(dir.path / "negative.pcd"), (dir.path / "negative.pcd").string() +
-                                                  ": field \"label\" holds -2 at point 2 (a segment label is a whole "
-                                                  "number, 0 to 4294967295)");
+  EXPECT_EQ(error(dir.path / "negative.pcd"),
+            (dir.path / "negative.pcd").string() +
+                ": field \"label\" holds -2 at point 2 (a segment label is a whole "
+                "number, 0 to 4294967295)");
   std::ofstream(dir.path / "fraction.pcd") << label_pcd("4", "F", {"1.5", "2"});
-  EXPECT_EQ(error(dir.path / "fraction.pcd"), (dir.path / "fraction.pcd").string() +
-                                                  ": field \"label\" holds 1.5 at point 1 (a segment label is a whole "
-                                                  "number, 0 to 4294967295)");
+  EXPECT_EQ(error(dir.path / "fraction.pcd"),
+            (dir.path / "fraction.pcd").string() +
+                ": field \"label\" holds 1.5 at point 1 (a segment label is a whole "
+                "number, 0 to 4294967295)");
 }
 
 }  // namespace

@@ -7,8 +7,8 @@
 // and objects are recovered reasonably on average. Measured with the default configuration:
 // mean best IoU over the 26 object parts of the five organized frames 0.522, over the 11 table
 // parts 0.968, purity 0.970 to 0.996 per frame; per frame the object mean ranges from 0.19
-// (test0: two printed cereal boxes, cut into their pictures) to 0.58. For comparison, one segment for everything
-// scores 0.09 (objects) and 0.34 (table), depth alone (colour thresholds at 100) 0.39 and 0.70.
+// (test0: two printed cereal boxes, cut into their pictures) to 0.58. For comparison, one segment for
+// everything scores 0.09 (objects) and 0.34 (table), depth alone (colour thresholds at 100) 0.39 and 0.70.
 // The thresholds below leave a margin for small changes of the method, not for a broken one.
 #include <gtest/gtest.h>
 
@@ -41,7 +41,7 @@ double purity(const std::vector<std::uint32_t>& gt, const std::vector<std::uint3
 }
 
 #define REQUIRE_REALDATA()                                                          \
-  if (mosd::folder().empty())                                                      \
+  if (mosd::folder().empty())                                                       \
   GTEST_SKIP() << "MODELSEG_REALDATA not set: skipping the real-data segmentation " \
                   "tests (set it to the shared realdata folder)"
 
@@ -95,8 +95,8 @@ TEST(SegmentationRealData, RecoversTableAndObjectsOfMosdFrames) {
   }
   ASSERT_EQ(objects, 26);
   const double object_mean = object_sum / objects, table_mean = table_sum / tables;
-  std::printf("  mean best IoU: objects %.3f (26 parts), table %.3f (%d parts)\n", object_mean,
-              table_mean, tables);
+  std::printf("  mean best IoU: objects %.3f (26 parts), table %.3f (%d parts)\n", object_mean, table_mean,
+              tables);
   EXPECT_GT(object_mean, 0.45);
   EXPECT_GT(table_mean, 0.9);
 }

@@ -112,8 +112,8 @@ FrameScores score_frame(const mosd::Frame& f, const std::vector<std::uint32_t>& 
   return s;
 }
 
-#define REQUIRE_REALDATA()                                                         \
-  if (mosd::folder().empty())                                                     \
+#define REQUIRE_REALDATA()                                                          \
+  if (mosd::folder().empty())                                                       \
   GTEST_SKIP() << "MODELSEG_REALDATA not set: skipping the segmenters on the real " \
                   "mOSD frames (set it to the shared realdata folder)"
 
@@ -130,8 +130,8 @@ TEST_P(RealFrames, SegmentsTheSixMosdFramesDeterministically) {
   const std::string method = GetParam();
   const SegmentationConfig config = config_for(method);
   double f_os = 0, f_us = 0, covering = 0, vi = 0, ari = 0, iou = 0, parts_os = 0, parts_us = 0;
-  std::printf("  %-7s %-7s %6s %6s %6s %6s %6s %6s %6s %8s %8s\n", method.c_str(), "frame",
-              "F_os", "F_us", "cover", "VI", "ARI", "mIoU", "bnd_F", "partF_os", "partF_us");
+  std::printf("  %-7s %-7s %6s %6s %6s %6s %6s %6s %6s %8s %8s\n", method.c_str(), "frame", "F_os", "F_us",
+              "cover", "VI", "ARI", "mIoU", "bnd_F", "partF_os", "partF_us");
   for (const char* name : all_frames) {
     SCOPED_TRACE(name);
     const fs::path file = mosd::folder() / (std::string(name) + ".pcd");
@@ -147,12 +147,11 @@ TEST_P(RealFrames, SegmentsTheSixMosdFramesDeterministically) {
     ASSERT_EQ(point_labels.size(), f.labels.size());
     const FrameScores s = score_frame(f, point_labels);
     const bool organized = f.cloud->height > 1;
-    std::printf("  %-7s %-7s %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6s %8.3f %8.3f\n", "",
-                name, s.objects.f_os, s.objects.f_us, s.objects.covering,
-                s.objects.variation_of_information, s.objects.adjusted_rand_index,
-                s.objects.mean_iou,
-                organized ? std::to_string(s.objects.boundary.f).substr(0, 5).c_str() : "-",
-                s.parts.f_os, s.parts.f_us);
+    std::printf("  %-7s %-7s %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6s %8.3f %8.3f\n", "", name, s.objects.f_os,
+                s.objects.f_us, s.objects.covering, s.objects.variation_of_information,
+                s.objects.adjusted_rand_index, s.objects.mean_iou,
+                organized ? std::to_string(s.objects.boundary.f).substr(0, 5).c_str() : "-", s.parts.f_os,
+                s.parts.f_us);
     f_os += s.objects.f_os;
     f_us += s.objects.f_us;
     covering += s.objects.covering;
@@ -165,9 +164,8 @@ TEST_P(RealFrames, SegmentsTheSixMosdFramesDeterministically) {
     EXPECT_GT(s.objects.covering, 0.12);
   }
   const double n = std::size(all_frames);
-  std::printf("  %-7s %-7s %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6s %8.3f %8.3f\n", "", "mean",
-              f_os / n, f_us / n, covering / n, vi / n, ari / n, iou / n, "", parts_os / n,
-              parts_us / n);
+  std::printf("  %-7s %-7s %6.3f %6.3f %6.3f %6.3f %6.3f %6.3f %6s %8.3f %8.3f\n", "", "mean", f_os / n,
+              f_us / n, covering / n, vi / n, ari / n, iou / n, "", parts_os / n, parts_us / n);
   if (method == "colour") {
     // The colour segmenter over-segments the printed objects (boxes cut into their pictures).
     EXPECT_GT(f_os / n, 0.4);

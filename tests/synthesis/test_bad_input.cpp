@@ -24,7 +24,8 @@ namespace {
 const fs::path root = modelseg::source_dir();
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("modelseg_synth_bad_" + name + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("modelseg_synth_bad_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -49,7 +50,8 @@ std::string check_error(const nlohmann::json& j, const fs::path& file) {
 // Runs the CLI; returns the exit code, stderr in `err`.
 int run_cli(const std::string& args, std::string& err) {
   const char* bin = std::getenv("MODELSEG_BINARY");
-  const fs::path errfile = fs::temp_directory_path() / ("modelseg_synth_cli_" + std::to_string(::getpid()) + ".err");
+  const fs::path errfile =
+      fs::temp_directory_path() / ("modelseg_synth_cli_" + std::to_string(::getpid()) + ".err");
   const int rc = std::system((std::string(bin) + " " + args + " > /dev/null 2> " + errfile.string()).c_str());
   err = read_text_file(errfile);
   fs::remove(errfile);
@@ -89,7 +91,8 @@ TEST(BadSpec, PoseBelowTheTable) {
 TEST(BadSpec, OverlappingParts) {
   nlohmann::json j = committed_spec();
   j["instances"][1]["pose"] = j["instances"][0]["pose"];
-  if (j["instances"][1]["model"] != j["instances"][0]["model"]) j["instances"][1]["model"] = j["instances"][0]["model"];
+  if (j["instances"][1]["model"] != j["instances"][0]["model"])
+    j["instances"][1]["model"] = j["instances"][0]["model"];
   const std::string e = check_error(j, "overlap.json");
   EXPECT_NE(e.find("overlap.json: instance 1"), std::string::npos) << e;
   EXPECT_NE(e.find("interpenetrate"), std::string::npos) << e;
@@ -140,15 +143,18 @@ TEST(Cli, BadSpecExitsNonZeroAndWritesNothing) {
 TEST(Cli, DatasetCheckReportsMismatchedAndTruncatedFiles) {
   if (!have_cli()) GTEST_SKIP() << "MODELSEG_BINARY not set or not built";
   const fs::path d = fresh_dir("check");
-  for (const char* f : {"scenes/simple/simple_01.pcd", "groundtruth/simple_01.json", "groundtruth/simple_01.labels.png",
-                        "scenes/dense/dense_01.pcd", "groundtruth/dense_01.json", "groundtruth/dense_01.labels.png"}) {
+  for (const char* f :
+       {"scenes/simple/simple_01.pcd", "groundtruth/simple_01.json", "groundtruth/simple_01.labels.png",
+        "scenes/dense/dense_01.pcd", "groundtruth/dense_01.json", "groundtruth/dense_01.labels.png"}) {
     fs::create_directories((d / f).parent_path());
     fs::copy_file(root / f, d / f);
   }
   std::string err;
   // A dataset needs its catalogue, as `bench` requires (one check for both).
   EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 2);
-  EXPECT_NE(err.find((d / "models" / "models.json").string() + ": model catalogue not found"), std::string::npos) << err;
+  EXPECT_NE(err.find((d / "models" / "models.json").string() + ": model catalogue not found"),
+            std::string::npos)
+      << err;
   fs::copy(root / "models", d / "models", fs::copy_options::recursive);
   EXPECT_EQ(run_cli("dataset check --dataset " + d.string(), err), 0) << err;
   // Ground truth without a scene, and a scene without ground truth.

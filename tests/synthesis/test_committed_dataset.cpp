@@ -64,7 +64,8 @@ TEST(CommittedDataset, TwelveInstancesOfEveryModelPerCategory) {
       ++count[s.category][s.instances[k].model];
       // Ground truth poses are the spec's, seen from its camera.
       EXPECT_EQ(gt.instances[k].model, s.instances[k].model);
-      EXPECT_TRUE(gt.instances[k].pose.isApprox(camera_to_world(s.camera).inverse() * s.instances[k].pose, 1e-9));
+      EXPECT_TRUE(
+          gt.instances[k].pose.isApprox(camera_to_world(s.camera).inverse() * s.instances[k].pose, 1e-9));
     }
   }
   ASSERT_EQ(count.size(), 4u);
@@ -97,8 +98,9 @@ TEST(CommittedDataset, LabelledPointsLieOnTheirModelsSurface) {
       far[inst.id] += models().models.at(inst.model).query->distance_below(m, 0.0101) > 0.01;
     }
     for (const auto& i : gt.instances) {
-      EXPECT_EQ(far[i.id], 0) << s.scene << " instance " << i.id << " (" << i.model << "): " << far[i.id] << " of "
-                              << labelled[i.id] << " labelled points farther than 1 cm from its surface";
+      EXPECT_EQ(far[i.id], 0) << s.scene << " instance " << i.id << " (" << i.model << "): " << far[i.id]
+                              << " of " << labelled[i.id]
+                              << " labelled points farther than 1 cm from its surface";
       EXPECT_EQ(labelled[i.id], i.labelled_points) << s.scene << " " << i.id;
     }
   }
@@ -159,8 +161,8 @@ TEST(CommittedDataset, AssembledShaftCollarsSitSquareInThePendulumPivotHoles) {
         const double turn = std::atan2(hole_axis.dot(p.pose.linear().col(0).cross(q.pose.linear().col(0))),
                                        p.pose.linear().col(0).dot(q.pose.linear().col(0)));
         const double off = std::remainder(turn, M_PI / 2);
-        EXPECT_LT(std::abs(off), 0.5 * M_PI / 180) << s.scene << ": collar turned " << off * 180 / M_PI
-                                                   << " degrees in the pivot hole";
+        EXPECT_LT(std::abs(off), 0.5 * M_PI / 180)
+            << s.scene << ": collar turned " << off * 180 / M_PI << " degrees in the pivot hole";
       }
     }
   }

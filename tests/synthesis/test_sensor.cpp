@@ -43,8 +43,8 @@ Eigen::Vector3d ray(const CameraIntrinsics& k, int u, int v) {
 }
 
 // Ray / triangle (Moeller-Trumbore, double), t or +inf.
-double hit_t(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-             const Eigen::Vector3d& c) {
+double hit_t(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Vector3d& a,
+             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d e1 = b - a, e2 = c - a, p = d.cross(e2);
   const double det = e1.dot(p);
   if (std::abs(det) < 1e-15) return std::numeric_limits<double>::infinity();
@@ -58,7 +58,8 @@ double hit_t(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const Eigen::Ve
   return t > 1e-9 ? t : std::numeric_limits<double>::infinity();
 }
 
-double first_hit(const Mesh& m, const Pose& model_to_cam, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+double first_hit(const Mesh& m, const Pose& model_to_cam, const Eigen::Vector3d& o,
+                 const Eigen::Vector3d& d) {
   double best = std::numeric_limits<double>::infinity();
   for (const auto& t : m.triangles)
     best = std::min(best, hit_t(o, d, model_to_cam * m.vertices[t[0]], model_to_cam * m.vertices[t[1]],
@@ -126,7 +127,7 @@ TEST(Render, KnownPlateDepthNoiseMatchesTheModel) {
       const double t = n.dot(p0) / n.dot(d);
       const Eigen::Vector3d w = r.camera_to_world * (t * d);
       if (std::abs(w.x()) > 0.14 || std::abs(w.y()) > 0.09) continue;  // top face, 1 cm from its edges
-      const double z = t;  // d.z == 1
+      const double z = t;                                              // d.z == 1
       const double residual = r.cloud->points[i].z - z;
       sum += residual;
       sum2 += residual * residual;
@@ -196,7 +197,8 @@ TEST(Render, OcclusionAndVisibleFractionMatchABruteForceCount) {
   const Mesh front = testmesh::box_mesh(0.10, 0.10, 0.10), back = testmesh::cylinder_mesh(0.08, 0.20, 40);
   SceneSpec s = base_spec(0.9, 35);
   const Pose pf = at(0.03, -0.12, 0.0503), pb = at(0, 0.06, 0.1003);
-  const RenderedScene r = render_scene(s, {{&front, pf, {{200, 60, 50}}, 1}, {&back, pb, {{60, 90, 200}}, 2}});
+  const RenderedScene r =
+      render_scene(s, {{&front, pf, {{200, 60, 50}}, 1}, {&back, pb, {{60, 90, 200}}, 2}});
   const Pose w2c = r.camera_to_world.inverse();
   const CameraIntrinsics& k = r.camera;
   int alone = 0, visible = 0, id_mismatch = 0, front_alone = 0, front_visible = 0;
@@ -225,7 +227,8 @@ TEST(Render, OcclusionAndVisibleFractionMatchABruteForceCount) {
 TEST(Render, SameInputSameBytesWhateverTheThreadCount) {
   const Mesh a = testmesh::box_mesh(0.12, 0.08, 0.05), b = testmesh::cylinder_mesh(0.03, 0.1);
   SceneSpec s = base_spec(0.85, 45);
-  const std::vector<RenderPart> parts{{&a, at(-0.1, 0, 0.0253), {{200, 60, 50}}, 1}, {&b, at(0.1, 0.05, 0.0503), {{60, 90, 200}}, 2}};
+  const std::vector<RenderPart> parts{{&a, at(-0.1, 0, 0.0253), {{200, 60, 50}}, 1},
+                                      {&b, at(0.1, 0.05, 0.0503), {{60, 90, 200}}, 2}};
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const RenderedScene r1 = render_scene(s, parts);
@@ -233,7 +236,8 @@ TEST(Render, SameInputSameBytesWhateverTheThreadCount) {
   const RenderedScene r2 = render_scene(s, parts);
   omp_set_num_threads(threads);
   ASSERT_EQ(r1.cloud->size(), r2.cloud->size());
-  EXPECT_EQ(0, std::memcmp(r1.cloud->points.data(), r2.cloud->points.data(), r1.cloud->size() * sizeof(ScenePoint)));
+  EXPECT_EQ(0, std::memcmp(r1.cloud->points.data(), r2.cloud->points.data(),
+                           r1.cloud->size() * sizeof(ScenePoint)));
   EXPECT_EQ(r1.labels, r2.labels);
   EXPECT_EQ(r1.rgb, r2.rgb);
   // A different seed changes the noise.
@@ -263,7 +267,8 @@ TEST(Render, OutOfRangeAndGrazingPixelsAreInvalid) {
   for (std::size_t i = 0; i < g.ideal_depth.size(); ++i) {
     const Eigen::Vector3d d = ray(g.camera, static_cast<int>(i % 640), static_cast<int>(i / 640));
     const Eigen::Vector3d w = g.camera_to_world * (g.ideal_depth[i] * d);
-    if (!std::isfinite(g.ideal_depth[i]) || std::abs(w.z()) > 1e-4 || g.ideal_depth[i] < cfg.min_range) continue;
+    if (!std::isfinite(g.ideal_depth[i]) || std::abs(w.z()) > 1e-4 || g.ideal_depth[i] < cfg.min_range)
+      continue;
     const double theta = std::acos(std::abs((g.camera_to_world.linear() * d.normalized()).z()));
     const bool valid = std::isfinite(g.cloud->points[i].z);
     if (theta >= cfg.dropout_full + 0.005) {

@@ -91,7 +91,8 @@ TEST(ValidationSplit, SharesNoSceneWithTheTestSplit) {
 }
 
 TEST(ValidationSplit, EverySceneIsPhysicallyPlausible) {
-  for (const auto& s : specs_in(validation / "specs")) EXPECT_NO_THROW(check_scene_spec(s, models(), s.scene)) << s.scene;
+  for (const auto& s : specs_in(validation / "specs"))
+    EXPECT_NO_THROW(check_scene_spec(s, models(), s.scene)) << s.scene;
 }
 
 TEST(ValidationSplit, RendersByteForByteToTheCommittedChecksums) {

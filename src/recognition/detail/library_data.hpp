@@ -6,10 +6,10 @@
 #include <mutex>
 #include <vector>
 
-#include <Eigen/Core>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
+#include <Eigen/Core>
 
 #include "models/catalog.hpp"
 #include "recognition/model_library.hpp"
@@ -21,10 +21,10 @@ struct DescriptorProjection;  // recognition/projected_matching.hpp
 
 struct LibraryModel {
   ModelInfo info;
-  ModelCloudPtr cloud;   ///< dense, with normals
-  ModelCloudPtr sparse;  ///< voxel-downsampled copy
-  std::vector<Eigen::Vector3f> keypoints;                 ///< model frame
-  pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;         ///< one per keypoint, all finite
+  ModelCloudPtr cloud;                             ///< dense, with normals
+  ModelCloudPtr sparse;                            ///< voxel-downsampled copy
+  std::vector<Eigen::Vector3f> keypoints;          ///< model frame
+  pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;  ///< one per keypoint, all finite
   double support_radius = 0.0;  ///< m, the descriptors' (DescriptorConfig::radius_for its diameter)
   /// Kd-tree over `descriptors`, built on first use (only the "flann" matcher needs it).
   const pcl::KdTreeFLANN<pcl::SHOT352>& flann_index() const;
@@ -53,8 +53,7 @@ struct LibraryModel {
 /// rendered views of `mesh` when given, else over the cloud itself. InputError (naming
 /// `source`) when the model is too small to describe.
 std::shared_ptr<LibraryModel> describe_model(ModelInfo info, ModelCloudPtr dense, const Mesh* mesh,
-                                             const ModelLibraryConfig& config,
-                                             const std::string& source);
+                                             const ModelLibraryConfig& config, const std::string& source);
 
 /// Builds the descriptor index and matrix of a model whose other fields are set.
 void index_descriptors(LibraryModel& model);

@@ -6,10 +6,10 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
+#include <Eigen/Core>
 
 #include "core/timer.hpp"
 #include "dataset/groundtruth.hpp"
@@ -18,7 +18,7 @@
 namespace modelseg::detail {
 
 struct SceneData {
-  SceneCloudConstPtr cloud;                   ///< organized input
+  SceneCloudConstPtr cloud;  ///< organized input
   /// What SHOT describes: `cloud`, or a copy with the removed plane's points NaN.
   SceneCloudConstPtr surface;
   /// False for a scene without finite points, in millimetres or unorganized (see warnings).
@@ -29,9 +29,9 @@ struct SceneData {
   std::vector<int> finite_to_organized;
   /// Kd-tree over `finite` (ICP target, k-nearest labelling); null when there are no points.
   pcl::search::KdTree<pcl::PointXYZ>::Ptr tree;
-  std::vector<int> keypoints;                      ///< organized indices, valid descriptors only
-  std::vector<Eigen::Vector3f> keypoint_positions; ///< same order
-  pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;  ///< same order, all finite
+  std::vector<int> keypoints;                       ///< organized indices, valid descriptors only
+  std::vector<Eigen::Vector3f> keypoint_positions;  ///< same order
+  pcl::PointCloud<pcl::SHOT352>::Ptr descriptors;   ///< same order, all finite
   /// Same order, at descriptor.small_support_radius (DescriptorConfig::two_scales; null when
   /// off); NaN where SHOT gives none at that radius.
   pcl::PointCloud<pcl::SHOT352>::Ptr small_descriptors;

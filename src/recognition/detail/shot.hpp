@@ -84,8 +84,8 @@ inline void orient_frames(pcl::PointCloud<pcl::ReferenceFrame>& frames,
 /// Replaces a frame's x axis by the tangent-plane direction from the keypoint `k` to the
 /// weighted centroid of its support `pts` (weights R - d), when that offset is at least
 /// min_offset * R; y = z x x. Keeps SHOT's x otherwise.
-inline void centroid_x(pcl::ReferenceFrame& f, const Eigen::Vector3f& k, const std::vector<Eigen::Vector3f>& pts,
-                       float radius, float min_offset) {
+inline void centroid_x(pcl::ReferenceFrame& f, const Eigen::Vector3f& k,
+                       const std::vector<Eigen::Vector3f>& pts, float radius, float min_offset) {
   const Eigen::Vector3f z(f.z_axis[0], f.z_axis[1], f.z_axis[2]);
   if (!z.allFinite()) return;
   Eigen::Vector3f c = Eigen::Vector3f::Zero();
@@ -199,7 +199,8 @@ std::vector<int> compute_shot(const typename pcl::PointCloud<PointT>::ConstPtr& 
     pcl::PointCloud<pcl::SHOT352> at_small;
     describe(small, at_small);
     pcl::SHOT352 none;
-    std::fill(std::begin(none.descriptor), std::end(none.descriptor), std::numeric_limits<float>::quiet_NaN());
+    std::fill(std::begin(none.descriptor), std::end(none.descriptor),
+              std::numeric_limits<float>::quiet_NaN());
     for (int k : kept) small_out->push_back(usable(at_small[k]) ? at_small[k] : none);
   }
   return kept;

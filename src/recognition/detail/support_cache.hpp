@@ -35,14 +35,16 @@ template <class PointT>
 class SupportCache : public pcl::search::Search<PointT> {
  public:
   using Base = pcl::search::Search<PointT>;
+  using typename Base::IndicesConstPtr;
   using typename Base::PointCloud;
   using typename Base::PointCloudConstPtr;
-  using typename Base::IndicesConstPtr;
 
   /// Searches `inner` (already given its surface) for every point of `queries` within `radius`,
   /// sorted, on `threads` OpenMP threads. Invalid query points get no neighbours.
   SupportCache(typename Base::Ptr inner, typename PointCloud::ConstPtr queries, double radius, int threads)
-      : Base("SupportCache", true), inner_(std::move(inner)), queries_(std::move(queries)),
+      : Base("SupportCache", true),
+        inner_(std::move(inner)),
+        queries_(std::move(queries)),
         r2_(static_cast<float>(radius * radius)) {
     this->input_ = inner_->getInputCloud();
     inner_->setSortedResults(true);
@@ -58,7 +60,8 @@ class SupportCache : public pcl::search::Search<PointT> {
   }
 
   /// The surface is the wrapped search's; giving another is an error.
-  void setInputCloud(const PointCloudConstPtr& cloud, const IndicesConstPtr& indices = IndicesConstPtr()) override {
+  void setInputCloud(const PointCloudConstPtr& cloud,
+                     const IndicesConstPtr& indices = IndicesConstPtr()) override {
     if (cloud != this->input_ || indices)
       throw std::logic_error("SupportCache: the surface is the wrapped search's");
   }
@@ -71,8 +74,9 @@ class SupportCache : public pcl::search::Search<PointT> {
     if (&cloud == queries_.get() && index >= 0 && index < static_cast<pcl::index_t>(support_.size()) &&
         max_nn == 0 && this->sorted_results_ && r2 <= r2_) {
       const auto& d2 = support_d2_[index];
-      const std::size_t n = r2 == r2_ ? d2.size()
-                                      : static_cast<std::size_t>(std::upper_bound(d2.begin(), d2.end(), r2) - d2.begin());
+      const std::size_t n =
+          r2 == r2_ ? d2.size()
+                    : static_cast<std::size_t>(std::upper_bound(d2.begin(), d2.end(), r2) - d2.begin());
       k_indices.assign(support_[index].begin(), support_[index].begin() + static_cast<std::ptrdiff_t>(n));
       k_sqr_distances.assign(d2.begin(), d2.begin() + static_cast<std::ptrdiff_t>(n));
       return static_cast<int>(n);
