@@ -483,13 +483,29 @@ VerificationResult verify_hypotheses(const SceneFeatures& scene, const CameraInt
   auto ev = [&](int i) -> const Evaluation& { return *evp[i]; };
 
   // Interpenetration with the parts placed before: not part of the memoized evaluation (the
-  // solids change between calls that share a memo's context).
+  // solids change between calls that share a memo's context). Counted only for the hypotheses
+  // that pass the support, inlier-fraction and free-space tests, the only ones whose verdict it
+  // can decide.
   std::vector<char> penetrates(n, 0);
   if (solids && !solids->parts.empty() && solids->max_fraction < 1.0) {
-    const std::vector<int> inside = penetrating_points(hypotheses, library, solids->parts, solids->depth);
-    for (int i = 0; i < n; ++i)
+    std::vector<int> tested;
+    std::vector<Hypothesis> tested_hypotheses;
+    for (int i = 0; i < n; ++i) {
+      const Evaluation& e = ev(i);
+      if (e.supported >= config.min_supported &&
+          double(e.supported) >= config.min_inlier_fraction * double(e.visible) &&
+          double(e.free_space) <= config.max_free_space_fraction * double(e.visible)) {
+        tested.push_back(i);
+        tested_hypotheses.push_back(hypotheses[i]);
+      }
+    }
+    const std::vector<int> inside =
+        penetrating_points(tested_hypotheses, library, solids->parts, solids->depth);
+    for (std::size_t k = 0; k < tested.size(); ++k) {
+      const int i = tested[k];
       penetrates[i] =
-          double(inside[i]) > solids->max_fraction * double(library.sparse_cloud(model_of[i])->size());
+          double(inside[k]) > solids->max_fraction * double(library.sparse_cloud(model_of[i])->size());
+    }
   }
   std::vector<const Evaluation*> cand;
   std::vector<int> cand_index;
